@@ -1,0 +1,26 @@
+//! `flight`: heating, melting and solidification of one ceramic particle in a plasma jet.
+//!
+//! The particle is a sphere of radius R with temperature T(r, t); its enthalpy obeys
+//! `ρ ∂H/∂t = r⁻² ∂/∂r (λ r² ∂T/∂r)` with symmetry at r = 0 and, at r = R,
+//! `λ ∂T/∂r = q_s = h (T_g(t) − T) − ε σ_SB (T⁴ − T_amb⁴) + q_evap` (module [`surface`]).
+//! The gas temperature history comes from a file ([`history`]) or from the jet model ([`jet`]).
+//! [`grid`] discretises space by conservative spherical finite volumes, [`solver`] integrates in
+//! time, [`profile`] is the versioned output handed to `impact`.
+#![allow(non_snake_case)]
+
+pub mod analytical;
+pub mod error;
+pub mod grid;
+pub mod history;
+pub mod jet;
+pub mod material;
+pub mod plasma;
+pub mod profile;
+pub mod run;
+pub mod solver;
+pub mod study;
+pub mod surface;
+
+pub use error::{Error, Result};
+pub use material::Material;
+pub use solver::{Method, Settings};

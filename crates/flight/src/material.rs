@@ -1,0 +1,241 @@
+//! Particle material and its enthalpy law.
+//!
+//! Specific enthalpy (J/kg, reference 0 K) with latent heat `q_L` released between the solidus
+//! `T_S` and the liquidus `T_L` (linear in T in the mushy band, the same law whose derivative is
+//! the paper's apparent capacity, eq. (27)):
+//!
+//! ```text
+//! H(T) = c T                                   T <= T_S
+//!      = c T + q_L (T - T_S) / (T_L - T_S)     T_S < T < T_L
+//!      = c T + q_L                             T >= T_L
+//! ```
+//!
+//! With `T_S = T_L = T_m` (a pure material) `H` jumps by `q_L` at `T_m`; its inverse `T(H)` is
+//! still a function (flat at `T_m` for `c T_m <= H <= c T_m + q_L`), which is why the enthalpy
+//! method works for any mushy width. Liquid fraction `f_l(H)` is the fraction of `q_L` taken up.
+
+use crate::error::{check_range, Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Thermophysical data of the particle (SI units). Field names are the JSON keys.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub density_kg_m3: f64,
+    pub specific_heat_J_kgK: f64,
+    pub conductivity_W_mK: f64,
+    pub latent_heat_J_kg: f64,
+    pub solidus_K: f64,
+    pub liquidus_K: f64,
+    pub emissivity: f64,
+    /// Boiling temperature; the surface is held at or below it by an evaporation sink.
+    #[serde(default = "default_boiling_K")]
+    pub boiling_K: f64,
+    /// Latent heat of vaporisation; sets the mass lost by the evaporation sink.
+    #[serde(default = "default_vaporisation_J_kg")]
+    pub vaporisation_heat_J_kg: f64,
+}
+
+fn default_boiling_K() -> f64 {
+    4573.0
+}
+fn default_vaporisation_J_kg() -> f64 {
+    6.0e6
+}
+
+/// The paper's zirconia, Table I reference values (bracketed) and Table II emissivity.
+pub const ZIRCONIA_JSON: &str = include_str!("../../../data/materials/zirconia.json");
+
+impl Material {
+    /// Table I reference zirconia, as shipped in `data/materials/zirconia.json`.
+    pub fn zirconia() -> Material {
+        Material::from_json(ZIRCONIA_JSON, "data/materials/zirconia.json")
+            .expect("shipped zirconia.json is valid")
+    }
+
+    pub fn from_json(text: &str, source: &str) -> Result<Material> {
+        let m: Material = serde_json::from_str(text).map_err(|e| Error::Parse {
+            source: source.to_string(),
+            message: format!("not a material (keys density_kg_m3, specific_heat_J_kgK, conductivity_W_mK, latent_heat_J_kg, solidus_K, liquidus_K, emissivity): {e}"),
+        })?;
+        m.validate(source)?;
+        Ok(m)
+    }
+
+    /// Checks every field's range and the consistency solidus <= liquidus < boiling.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        check_range(source, "density_kg_m3", self.density_kg_m3, 1.0, 1e5)?;
+        check_range(
+            source,
+            "specific_heat_J_kgK",
+            self.specific_heat_J_kgK,
+            1.0,
+            1e5,
+        )?;
+        check_range(
+            source,
+            "conductivity_W_mK",
+            self.conductivity_W_mK,
+            1e-3,
+            1e4,
+        )?;
+        check_range(source, "latent_heat_J_kg", self.latent_heat_J_kg, 0.0, 1e8)?;
+        check_range(source, "solidus_K", self.solidus_K, 1.0, 1e4)?;
+        check_range(source, "liquidus_K", self.liquidus_K, 1.0, 1e4)?;
+        check_range(source, "emissivity", self.emissivity, 0.0, 1.0)?;
+        check_range(source, "boiling_K", self.boiling_K, 1.0, 2e4)?;
+        check_range(
+            source,
+            "vaporisation_heat_J_kg",
+            self.vaporisation_heat_J_kg,
+            1.0,
+            1e9,
+        )?;
+        if self.solidus_K > self.liquidus_K {
+            return Err(Error::field(
+                source,
+                "solidus_K",
+                self.solidus_K,
+                format!("at most liquidus_K = {}", self.liquidus_K),
+            ));
+        }
+        if self.boiling_K <= self.liquidus_K {
+            return Err(Error::field(
+                source,
+                "boiling_K",
+                self.boiling_K,
+                format!("above liquidus_K = {}", self.liquidus_K),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Mushy width `T_L - T_S` (K); zero for a pure material.
+    pub fn mushy_width_K(&self) -> f64 {
+        self.liquidus_K - self.solidus_K
+    }
+
+    /// Thermal diffusivity λ/(ρ c) (m²/s).
+    pub fn diffusivity_m2_s(&self) -> f64 {
+        self.conductivity_W_mK / (self.density_kg_m3 * self.specific_heat_J_kgK)
+    }
+
+    /// Specific enthalpy H(T) (J/kg).
+    pub fn enthalpy_J_kg(&self, t_k: f64) -> f64 {
+        let c = self.specific_heat_J_kgK;
+        c * t_k + self.latent_heat_J_kg * self.liquid_fraction_of_temperature(t_k)
+    }
+
+    /// Liquid fraction as a function of temperature (a step at T_m for a pure material,
+    /// where it takes 1 at and above T_m).
+    pub fn liquid_fraction_of_temperature(&self, t_k: f64) -> f64 {
+        let w = self.mushy_width_K();
+        if t_k >= self.liquidus_K {
+            1.0
+        } else if t_k <= self.solidus_K || w <= 0.0 {
+            0.0
+        } else {
+            (t_k - self.solidus_K) / w
+        }
+    }
+
+    /// Enthalpy at the solidus and at the liquidus (J/kg).
+    fn enthalpy_band(&self) -> (f64, f64) {
+        let c = self.specific_heat_J_kgK;
+        (
+            c * self.solidus_K,
+            c * self.liquidus_K + self.latent_heat_J_kg,
+        )
+    }
+
+    /// Temperature T(H) (K) and its derivative dT/dH (K kg/J); inverse of [`Self::enthalpy_J_kg`].
+    pub fn temperature_of_enthalpy(&self, h: f64) -> (f64, f64) {
+        let c = self.specific_heat_J_kgK;
+        let (h_s, h_l) = self.enthalpy_band();
+        if h <= h_s {
+            (h / c, 1.0 / c)
+        } else if h >= h_l {
+            ((h - self.latent_heat_J_kg) / c, 1.0 / c)
+        } else {
+            let w = self.mushy_width_K();
+            if w <= 0.0 {
+                (self.solidus_K, 0.0)
+            } else {
+                let c_star = self.apparent_heat_capacity(0.5 * (self.solidus_K + self.liquidus_K));
+                (self.solidus_K + (h - h_s) / c_star, 1.0 / c_star)
+            }
+        }
+    }
+
+    /// Liquid fraction f_l(H): the fraction of the latent heat taken up.
+    pub fn liquid_fraction_of_enthalpy(&self, h: f64) -> f64 {
+        let (h_s, h_l) = self.enthalpy_band();
+        if h <= h_s {
+            0.0
+        } else if h >= h_l {
+            1.0
+        } else {
+            let t = self.temperature_of_enthalpy(h).0;
+            let sensible = self.specific_heat_J_kgK * t;
+            ((h - sensible) / self.latent_heat_J_kg.max(f64::MIN_POSITIVE)).clamp(0.0, 1.0)
+        }
+    }
+
+    /// Apparent heat capacity c*(T) of eq. (27): c + q_L/(T_L - T_S) inside the mushy band,
+    /// c outside it (J/(kg K)). Undefined for a pure material (the band has zero width).
+    pub fn apparent_heat_capacity(&self, t_k: f64) -> f64 {
+        let c = self.specific_heat_J_kgK;
+        let w = self.mushy_width_K();
+        if w > 0.0 && t_k > self.solidus_K && t_k < self.liquidus_K {
+            c + self.latent_heat_J_kg / w
+        } else {
+            c
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enthalpy_and_its_inverse_agree_across_the_band() {
+        for m in [
+            Material::zirconia(),
+            Material {
+                liquidus_K: 2880.0,
+                ..Material::zirconia()
+            },
+        ] {
+            for i in 0..200 {
+                let t = 2000.0 + 10.0 * i as f64;
+                let h = m.enthalpy_J_kg(t);
+                let (t2, _) = m.temperature_of_enthalpy(h);
+                if m.mushy_width_K() > 0.0 || (t - m.solidus_K).abs() > 1e-9 {
+                    assert!((t - t2).abs() < 1e-9, "T={t} -> {t2}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pure_material_plateau_holds_the_melting_temperature() {
+        let m = Material {
+            liquidus_K: 2880.0,
+            ..Material::zirconia()
+        };
+        let h_mid = m.specific_heat_J_kgK * 2880.0 + 0.3 * m.latent_heat_J_kg;
+        let (t, dtdh) = m.temperature_of_enthalpy(h_mid);
+        assert_eq!(t, 2880.0);
+        assert_eq!(dtdh, 0.0);
+        assert!((m.liquid_fraction_of_enthalpy(h_mid) - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn solidus_above_liquidus_is_refused_naming_the_field() {
+        let text = ZIRCONIA_JSON.replace("\"solidus_K\": 2880", "\"solidus_K\": 3000");
+        let e = Material::from_json(&text, "m.json").unwrap_err();
+        assert!(e.to_string().contains("solidus_K"), "{e}");
+        assert_eq!(e.exit_code(), 2);
+    }
+}

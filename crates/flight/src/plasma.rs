@@ -1,0 +1,297 @@
+//! Ar–H2 plasma properties and the particle-in-plasma transfer laws.
+//!
+//! Heat flux from gas at `T_g` to a sphere of diameter d with surface temperature `T_s`, in the
+//! Kirchhoff-potential form (exact for conduction through a stagnant boundary layer with
+//! k = k(T)), enhanced by the Ranz–Marshall Nusselt number and reduced by the Knudsen
+//! (temperature-jump) correction of Chen & Pfender:
+//!
+//! ```text
+//! q = f_Kn · (Nu/d) · (S(T_g) − S(T_s)),        S(T) = ∫_{300 K}^{T} k(T') dT'
+//! Nu = 2 + 0.6 Re^½ Pr^⅓,   Re = ρ_f |u_rel| d / μ_f,   Pr = μ_f c_p,f / k_f   (film T_f = (T_g+T_s)/2)
+//! f_Kn = 1 / (1 + (2−a)/a · 2γ/(1+γ) · 4/Pr_f · Kn),   Kn = λ_mfp / d,   λ_mfp = μ_f √(π/(2 ρ_f p))
+//! ```
+//!
+//! Only one boundary-layer correction is applied (the Kirchhoff integral), never a film-property
+//! correction on top of it. Drag on the particle (Lee–Pfender property correction, same Knudsen
+//! model):
+//!
+//! ```text
+//! C_D = 24/Re (1 + 0.15 Re^0.687)  (Re ≤ 1000),  0.44 above;   Re with free-stream properties
+//! C_D ← C_D · (ρ_∞ μ_∞ / (ρ_s μ_s))^−0.45 · (1 + (2−a)/a · γ/(1+γ) · 4 Kn/Pr)^−0.45
+//! ```
+//!
+//! Accommodation a = 0.8 and γ = 1.67 (monatomic) are fixed literature values, not calibrated.
+
+use crate::error::{Error, Result};
+
+/// The property table shipped in `data/plasma/` (embedded at build time).
+pub const AR_H2_TABLE: &str = include_str!("../../../data/plasma/ar-h2-25vol-1atm-properties.tsv");
+
+/// Pressure of the table (Pa).
+pub const PRESSURE_PA: f64 = 101_325.0;
+const ACCOMMODATION: f64 = 0.8;
+const GAMMA: f64 = 1.67;
+
+/// Gas properties at one temperature.
+#[derive(Debug, Clone, Copy)]
+pub struct GasProperties {
+    pub density_kg_m3: f64,
+    pub cp_J_kgK: f64,
+    pub viscosity_Pa_s: f64,
+    pub conductivity_W_mK: f64,
+    /// Kirchhoff potential S(T) (W/m).
+    pub kirchhoff_W_m: f64,
+}
+
+/// Tabulated properties on a uniform temperature grid, linear interpolation.
+#[derive(Debug, Clone)]
+pub struct PlasmaTable {
+    t0: f64,
+    dt: f64,
+    rows: Vec<[f64; 5]>,
+    /// The table's own S column (W/m), kept to check it against ∫k dT.
+    table_s: Vec<f64>,
+}
+
+impl PlasmaTable {
+    /// The shipped Ar + 25 vol% H2 table.
+    pub fn ar_h2() -> PlasmaTable {
+        PlasmaTable::parse(AR_H2_TABLE, "data/plasma/ar-h2-25vol-1atm-properties.tsv")
+            .expect("shipped plasma table parses")
+    }
+
+    /// Parses the TSV format of the shipped table (`#` comment lines, one header line naming
+    /// the columns, uniform temperature steps).
+    pub fn parse(text: &str, source: &str) -> Result<PlasmaTable> {
+        let mut lines = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+        let header: Vec<&str> = lines
+            .next()
+            .ok_or_else(|| parse_error(source, "no header line"))?
+            .split('\t')
+            .collect();
+        let col = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .ok_or_else(|| parse_error(source, &format!("missing column `{name}`")))
+        };
+        let cols = [
+            col("T_K")?,
+            col("rho_kg_m3")?,
+            col("cp_eq_J_kgK")?,
+            col("mu_Pa_s")?,
+            col("k_BB_W_mK")?,
+            col("S_BB_W_m")?,
+        ];
+        let mut temps = Vec::new();
+        let mut rows = Vec::new();
+        for (k, line) in lines.enumerate() {
+            let fields: Vec<&str> = line.split('\t').collect();
+            let get = |c: usize| -> Result<f64> {
+                fields
+                    .get(c)
+                    .and_then(|f| f.trim().parse::<f64>().ok())
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| parse_error(source, &format!("row {}: bad number", k + 1)))
+            };
+            temps.push(get(cols[0])?);
+            rows.push([
+                get(cols[1])?,
+                get(cols[2])?,
+                get(cols[3])?,
+                get(cols[4])?,
+                get(cols[5])?,
+            ]);
+        }
+        if temps.len() < 2 {
+            return Err(parse_error(source, "fewer than two rows"));
+        }
+        let dt = temps[1] - temps[0];
+        for w in temps.windows(2) {
+            if ((w[1] - w[0]) - dt).abs() > 1e-9 * dt.abs() || dt <= 0.0 {
+                return Err(parse_error(
+                    source,
+                    "temperatures must rise in uniform steps",
+                ));
+            }
+        }
+        // Rebuild S as the exact integral of the piecewise-linear k, so that S is continuous and
+        // dS/dT = k holds everywhere; keep the table's own column for the consistency test.
+        let mut table_s = Vec::with_capacity(rows.len());
+        let mut s = rows[0][4];
+        for i in 0..rows.len() {
+            table_s.push(rows[i][4]);
+            if i > 0 {
+                s += 0.5 * dt * (rows[i - 1][3] + rows[i][3]);
+            }
+            rows[i][4] = s;
+        }
+        Ok(PlasmaTable {
+            t0: temps[0],
+            dt,
+            rows,
+            table_s,
+        })
+    }
+
+    pub fn max_temperature_K(&self) -> f64 {
+        self.t0 + self.dt * (self.rows.len() - 1) as f64
+    }
+
+    /// Properties at `t_k`, linearly interpolated; clamped to the table's range.
+    pub fn at(&self, t_k: f64) -> GasProperties {
+        let x = ((t_k - self.t0) / self.dt).clamp(0.0, (self.rows.len() - 1) as f64);
+        let i = (x.floor() as usize).min(self.rows.len() - 2);
+        let w = x - i as f64;
+        let (a, b) = (&self.rows[i], &self.rows[i + 1]);
+        let lerp = |j: usize| a[j] + w * (b[j] - a[j]);
+        GasProperties {
+            density_kg_m3: lerp(0),
+            cp_J_kgK: lerp(1),
+            viscosity_Pa_s: lerp(2),
+            conductivity_W_mK: lerp(3),
+            kirchhoff_W_m: self.kirchhoff(t_k),
+        }
+    }
+
+    /// Kirchhoff potential S(T) (W/m), the exact integral of the piecewise-linear k(T) so that
+    /// dS/dT = k(T) holds everywhere (the Newton derivative). Below the table S is extended
+    /// with the first conductivity, above with the last.
+    pub fn kirchhoff(&self, t_k: f64) -> f64 {
+        let n = self.rows.len();
+        let x = (t_k - self.t0) / self.dt;
+        if x <= 0.0 {
+            return self.rows[0][4] + self.rows[0][3] * (t_k - self.t0);
+        }
+        if x >= (n - 1) as f64 {
+            return self.rows[n - 1][4] + self.rows[n - 1][3] * (t_k - self.max_temperature_K());
+        }
+        let i = x.floor() as usize;
+        let w = x - i as f64;
+        let (ka, kb) = (self.rows[i][3], self.rows[i + 1][3]);
+        // S at node i plus the exact integral of the linear k over the partial step.
+        self.rows[i][4] + self.dt * (ka * w + 0.5 * (kb - ka) * w * w)
+    }
+
+    /// dS/dT = k(T).
+    pub fn conductivity(&self, t_k: f64) -> f64 {
+        self.at(t_k).conductivity_W_mK
+    }
+}
+
+fn parse_error(source: &str, message: &str) -> Error {
+    Error::Parse {
+        source: source.to_string(),
+        message: message.to_string(),
+    }
+}
+
+/// Reynolds number ρ |u| d / μ.
+pub fn reynolds(g: &GasProperties, speed_m_s: f64, diameter_m: f64) -> f64 {
+    g.density_kg_m3 * speed_m_s.abs() * diameter_m / g.viscosity_Pa_s
+}
+
+/// Prandtl number μ c_p / k.
+pub fn prandtl(g: &GasProperties) -> f64 {
+    g.viscosity_Pa_s * g.cp_J_kgK / g.conductivity_W_mK
+}
+
+/// Knudsen number λ_mfp / d with λ_mfp = μ √(π / (2 ρ p)) (hard-sphere gas).
+pub fn knudsen(g: &GasProperties, diameter_m: f64) -> f64 {
+    g.viscosity_Pa_s * (std::f64::consts::PI / (2.0 * g.density_kg_m3 * PRESSURE_PA)).sqrt()
+        / diameter_m
+}
+
+/// Ranz–Marshall Nusselt number 2 + 0.6 Re^½ Pr^⅓.
+pub fn nusselt_ranz_marshall(re: f64, pr: f64) -> f64 {
+    2.0 + 0.6 * re.sqrt() * pr.cbrt()
+}
+
+/// Chen–Pfender temperature-jump reduction of the heat flux.
+pub fn knudsen_heat_factor(kn: f64, pr: f64) -> f64 {
+    let jump = (2.0 - ACCOMMODATION) / ACCOMMODATION * (2.0 * GAMMA / (1.0 + GAMMA)) * 4.0 / pr;
+    1.0 / (1.0 + jump * kn)
+}
+
+/// Nusselt number times Knudsen factor for the film at `(t_gas + t_surface)/2`: the multiplier
+/// of `(S(T_g) − S(T_s))/d` in the heat flux.
+pub fn heat_transfer_factor(
+    table: &PlasmaTable,
+    t_gas_k: f64,
+    t_surface_k: f64,
+    u_rel_m_s: f64,
+    diameter_m: f64,
+    knudsen_correction: bool,
+) -> f64 {
+    let film = table.at(0.5 * (t_gas_k + t_surface_k));
+    let pr = prandtl(&film);
+    let nu = nusselt_ranz_marshall(reynolds(&film, u_rel_m_s, diameter_m), pr);
+    if knudsen_correction {
+        nu * knudsen_heat_factor(knudsen(&film, diameter_m), pr)
+    } else {
+        nu
+    }
+}
+
+/// Drag coefficient with the Lee–Pfender property correction and the Knudsen correction.
+/// `t_surface_k` is the particle surface temperature.
+pub fn drag_coefficient(
+    table: &PlasmaTable,
+    t_gas_k: f64,
+    t_surface_k: f64,
+    u_rel_m_s: f64,
+    diameter_m: f64,
+) -> f64 {
+    let free = table.at(t_gas_k);
+    let surf = table.at(t_surface_k);
+    let re = reynolds(&free, u_rel_m_s, diameter_m).max(1e-12);
+    let standard = if re <= 1000.0 {
+        24.0 / re * (1.0 + 0.15 * re.powf(0.687))
+    } else {
+        0.44
+    };
+    let property = (free.density_kg_m3 * free.viscosity_Pa_s
+        / (surf.density_kg_m3 * surf.viscosity_Pa_s))
+        .powf(-0.45);
+    let film = table.at(0.5 * (t_gas_k + t_surface_k));
+    let kn = knudsen(&film, diameter_m);
+    let jump =
+        (2.0 - ACCOMMODATION) / ACCOMMODATION * (GAMMA / (1.0 + GAMMA)) * 4.0 * kn / prandtl(&film);
+    standard * property * (1.0 + jump).powf(-0.45)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kirchhoff_potential_matches_the_tabulated_column_and_its_derivative_is_k() {
+        let t = PlasmaTable::ar_h2();
+        // The shipped S column is ∫k dT computed by the table's producer; our trapezoid
+        // integral of the k column must agree with it to the table's 5 printed digits and the
+        // 50 K quadrature (0.5 % leaves room for both; a wrong column or unit would be far off).
+        for tk in [1000.0, 5000.0, 10000.0, 14950.0] {
+            let row = ((tk - 300.0) / 50.0).round() as usize;
+            let s_col = t.table_s[row];
+            assert!(
+                (t.kirchhoff(tk) - s_col).abs() < 5e-3 * s_col,
+                "{tk}: {} vs {s_col}",
+                t.kirchhoff(tk)
+            );
+        }
+        for tk in [777.0, 6123.0, 11111.0] {
+            let eps = 1e-3;
+            let fd = (t.kirchhoff(tk + eps) - t.kirchhoff(tk - eps)) / (2.0 * eps);
+            assert!((fd - t.conductivity(tk)).abs() < 1e-6 * fd, "{tk}");
+        }
+    }
+
+    #[test]
+    fn stagnant_sphere_without_knudsen_is_nusselt_two() {
+        let t = PlasmaTable::ar_h2();
+        let f = heat_transfer_factor(&t, 10000.0, 3000.0, 0.0, 40e-6, false);
+        assert!((f - 2.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,272 @@
+//! One particle case from its inputs to its profile, and scene files.
+//!
+//! A scene (`splat.flight-scene/1`) holds every input of `flight` in one JSON object; paths in
+//! it are relative to the scene file. Keys: `diameter_m` (number or list), `initial_temperature_K`,
+//! `material` (path or object), `emissivity`, `ambient_temperature_K`, `method`, `cells`,
+//! `settings` (object of [`Settings`]), and either `history` (CSV path) or `jet` (path or object)
+//! with `offset_m` (number or list). Unknown keys are refused.
+
+use crate::error::{check_range, Error, Result};
+use crate::history::GasHistory;
+use crate::jet::Jet;
+use crate::material::Material;
+use crate::plasma::PlasmaTable;
+use crate::profile::{Profile, Provenance, PROFILE_SCHEMA};
+use crate::solver::{Method, Problem, Settings};
+use crate::surface::{Convection, SurfaceCondition, SurfaceModel};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+pub const SCENE_SCHEMA: &str = "splat.flight-scene/1";
+
+/// Where the gas history comes from.
+#[derive(Debug, Clone)]
+pub enum Gas {
+    History(GasHistory),
+    Jet { jet: Jet, offset_m: f64 },
+}
+
+/// Everything one particle run needs.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub material: Material,
+    pub diameter_m: f64,
+    pub initial_temperature_K: f64,
+    pub ambient_temperature_K: f64,
+    pub method: Method,
+    pub settings: Settings,
+    pub gas: Gas,
+}
+
+impl Case {
+    /// The paper's reference particle (Table I) in the given gas.
+    pub fn reference(gas: Gas) -> Case {
+        Case {
+            material: Material::zirconia(),
+            diameter_m: 40e-6,
+            initial_temperature_K: 300.0,
+            ambient_temperature_K: 300.0,
+            method: Method::Enthalpy,
+            settings: Settings::default(),
+            gas,
+        }
+    }
+
+    pub fn validate(&self, source: &str) -> Result<()> {
+        self.material.validate(source)?;
+        check_range(source, "diameter_m", self.diameter_m, 1e-7, 1e-2)?;
+        check_range(
+            source,
+            "initial_temperature_K",
+            self.initial_temperature_K,
+            1.0,
+            self.material.boiling_K,
+        )?;
+        check_range(
+            source,
+            "ambient_temperature_K",
+            self.ambient_temperature_K,
+            1.0,
+            1e4,
+        )?;
+        self.settings.validate(source)?;
+        if let Gas::Jet { jet, offset_m } = &self.gas {
+            jet.validate(source)?;
+            check_range(source, "offset_m", *offset_m, 0.0, 0.1)?;
+        }
+        Ok(())
+    }
+}
+
+/// Runs one case; `inputs` is recorded as provenance.
+pub fn run_case(
+    case: &Case,
+    table: &PlasmaTable,
+    command: &[String],
+    inputs: serde_json::Value,
+) -> Result<Profile> {
+    case.validate("input")?;
+    let m = &case.material;
+    let (history, impact_velocity, knudsen) = match &case.gas {
+        Gas::History(h) => (h.clone(), None, true),
+        Gas::Jet { jet, offset_m } => {
+            let tr = jet.trajectory(
+                table,
+                case.diameter_m,
+                m.density_kg_m3,
+                m.solidus_K,
+                *offset_m,
+            )?;
+            (
+                tr.history,
+                Some(tr.impact_velocity_m_s),
+                jet.knudsen_correction,
+            )
+        }
+    };
+    let convection = if history.h_w_m2k.is_some() {
+        Convection::Coefficient
+    } else {
+        Convection::Plasma {
+            table: table.clone(),
+            knudsen,
+        }
+    };
+    let (t0, t1) = (history.start_s(), history.end_s());
+    let surface = SurfaceCondition::Flux(SurfaceModel {
+        history,
+        convection,
+        emissivity: m.emissivity,
+        ambient_K: case.ambient_temperature_K,
+        boiling_K: m.boiling_K,
+        diameter_m: case.diameter_m,
+    });
+    let problem = Problem::new(
+        m,
+        0.5 * case.diameter_m,
+        &surface,
+        case.method,
+        case.settings,
+    )?;
+    let initial = vec![case.initial_temperature_K; problem.grid.nodes()];
+    let sol = problem.run(&initial, t0, t1)?;
+    let mass = m.density_kg_m3 * std::f64::consts::PI / 6.0 * case.diameter_m.powi(3);
+    Ok(Profile {
+        schema: PROFILE_SCHEMA.into(),
+        diameter_m: case.diameter_m,
+        time_s: sol.time_s,
+        impact_velocity_m_s: impact_velocity,
+        radius_m: sol.grid.r.clone(),
+        liquid_fraction: sol.liquid_fraction(m),
+        melted_fraction: sol.melted_fraction(m),
+        liquid_volume_fraction: sol.liquid_volume_fraction(m),
+        mean_temperature_K: sol.mean_temperature_K(),
+        surface_temperature_K: sol.surface_temperature_K(),
+        max_surface_temperature_K: sol.max_surface_temperature_K,
+        evaporated_mass_fraction: sol.evaporated_mass_kg / mass,
+        energy_balance_rel_error: sol.budget.relative_error(),
+        heat_budget_J: sol.budget,
+        method: case.method.name().into(),
+        model: "conduction-1d".into(),
+        material: *m,
+        stats: sol.stats,
+        temperature_K: sol.temperature_K,
+        provenance: Provenance {
+            program: "flight".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            command: command.to_vec(),
+            inputs,
+        },
+    })
+}
+
+/// One number or a list of numbers (sweeps).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum OneOrMany {
+    One(f64),
+    Many(Vec<f64>),
+}
+
+impl OneOrMany {
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            OneOrMany::One(v) => vec![*v],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
+}
+
+/// A path or an inline object.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PathOr<T> {
+    Path(String),
+    Inline(T),
+}
+
+/// The scene file as written.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    #[serde(default)]
+    pub schema: Option<String>,
+    #[serde(default)]
+    pub description: Option<String>,
+    pub diameter_m: Option<OneOrMany>,
+    pub initial_temperature_K: Option<f64>,
+    pub material: Option<PathOr<Material>>,
+    pub emissivity: Option<f64>,
+    pub ambient_temperature_K: Option<f64>,
+    pub method: Option<Method>,
+    pub cells: Option<usize>,
+    pub settings: Option<Settings>,
+    pub history: Option<String>,
+    pub jet: Option<PathOr<Jet>>,
+    pub offset_m: Option<OneOrMany>,
+    /// The paper's reference values for this case (not used by the run; kept in the output).
+    pub reference: Option<serde_json::Value>,
+}
+
+/// Reads a file, naming it in the error.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+impl Scene {
+    pub fn from_file(path: &Path) -> Result<(Scene, PathBuf)> {
+        let text = read_text(path)?;
+        let scene: Scene = serde_json::from_str(&text).map_err(|e| Error::Parse {
+            source: path.display().to_string(),
+            message: format!("not a flight scene: {e}"),
+        })?;
+        if let Some(s) = &scene.schema {
+            if s != SCENE_SCHEMA {
+                return Err(Error::field(
+                    path.display().to_string(),
+                    "schema",
+                    s,
+                    format!("\"{SCENE_SCHEMA}\""),
+                ));
+            }
+        }
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Ok((scene, dir))
+    }
+}
+
+/// Loads a material from a path or inline object.
+pub fn load_material(m: &PathOr<Material>, dir: &Path) -> Result<Material> {
+    match m {
+        PathOr::Inline(m) => {
+            m.validate("scene material")?;
+            Ok(*m)
+        }
+        PathOr::Path(p) => {
+            let path = dir.join(p);
+            Material::from_json(&read_text(&path)?, &path.display().to_string())
+        }
+    }
+}
+
+/// Loads a jet from a path or inline object.
+pub fn load_jet(j: &PathOr<Jet>, dir: &Path) -> Result<Jet> {
+    match j {
+        PathOr::Inline(j) => {
+            j.validate("scene jet")?;
+            Ok(*j)
+        }
+        PathOr::Path(p) => {
+            let path = dir.join(p);
+            Jet::from_json(&read_text(&path)?, &path.display().to_string())
+        }
+    }
+}
+
+/// Loads a gas history CSV.
+pub fn load_history(path: &Path) -> Result<GasHistory> {
+    GasHistory::from_csv(&read_text(path)?, &path.display().to_string())
+}
