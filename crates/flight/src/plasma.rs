@@ -50,6 +50,7 @@ pub struct PlasmaTable {
     dt: f64,
     rows: Vec<[f64; 5]>,
     /// The table's own S column (W/m), kept to check it against ∫k dT.
+    #[cfg_attr(not(test), allow(dead_code))]
     table_s: Vec<f64>,
 }
 
@@ -272,7 +273,7 @@ mod tests {
         // The shipped S column is ∫k dT computed by the table's producer; our trapezoid
         // integral of the k column must agree with it to the table's 5 printed digits and the
         // 50 K quadrature (0.5 % leaves room for both; a wrong column or unit would be far off).
-        for tk in [1000.0, 5000.0, 10000.0, 14950.0] {
+        for tk in [1000.0f64, 5000.0, 10000.0, 14950.0] {
             let row = ((tk - 300.0) / 50.0).round() as usize;
             let s_col = t.table_s[row];
             assert!(

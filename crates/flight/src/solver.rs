@@ -171,6 +171,13 @@ pub struct Solution {
     pub evaporated_mass_kg: f64,
 }
 
+/// Initial state of a run, one value per node.
+#[derive(Debug, Clone, Copy)]
+pub enum Initial<'a> {
+    Temperature(&'a [f64]),
+    Enthalpy(&'a [f64]),
+}
+
 /// Tridiagonal Jacobian and residual of one iteration.
 struct Linear {
     lower: Vec<f64>,
@@ -348,15 +355,24 @@ impl<'a> Problem<'a> {
 
     /// Integrates from `t_start_s` to `t_end_s`, starting from node temperatures `initial_K`.
     pub fn run(&self, initial_K: &[f64], t_start_s: f64, t_end_s: f64) -> Result<Solution> {
+        self.run_from(Initial::Temperature(initial_K), t_start_s, t_end_s)
+    }
+
+    /// Integrates from `t_start_s` to `t_end_s` from a temperature or an enthalpy state (the
+    /// latter restarts a pure material on its melting plateau without loss).
+    pub fn run_from(&self, initial: Initial<'_>, t_start_s: f64, t_end_s: f64) -> Result<Solution> {
         let m = self.material;
         let g = &self.grid;
         let s = &self.settings;
         let nn = g.nodes();
-        if initial_K.len() != nn {
+        let values = match initial {
+            Initial::Temperature(v) | Initial::Enthalpy(v) => v,
+        };
+        if values.len() != nn {
             return Err(Error::field(
                 "initial condition",
                 "temperature_K",
-                initial_K.len(),
+                values.len(),
                 format!("{nn} node values"),
             ));
         }
@@ -364,7 +380,13 @@ impl<'a> Problem<'a> {
             Method::Enthalpy => m.enthalpy_J_kg(t),
             Method::ApparentCapacity => t,
         };
-        let mut x: Vec<f64> = initial_K.iter().map(|&t| to_x(t)).collect();
+        let mut x: Vec<f64> = match (initial, self.method) {
+            (Initial::Temperature(v), _) => v.iter().map(|&t| to_x(t)).collect(),
+            (Initial::Enthalpy(v), Method::Enthalpy) => v.to_vec(),
+            (Initial::Enthalpy(v), Method::ApparentCapacity) => {
+                v.iter().map(|&h| m.temperature_of_enthalpy(h).0).collect()
+            }
+        };
         if let SurfaceCondition::Temperature(ts) = self.surface {
             x[nn - 1] = to_x(*ts);
         }
@@ -373,16 +395,17 @@ impl<'a> Problem<'a> {
             .iter()
             .map(|v| 4.0 * PI * m.density_kg_m3 * v)
             .collect();
-        let total_enthalpy = |temp: &[f64]| -> f64 {
-            temp.iter()
-                .zip(&mass_weights)
-                .map(|(t, w)| w * m.enthalpy_J_kg(*t))
-                .sum()
-        };
         let mut temp = vec![0.0; nn];
         let mut dtdx = vec![0.0; nn];
         self.temperatures(&x, &mut temp, &mut dtdx);
-        let e_start = total_enthalpy(&temp);
+        // node enthalpies (J/kg); the balance sums node differences, never differences of totals
+        let node_enthalpies = |x: &[f64], temp: &[f64]| -> Vec<f64> {
+            match self.method {
+                Method::Enthalpy => x.to_vec(),
+                Method::ApparentCapacity => temp.iter().map(|t| m.enthalpy_J_kg(*t)).collect(),
+            }
+        };
+        let start_enthalpy = node_enthalpies(&x, &temp);
         let mut flows_old = vec![0.0; nn];
         let mut flows = vec![0.0; nn];
         let mut t = t_start_s;
@@ -475,14 +498,20 @@ impl<'a> Problem<'a> {
             budget.evaporation_J += step_heat(surf_new.evaporation, surf_old.evaporation);
             budget.surface_gross_J += step_heat(surf_new.total().abs(), surf_old.total().abs());
             if let SurfaceCondition::Temperature(_) = self.surface {
-                // heat conducted in through the prescribed surface = storage of all nodes
-                let stored: f64 = (0..nn)
-                    .map(|i| {
-                        mass_weights[i] * (m.enthalpy_J_kg(temp_new[i]) - m.enthalpy_J_kg(temp[i]))
-                    })
-                    .sum();
-                budget.surface_total_J += stored;
-                budget.surface_gross_J += stored.abs();
+                // heat in through the prescribed surface = storage of the surface node minus
+                // what it conducted on to the interior (so the balance checks the interior)
+                let node_h = |xv: &[f64], tv: &[f64]| match self.method {
+                    Method::Enthalpy => xv[nn - 1],
+                    Method::ApparentCapacity => m.enthalpy_J_kg(tv[nn - 1]),
+                };
+                let stored_n =
+                    mass_weights[nn - 1] * (node_h(&x_new, &temp_new) - node_h(&x, &temp));
+                let to_interior = -4.0
+                    * PI
+                    * tau_step
+                    * (theta * flows[nn - 1] + (1.0 - theta) * flows_old[nn - 1]);
+                budget.surface_total_J += stored_n + to_interior;
+                budget.surface_gross_J += (stored_n + to_interior).abs();
             }
             evaporated +=
                 -step_heat(surf_new.evaporation, surf_old.evaporation) / m.vaporisation_heat_J_kg;
@@ -515,7 +544,12 @@ impl<'a> Problem<'a> {
             budget.surface_total_J =
                 budget.convection_J + budget.radiation_J + budget.evaporation_J;
         }
-        budget.enthalpy_change_J = total_enthalpy(&temp) - e_start;
+        budget.enthalpy_change_J = node_enthalpies(&x, &temp)
+            .iter()
+            .zip(&start_enthalpy)
+            .zip(&mass_weights)
+            .map(|((e, e0), w)| w * (e - e0))
+            .sum();
         let enthalpy_J_kg = temp
             .iter()
             .zip(&x)

@@ -1,0 +1,68 @@
+//! Shared set-up of the verification tests: a zirconia-like sphere with simple boundaries.
+#![allow(dead_code, non_snake_case)]
+
+use flight::history::GasHistory;
+use flight::solver::{Method, Problem, Settings, Solution};
+use flight::surface::{Convection, SurfaceCondition, SurfaceModel};
+use flight::Material;
+
+/// Zirconia of Table I without radiation.
+pub fn material() -> Material {
+    Material {
+        emissivity: 0.0,
+        ..Material::zirconia()
+    }
+}
+
+/// Constant gas temperature and heat-transfer coefficient, no radiation.
+pub fn convective(
+    material: &Material,
+    t_gas: f64,
+    h: f64,
+    diameter: f64,
+    end: f64,
+) -> SurfaceCondition {
+    SurfaceCondition::Flux(SurfaceModel {
+        history: GasHistory::constant(t_gas, Some(h), end),
+        convection: Convection::Coefficient,
+        emissivity: material.emissivity,
+        ambient_K: 300.0,
+        boiling_K: material.boiling_K,
+        diameter_m: diameter,
+    })
+}
+
+pub fn settings(cells: usize, grading: f64, theta: f64, dt: Option<f64>) -> Settings {
+    Settings {
+        cells,
+        grading,
+        theta,
+        fixed_step_s: dt,
+        ..Settings::default()
+    }
+}
+
+pub fn solve(
+    material: &Material,
+    radius: f64,
+    surface: &SurfaceCondition,
+    method: Method,
+    s: Settings,
+    t0: f64,
+    t_end: f64,
+) -> Solution {
+    let p = Problem::new(material, radius, surface, method, s).expect("valid problem");
+    let init = vec![t0; p.grid.nodes()];
+    p.run(&init, 0.0, t_end).expect("run completes")
+}
+
+/// Observed order from errors at successive halvings (least squares on log2).
+pub fn observed_order(errors: &[f64]) -> f64 {
+    let n = errors.len() as f64;
+    let xs: Vec<f64> = (0..errors.len()).map(|i| i as f64).collect();
+    let ys: Vec<f64> = errors.iter().map(|e| e.log2()).collect();
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let num: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let den: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    -num / den
+}

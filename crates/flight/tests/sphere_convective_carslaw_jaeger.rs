@@ -1,0 +1,112 @@
+//! # Sphere heated through a convective surface — Carslaw & Jaeger §9.4
+//!
+//! Source: H. S. Carslaw, J. C. Jaeger, *Conduction of Heat in Solids*, 2nd ed. (1959), §9.4;
+//! the series and eigenvalue equation are in `flight::analytical`.
+//! Goal: the spherical finite volumes converge to the series at second order in space, the
+//! θ-scheme at first (θ = 1) and second (θ = ½) order in time.
+//! Geometry: sphere R = 20 µm, zirconia conductivity and capacity (Table I), no phase change
+//! (temperatures stay below the solidus), no radiation.
+//! Initial/boundary: T = 300 K; −λ∂T/∂r = h (T − T_g) at r = R with T_g = 1300 K; h from Bi.
+//! Parameters: Bi = hR/λ ∈ {0.5, 2, 10}; Fo = αt/R² ∈ {0.05, 0.2, 0.5}.
+//! Tolerances: the observed spatial order must be ≥ 1.8 (the scheme is second order on a
+//! uniform grid); the finest grid (80 intervals) must match the series to 1e-3 of the
+//! temperature difference at every node (its truncation error is ~1e-4 there, measured).
+
+mod common;
+use common::*;
+use flight::analytical::sphere_convective_theta;
+use flight::Method;
+
+const R: f64 = 20e-6;
+const T0: f64 = 300.0;
+const TG: f64 = 1300.0;
+
+/// Max over nodes of |θ_num − θ_exact| at (Bi, Fo) on `cells` uniform intervals, CN with a
+/// step small enough that time error is below the spatial error.
+fn max_theta_error(biot: f64, fourier: f64, cells: usize) -> f64 {
+    let m = material();
+    let h = biot * m.conductivity_W_mK / R;
+    let t_end = fourier * R * R / m.diffusivity_m2_s();
+    let dt = t_end / 4000.0;
+    let surf = convective(&m, TG, h, 2.0 * R, t_end);
+    let sol = solve(
+        &m,
+        R,
+        &surf,
+        Method::Enthalpy,
+        settings(cells, 1.0, 0.5, Some(dt)),
+        T0,
+        t_end,
+    );
+    sol.grid
+        .r
+        .iter()
+        .zip(&sol.temperature_K)
+        .map(|(r, t)| {
+            let exact = sphere_convective_theta(biot, r / R, fourier, 300);
+            ((t - TG) / (T0 - TG) - exact).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn second_order_in_space_for_several_biot_and_fourier_numbers() {
+    for biot in [0.5, 2.0, 10.0] {
+        for fourier in [0.05, 0.2, 0.5] {
+            let errors: Vec<f64> = [10, 20, 40, 80]
+                .iter()
+                .map(|&n| max_theta_error(biot, fourier, n))
+                .collect();
+            let order = observed_order(&errors);
+            assert!(
+                order >= 1.8,
+                "Bi={biot} Fo={fourier}: order {order:.2}, errors {errors:?}"
+            );
+            assert!(
+                errors[3] < 1e-3,
+                "Bi={biot} Fo={fourier}: finest error {}",
+                errors[3]
+            );
+        }
+    }
+}
+
+/// Centre temperature error against a run with a 16× smaller step (same grid), so that the
+/// spatial error cancels and only the time error remains.
+fn time_errors(theta: f64) -> Vec<f64> {
+    let m = material();
+    let biot = 2.0;
+    let h = biot * m.conductivity_W_mK / R;
+    let t_end = 0.2 * R * R / m.diffusivity_m2_s();
+    let surf = convective(&m, TG, h, 2.0 * R, t_end);
+    let centre = |steps: usize| {
+        let sol = solve(
+            &m,
+            R,
+            &surf,
+            Method::Enthalpy,
+            settings(40, 1.0, theta, Some(t_end / steps as f64)),
+            T0,
+            t_end,
+        );
+        sol.temperature_K[0]
+    };
+    let reference = centre(20 * 16 * 8);
+    [20, 40, 80, 160]
+        .iter()
+        .map(|&n| (centre(n) - reference).abs())
+        .collect()
+}
+
+#[test]
+fn backward_euler_is_first_order_in_time() {
+    let order = observed_order(&time_errors(1.0));
+    // first order: 0.9..1.15 allows the pre-asymptotic drift of the coarsest step
+    assert!((0.9..1.15).contains(&order), "order {order:.3}");
+}
+
+#[test]
+fn crank_nicolson_is_second_order_in_time() {
+    let order = observed_order(&time_errors(0.5));
+    assert!(order >= 1.8, "order {order:.3}");
+}
