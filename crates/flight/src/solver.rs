@@ -12,10 +12,12 @@
 //!   H with the exact tridiagonal Jacobian `ρV/τ − θ ∂F/∂T · dT/dH`. An update that would carry a
 //!   node across a kink of T(H) (solidus or liquidus) stops just past it, so Newton sees each
 //!   branch's slope; this converges for any mushy width, including zero (pure material).
-//! - `ApparentCapacity` (the paper's eq. (27), (30)-(32)): T is the unknown, the capacity is
-//!   c*(T) evaluated at the current iterate (`G^T = −C − ζτL`, eq. (32)), so a node that jumps
-//!   over the mushy band within one step skips its latent heat. Kept to chart that failure; it
-//!   refuses a pure material (c* is undefined there).
+//! - `ApparentCapacity` (the paper's eq. (27), (30)-(32)): T is the unknown, the capacity matrix
+//!   C holds c*(T) of the start of the step (`G^T = −C − ζτL`, eq. (32)), so a node that jumps
+//!   over the mushy band within one step skips its latent heat (or, entering it, overshoots
+//!   it). Kept to chart that failure; it refuses a pure material (c* is undefined there).
+//!   Evaluating c* at the iterate instead oscillates between c and c* for a node at the band's
+//!   edge and does not converge at all at fixed steps (measured with an earlier version).
 //!
 //! Both are converged until the residual, in kelvin (`|R_i| τ / (ρ V_i c)`), is below
 //! `newton_tol_K`, so the energy balance (heat in through the surface = enthalpy gained) closes
@@ -261,7 +263,7 @@ impl<'a> Problem<'a> {
         tau: f64,
         x_old: &[f64],
         x: &[f64],
-        temp: &[f64],
+        temp_old: &[f64],
         dtdx: &[f64],
         flows: &[f64],
         flows_old: &[f64],
@@ -279,7 +281,7 @@ impl<'a> Problem<'a> {
             let capacity = match self.method {
                 Method::Enthalpy => m.density_kg_m3 * g.volume[i],
                 Method::ApparentCapacity => {
-                    m.density_kg_m3 * g.volume[i] * m.apparent_heat_capacity(temp[i])
+                    m.density_kg_m3 * g.volume[i] * m.apparent_heat_capacity(temp_old[i])
                 }
             };
             let r = capacity * (x[i] - x_old[i]) / tau
@@ -440,15 +442,14 @@ impl<'a> Problem<'a> {
                 let (sf, d_surface) = self.node_flows(t_new, &temp_new, ts_lag, &mut flows);
                 surf_new = sf;
                 let norm = self.assemble(
-                    tau_step, &x, &x_new, &temp_new, &dtdx_new, &flows, &flows_old, d_surface,
-                    &mut lin,
+                    tau_step, &x, &x_new, &temp, &dtdx_new, &flows, &flows_old, d_surface, &mut lin,
                 );
                 stats.iterations += 1;
-                if !norm.is_finite() {
-                    break;
-                }
                 if norm < s.newton_tol_K {
                     converged = true;
+                    break;
+                }
+                if !norm.is_finite() {
                     break;
                 }
                 if !solve_tridiagonal(&mut lin) {

@@ -1,6 +1,27 @@
-//! Work-precision study (placeholder filled in below).
+//! Work-precision study of the flight stage, and the failure map of the apparent capacity.
+//!
+//! `flight study --out DIR` writes:
+//! - `flight-work-precision.csv`: for the 3.5 mm and 7 mm paper cases (partial melting, the
+//!   hardest profiles), both methods, cell counts × step tolerances: error of the melted fraction
+//!   (percentage points) and of the profile (max |ΔT| on the reference nodes, K) against a much
+//!   finer run (enthalpy, 640 cells, tolerance 0.02 K: 16× the finest cells and 6× the finest
+//!   tolerance of the sweep), versus CPU time (median of repeats, conduction solve only).
+//! - `flight-apparent-capacity-failure.csv`: the 3.5 mm gas history with the mushy band narrowed
+//!   from 100 K to 1 K at fixed steps from 0.1 to 30 µs: latent heat lost (energy-balance error as
+//!   a fraction of ρ V q_L) and the melted-fraction error, for both methods; a run that cannot
+//!   continue is recorded with its diagnostic.
+//! - `flight-study.json`: both tables and what they were measured against.
+
 use crate::error::{Error, Result};
+use crate::history::GasHistory;
+use crate::jet::Jet;
+use crate::plasma::PlasmaTable;
+use crate::profile::Profile;
+use crate::run::{run_case, Case, Gas};
+use crate::solver::{Method, Settings};
+use crate::Material;
 use std::path::Path;
+use std::time::Instant;
 
 /// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -13,8 +34,192 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
-pub fn run_study(_out: &Path, _quick: bool) -> Result<()> {
-    Err(Error::Numerics {
-        message: "study not written yet".into(),
-    })
+const JET_13000K: &str = include_str!("../../../data/jets/ar-h2-13000K.json");
+
+/// Gas history of the 40 µm particle at `offset_m` in the shipped 13,000 K jet.
+pub fn paper_history(offset_m: f64) -> Result<GasHistory> {
+    let jet = Jet::from_json(JET_13000K, "data/jets/ar-h2-13000K.json")?;
+    let m = Material::zirconia();
+    Ok(jet
+        .trajectory(
+            &PlasmaTable::ar_h2(),
+            40e-6,
+            m.density_kg_m3,
+            m.solidus_K,
+            offset_m,
+        )?
+        .history)
+}
+
+/// Runs a case `repeats` times; returns the profile and the median CPU time (s).
+pub fn timed(case: &Case, table: &PlasmaTable, repeats: usize) -> Result<(Profile, f64)> {
+    let mut times = vec![];
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        let p = run_case(case, table, &[], serde_json::Value::Null)?;
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(p);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok((last.unwrap(), times[times.len() / 2]))
+}
+
+/// Max |T − T_ref| with T interpolated linearly onto the reference radii (K).
+pub fn profile_error_K(p: &Profile, reference: &Profile) -> f64 {
+    reference
+        .radius_m
+        .iter()
+        .zip(&reference.temperature_K)
+        .map(|(r, t_ref)| (interpolate(&p.radius_m, &p.temperature_K, *r) - t_ref).abs())
+        .fold(0.0, f64::max)
+}
+
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let i = xs.partition_point(|v| *v <= x).clamp(1, xs.len() - 1);
+    let w = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+    ys[i - 1] + w.clamp(0.0, 1.0) * (ys[i] - ys[i - 1])
+}
+
+pub fn run_study(out: &Path, quick: bool) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| Error::Io {
+        path: out.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let table = PlasmaTable::ar_h2();
+    let repeats = if quick { 1 } else { 5 };
+    let cells: &[usize] = if quick {
+        &[10, 40]
+    } else {
+        &[10, 20, 40, 80, 160]
+    };
+    let tolerances: &[f64] = if quick {
+        &[8.0, 2.0]
+    } else {
+        &[8.0, 4.0, 2.0, 1.0, 0.5, 0.125]
+    };
+    let mut wp = String::from("case,method,cells,tolerance_K,cpu_s,melted_fraction,melted_error_pp,profile_error_K,steps,rejected_steps,energy_balance_rel_error\n");
+    let mut json_rows = vec![];
+    for (name, offset) in [("offset-3.5mm", 0.0035), ("offset-7mm", 0.007)] {
+        let history = paper_history(offset)?;
+        let mut case = Case::reference(Gas::History(history));
+        case.settings = Settings {
+            cells: 640,
+            tolerance_K: 0.02,
+            ..Settings::default()
+        };
+        let (reference, _) = timed(&case, &table, 1)?;
+        for method in [Method::Enthalpy, Method::ApparentCapacity] {
+            for &n in cells {
+                for &tol in tolerances {
+                    case.method = method;
+                    case.settings = Settings {
+                        cells: n,
+                        tolerance_K: tol,
+                        ..Settings::default()
+                    };
+                    let row = match timed(&case, &table, repeats) {
+                        Ok((p, cpu)) => {
+                            let e_mf =
+                                100.0 * (p.melted_fraction - reference.melted_fraction).abs();
+                            let e_t = profile_error_K(&p, &reference);
+                            wp.push_str(&format!("{name},{},{n},{tol},{cpu:.6e},{:.6},{e_mf:.4},{e_t:.3},{},{},{:.3e}\n", method.name(), p.melted_fraction, p.stats.steps, p.stats.rejected_steps, p.energy_balance_rel_error));
+                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "tolerance_K": tol, "cpu_s": cpu, "melted_fraction": p.melted_fraction, "melted_error_pp": e_mf, "profile_error_K": e_t, "steps": p.stats.steps, "energy_balance_rel_error": p.energy_balance_rel_error})
+                        }
+                        Err(e) => {
+                            wp.push_str(&format!(
+                                "{name},{},{n},{tol},,,,,,,failed: {}\n",
+                                method.name(),
+                                e.to_string().replace(',', ";")
+                            ));
+                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "tolerance_K": tol, "failed": e.to_string()})
+                        }
+                    };
+                    json_rows.push(row);
+                }
+            }
+        }
+        json_rows.push(serde_json::json!({"case": name, "reference": {"method": "enthalpy", "cells": 640, "tolerance_K": 0.02, "melted_fraction": reference.melted_fraction}}));
+    }
+    // --- apparent capacity as the mushy band narrows and the step grows
+    let history = paper_history(0.0035)?;
+    let widths: &[f64] = if quick {
+        &[100.0, 1.0]
+    } else {
+        &[100.0, 30.0, 10.0, 3.0, 1.0]
+    };
+    let steps: &[f64] = if quick {
+        &[1e-6]
+    } else {
+        &[1e-7, 1e-6, 1e-5, 3e-5]
+    };
+    let mut fail = String::from("mushy_width_K,fixed_step_s,method,melted_fraction,melted_error_pp,latent_heat_lost_fraction,energy_balance_rel_error,status\n");
+    let mut fail_rows = vec![];
+    for &w in widths {
+        let material = Material {
+            liquidus_K: Material::zirconia().solidus_K + w,
+            ..Material::zirconia()
+        };
+        let mut case = Case::reference(Gas::History(history.clone()));
+        case.material = material;
+        case.settings = Settings {
+            cells: 160,
+            tolerance_K: 0.05,
+            ..Settings::default()
+        };
+        let (reference, _) = timed(&case, &table, 1)?;
+        let latent_total =
+            material.latent_heat_J_kg * material.density_kg_m3 * std::f64::consts::PI / 6.0
+                * case.diameter_m.powi(3);
+        for &dt in steps {
+            for method in [Method::Enthalpy, Method::ApparentCapacity] {
+                case.method = method;
+                case.settings = Settings {
+                    cells: 40,
+                    fixed_step_s: Some(dt),
+                    ..Settings::default()
+                };
+                let row = match timed(&case, &table, 1) {
+                    Ok((p, _)) => {
+                        let lost = (p.heat_budget_J.surface_total_J
+                            - p.heat_budget_J.enthalpy_change_J)
+                            / latent_total;
+                        let e_mf = 100.0 * (p.melted_fraction - reference.melted_fraction).abs();
+                        fail.push_str(&format!(
+                            "{w},{dt},{},{:.5},{e_mf:.3},{lost:.4e},{:.3e},ok\n",
+                            method.name(),
+                            p.melted_fraction,
+                            p.energy_balance_rel_error
+                        ));
+                        serde_json::json!({"mushy_width_K": w, "fixed_step_s": dt, "method": method.name(), "melted_fraction": p.melted_fraction, "melted_error_pp": e_mf, "latent_heat_lost_fraction": lost, "status": "ok"})
+                    }
+                    Err(e) => {
+                        fail.push_str(&format!(
+                            "{w},{dt},{},,,,,failed: {}\n",
+                            method.name(),
+                            e.to_string().replace(',', ";")
+                        ));
+                        serde_json::json!({"mushy_width_K": w, "fixed_step_s": dt, "method": method.name(), "status": e.to_string()})
+                    }
+                };
+                fail_rows.push(row);
+            }
+        }
+    }
+    write_atomic(&out.join("flight-work-precision.csv"), wp.as_bytes())?;
+    write_atomic(
+        &out.join("flight-apparent-capacity-failure.csv"),
+        fail.as_bytes(),
+    )?;
+    let doc = serde_json::json!({
+        "schema": "splat.flight-study/1",
+        "work_precision": {"reference": "enthalpy, 640 cells, tolerance 0.02 K, same gas history", "rows": json_rows},
+        "apparent_capacity_failure": {"reference": "enthalpy, 160 cells, tolerance 0.05 K, same mushy width", "rows": fail_rows},
+    });
+    write_atomic(
+        &out.join("flight-study.json"),
+        serde_json::to_string_pretty(&doc).unwrap().as_bytes(),
+    )?;
+    eprintln!("flight study: wrote {}", out.display());
+    Ok(())
 }
