@@ -1,1 +1,64 @@
-fn main() {}
+//! Speed of one flight profile at the default settings, and sweep throughput on all cores.
+//!
+//! `cargo bench -p flight --bench flight_profile`
+//! - `profile_*`: one particle along the gas history of a paper case (conduction solve only,
+//!   history precomputed), one core.
+//! - `jet_path`: the particle path through the jet (drag integration) that makes the history.
+//! - `sweep_64_particles`: 64 particles (diameters 20-60 µm × offsets 0-7 mm) in parallel.
+
+use flight::plasma::PlasmaTable;
+use flight::run::{run_case, Case, Gas};
+use flight::study::paper_history;
+use rayon::prelude::*;
+
+fn main() {
+    divan::main();
+}
+
+fn case(offset: f64) -> Case {
+    Case::reference(Gas::History(paper_history(offset).unwrap()))
+}
+
+#[divan::bench(args = [0.0, 0.0035, 0.007])]
+fn profile(bencher: divan::Bencher, offset: f64) {
+    let table = PlasmaTable::ar_h2();
+    let c = case(offset);
+    bencher.bench(|| {
+        run_case(divan::black_box(&c), &table, &[], serde_json::Value::Null)
+            .unwrap()
+            .melted_fraction
+    });
+}
+
+#[divan::bench]
+fn jet_path() -> f64 {
+    paper_history(divan::black_box(0.0035)).unwrap().end_s()
+}
+
+#[divan::bench(sample_count = 10)]
+fn sweep_64_particles(bencher: divan::Bencher) {
+    let table = PlasmaTable::ar_h2();
+    let jet =
+        flight::jet::Jet::from_json(include_str!("../../../data/jets/ar-h2-13000K.json"), "jet")
+            .unwrap();
+    let cases: Vec<Case> = (0..64)
+        .map(|i| {
+            let mut c = Case::reference(Gas::Jet {
+                jet,
+                offset_m: 0.001 * (i % 8) as f64,
+            });
+            c.diameter_m = 20e-6 + 5e-6 * (i / 8) as f64;
+            c
+        })
+        .collect();
+    bencher.bench(|| {
+        cases
+            .par_iter()
+            .map(|c| {
+                run_case(c, &table, &[], serde_json::Value::Null)
+                    .unwrap()
+                    .melted_fraction
+            })
+            .sum::<f64>()
+    });
+}

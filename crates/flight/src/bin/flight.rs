@@ -10,7 +10,7 @@
 //! ```
 
 use clap::{Parser, Subcommand};
-use flight::error::{Error, EXIT_IO};
+use flight::error::Error;
 use flight::history::GasHistory;
 use flight::jet::Jet;
 use flight::plasma::PlasmaTable;
@@ -43,13 +43,13 @@ struct Cli {
     #[arg(long)]
     jet: Option<PathBuf>,
     /// Distance of the path from the jet axis (m); a comma list runs several particles.
-    #[arg(long = "offset-m", value_delimiter = ',')]
+    #[arg(long = "offset-m", value_delimiter = ',', allow_hyphen_values = true)]
     offset_m: Vec<f64>,
     /// Material JSON; default the paper's zirconia (Table I).
     #[arg(long)]
     material: Option<PathBuf>,
     /// Particle diameter (m); a comma list runs several particles.
-    #[arg(long = "diameter-m", value_delimiter = ',')]
+    #[arg(long = "diameter-m", value_delimiter = ',', allow_hyphen_values = true)]
     diameter_m: Vec<f64>,
     /// Initial (injection) temperature (K).
     #[arg(long = "initial-temperature-K")]
@@ -142,7 +142,10 @@ fn real_main(cli: Cli) -> Result<(), Error> {
                 }
             }
             Err(e) => {
-                eprintln!("flight: {e}");
+                // the first error is reported by `main`; later ones here
+                if first_error.is_some() {
+                    eprintln!("flight: {e}");
+                }
                 first_error.get_or_insert(e);
             }
         }
@@ -302,9 +305,4 @@ fn write_history(case: &Case, table: &PlasmaTable, path: &Path) -> Result<(), Er
 
 mod flight_study {
     pub use flight::study::{run_study, write_atomic};
-}
-
-#[allow(dead_code)]
-fn _exit_codes() -> i32 {
-    EXIT_IO
 }
