@@ -428,6 +428,7 @@ impl<'a> Problem<'a> {
         let mut dtdx_new = dtdx.clone();
         let capacity_c = m.specific_heat_J_kgK;
         let area_total = 4.0 * PI * g.surface_area();
+        let mut just_rejected = false;
         let eps_end = 1e-12 * (t_end_s - t_start_s).abs().max(1e-300);
         while t < t_end_s - eps_end {
             let tau_step = tau.min(t_end_s - t);
@@ -470,6 +471,7 @@ impl<'a> Problem<'a> {
                     });
                 }
                 tau = (0.25 * tau_step).max(s.dt_min_s);
+                just_rejected = true;
                 continue;
             }
             // --- local error estimate from the change of the enthalpy rate
@@ -486,6 +488,7 @@ impl<'a> Problem<'a> {
             err *= 0.5 * tau_step;
             if s.fixed_step_s.is_none() && err > s.tolerance_K && tau_step > s.dt_min_s {
                 stats.rejected_steps += 1;
+                just_rejected = true;
                 tau = (tau_step * (0.9 * (s.tolerance_K / err).sqrt()).clamp(0.2, 1.0))
                     .max(s.dt_min_s);
                 continue;
@@ -527,11 +530,14 @@ impl<'a> Problem<'a> {
             tau = match s.fixed_step_s {
                 Some(dt) => dt,
                 None => {
+                    // no growth right after a rejection (avoids reject/accept cycling)
+                    let cap = if just_rejected { 1.0 } else { 2.0 };
                     let grow = if err > 0.0 {
-                        (0.9 * (s.tolerance_K / err).sqrt()).clamp(0.2, 2.0)
+                        (0.9 * (s.tolerance_K / err).sqrt()).clamp(0.2, cap)
                     } else {
-                        2.0
+                        cap
                     };
+                    just_rejected = false;
                     (tau_step * grow).clamp(s.dt_min_s, s.dt_max_s)
                 }
             };
