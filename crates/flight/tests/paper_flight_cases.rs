@@ -14,20 +14,12 @@
 //! the temperature) at 13,000 and 15,000 K; 3.5 mm: melted fraction ≥ 0.95 with the surface hotter than
 //! the centre (molten shell), the documented deviation.
 
-use std::process::Command;
+mod common;
+use common::flight_ok;
 
 fn scene(name: &str) -> serde_json::Value {
     let path = format!("{}/../../data/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
-    let out = Command::new(env!("CARGO_BIN_EXE_flight"))
-        .args(["--scene", &path])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    serde_json::from_str(&flight_ok(&["--scene", &path])).unwrap()
 }
 
 fn temps(p: &serde_json::Value) -> Vec<f64> {

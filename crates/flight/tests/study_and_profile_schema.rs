@@ -9,21 +9,18 @@
 //! the particle's latent heat lost (measured: 91 %), so the test fails if the method stops failing
 //! or the measurement stops seeing it.
 
-use std::process::Command;
+mod common;
+use common::flight_ok;
 
 #[test]
 fn quick_study_charts_the_apparent_capacity_failure() {
     let dir = std::env::temp_dir().join(format!("flight-study-{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_flight"))
-        .args(["study", "--quick", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    flight_ok(&[
+        std::ffi::OsStr::new("study"),
+        "--quick".as_ref(),
+        "--out".as_ref(),
+        dir.as_os_str(),
+    ]);
     let wp = std::fs::read_to_string(dir.join("flight-work-precision.csv")).unwrap();
     let header: Vec<&str> = wp.lines().next().unwrap().split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
@@ -55,12 +52,7 @@ fn quick_study_charts_the_apparent_capacity_failure() {
 
 #[test]
 fn profile_line_carries_the_interface_keys() {
-    let out = Command::new(env!("CARGO_BIN_EXE_flight"))
-        .args(["--cells", "12"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = flight_ok(&["--cells", "12"]);
     assert_eq!(text.lines().count(), 1);
     let p: serde_json::Value = serde_json::from_str(&text).unwrap();
     for key in [
@@ -86,13 +78,7 @@ fn profile_line_carries_the_interface_keys() {
     assert_eq!(p["radius_m"].as_array().unwrap().len(), 13);
     assert_eq!(p["provenance"]["program"], "flight");
     // deterministic: the same inputs give the same bytes
-    let again = Command::new(env!("CARGO_BIN_EXE_flight"))
-        .args(["--cells", "12"])
-        .output()
-        .unwrap();
+    let again = flight_ok(&["--cells", "12"]);
     let strip = |s: &str| s.replace(env!("CARGO_BIN_EXE_flight"), "");
-    assert_eq!(
-        strip(&text),
-        strip(&String::from_utf8(again.stdout).unwrap())
-    );
+    assert_eq!(strip(&text), strip(&again));
 }

@@ -66,3 +66,17 @@ pub fn observed_order(errors: &[f64]) -> f64 {
     let den: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
     -num / den
 }
+
+/// Runs the `flight` binary with `args`, asserts success, returns stdout.
+pub fn flight_ok<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flight"))
+        .args(args)
+        .output()
+        .expect("flight runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("utf-8 output")
+}
