@@ -429,13 +429,18 @@ impl<'a> Problem<'a> {
         let capacity_c = m.specific_heat_J_kgK;
         let area_total = 4.0 * PI * g.surface_area();
         let mut just_rejected = false;
+        let mut rate = vec![0.0; nn];
         let eps_end = 1e-12 * (t_end_s - t_start_s).abs().max(1e-300);
         while t < t_end_s - eps_end {
             let tau_step = tau.min(t_end_s - t);
             let t_new = t + tau_step;
             let ts_lag = temp[nn - 1];
             // --- iteration (eq. (18)/(30)): Newton on H, or the paper's lagged-capacity iteration
-            x_new.copy_from_slice(&x);
+            // predictor: the previous step's rate carried over (an initial guess only; the
+            // converged state does not depend on it)
+            for i in 0..nn {
+                x_new[i] = x[i] + tau_step * rate[i];
+            }
             let mut converged = false;
             let mut surf_new = SurfaceFlux::default();
             for _ in 0..s.max_iterations {
@@ -519,6 +524,9 @@ impl<'a> Problem<'a> {
             }
             evaporated +=
                 -step_heat(surf_new.evaporation, surf_old.evaporation) / m.vaporisation_heat_J_kg;
+            for i in 0..nn {
+                rate[i] = (x_new[i] - x[i]) / tau_step;
+            }
             std::mem::swap(&mut x, &mut x_new);
             std::mem::swap(&mut temp, &mut temp_new);
             std::mem::swap(&mut dtdx, &mut dtdx_new);
