@@ -70,14 +70,7 @@ impl Case {
             1e4,
         )?;
         self.settings.validate(source)?;
-        if self.method == Method::ApparentCapacity && self.material.mushy_width_K() <= 0.0 {
-            return Err(Error::field(
-                source,
-                "liquidus_K",
-                self.material.liquidus_K,
-                format!("above solidus_K = {} for --method apparent-capacity (c* = c + q_L/(T_L − T_S) is undefined for a pure material; use --method enthalpy)", self.material.solidus_K),
-            ));
-        }
+        self.method.check_material(&self.material, source)?;
         if let Gas::Jet { jet, offset_m } = &self.gas {
             jet.validate(source)?;
             check_range(source, "offset_m", *offset_m, 0.0, 0.1)?;

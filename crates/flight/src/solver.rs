@@ -45,6 +45,22 @@ pub enum Method {
 }
 
 impl Method {
+    /// The apparent capacity needs a mushy band of non-zero width.
+    pub fn check_material(self, material: &Material, source: &str) -> Result<()> {
+        if self == Method::ApparentCapacity && material.mushy_width_K() <= 0.0 {
+            return Err(Error::field(
+                source,
+                "liquidus_K",
+                material.liquidus_K,
+                format!(
+                    "above solidus_K = {} for --method apparent-capacity (c* = c + q_L/(T_L − T_S) is undefined for a pure material; use --method enthalpy)",
+                    material.solidus_K
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Method::Enthalpy => "enthalpy",
@@ -206,17 +222,7 @@ impl<'a> Problem<'a> {
         settings: Settings,
     ) -> Result<Problem<'a>> {
         settings.validate("settings")?;
-        if method == Method::ApparentCapacity && material.mushy_width_K() <= 0.0 {
-            return Err(Error::field(
-                "material",
-                "liquidus_K",
-                material.liquidus_K,
-                format!(
-                    "above solidus_K = {} for --method apparent-capacity (c* = c + q_L/(T_L − T_S) is undefined for a pure material; use --method enthalpy)",
-                    material.solidus_K
-                ),
-            ));
-        }
+        method.check_material(material, "material")?;
         Ok(Problem {
             material,
             grid: SphereGrid::new(radius_m, settings.cells, settings.grading),
