@@ -1,1 +1,9 @@
+//! `impact`: axisymmetric Lagrangian finite elements of a viscous droplet hitting a rigid
+//! substrate (in development; see README for what exists).
+#![allow(non_snake_case)]
 
+pub mod fem;
+pub mod flow;
+pub mod linsys;
+pub mod mesh;
+pub mod surface;

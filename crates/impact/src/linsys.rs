@@ -1,0 +1,153 @@
+//! Global dofs, sparse assembly and the sparse Cholesky solve (faer), with the symbolic
+//! factorisation kept while the mesh topology (hence the sparsity pattern) is unchanged.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+
+/// Global numbering of the velocity dofs; constrained dofs carry a prescribed value instead.
+#[derive(Debug, Clone)]
+pub struct DofMap {
+    pub index: Vec<[Option<usize>; 2]>,
+    pub prescribed: Vec<[f64; 2]>,
+    pub n: usize,
+}
+
+impl DofMap {
+    /// `constraint(node, component)` returns the prescribed value of a constrained dof.
+    pub fn new(nodes: usize, constraint: impl Fn(usize, usize) -> Option<f64>) -> DofMap {
+        let mut index = vec![[None; 2]; nodes];
+        let mut prescribed = vec![[0.0; 2]; nodes];
+        let mut n = 0;
+        for i in 0..nodes {
+            for c in 0..2 {
+                match constraint(i, c) {
+                    Some(v) => prescribed[i][c] = v,
+                    None => {
+                        index[i][c] = Some(n);
+                        n += 1;
+                    }
+                }
+            }
+        }
+        DofMap {
+            index,
+            prescribed,
+            n,
+        }
+    }
+
+    /// Nodal vector (node-major, two components) from the solution of the free dofs.
+    pub fn expand(&self, free: &[f64]) -> Vec<[f64; 2]> {
+        (0..self.index.len())
+            .map(|i| {
+                let mut v = self.prescribed[i];
+                for c in 0..2 {
+                    if let Some(k) = self.index[i][c] {
+                        v[c] = free[k];
+                    }
+                }
+                v
+            })
+            .collect()
+    }
+}
+
+/// Triplets and right-hand side of one linear system.
+pub struct Assembler<'a> {
+    pub map: &'a DofMap,
+    pub triplets: Vec<Triplet<usize, usize, f64>>,
+    pub rhs: Vec<f64>,
+}
+
+impl<'a> Assembler<'a> {
+    pub fn new(map: &'a DofMap, expected_entries: usize) -> Self {
+        Assembler {
+            map,
+            triplets: Vec::with_capacity(expected_entries),
+            rhs: vec![0.0; map.n],
+        }
+    }
+
+    /// Adds an element matrix (12×12, local dof 2a + c) and load on the element's nodes;
+    /// prescribed dofs move their column to the right-hand side.
+    pub fn add_element(&mut self, nodes: &[usize; 6], ke: &[[f64; 12]; 12], fe: &[f64; 12]) {
+        for a in 0..12 {
+            let Some(i) = self.map.index[nodes[a / 2]][a % 2] else {
+                continue;
+            };
+            self.rhs[i] += fe[a];
+            for b in 0..12 {
+                let (nb, cb) = (nodes[b / 2], b % 2);
+                match self.map.index[nb][cb] {
+                    Some(j) => {
+                        if j <= i {
+                            self.triplets.push(Triplet::new(i, j, ke[a][b]));
+                        }
+                    }
+                    None => self.rhs[i] -= ke[a][b] * self.map.prescribed[nb][cb],
+                }
+            }
+        }
+    }
+
+    /// Adds `k` to the diagonal of a node's component (contact, friction).
+    pub fn add_diagonal(&mut self, node: usize, c: usize, k: f64) {
+        if let Some(i) = self.map.index[node][c] {
+            self.triplets.push(Triplet::new(i, i, k));
+        }
+    }
+
+    /// Adds a nodal load.
+    pub fn add_load(&mut self, node: usize, c: usize, f: f64) {
+        if let Some(i) = self.map.index[node][c] {
+            self.rhs[i] += f;
+        }
+    }
+}
+
+/// Failure of the linear solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveError(pub String);
+
+/// Sparse Cholesky (lower triangle) with the symbolic factorisation reused.
+#[derive(Default)]
+pub struct CholeskySolver {
+    symbolic: Option<(usize, SymbolicLlt<usize>)>,
+    /// Numeric factorisations done, and symbolic ones.
+    pub numeric_count: usize,
+    pub symbolic_count: usize,
+}
+
+impl CholeskySolver {
+    /// Solves the assembled system. `topology` identifies the sparsity pattern: a new value
+    /// (after a remesh) recomputes the symbolic factorisation.
+    pub fn solve(&mut self, asm: &Assembler<'_>, topology: usize) -> Result<Vec<f64>, SolveError> {
+        let n = asm.map.n;
+        let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &asm.triplets)
+            .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
+        let reuse = matches!(&self.symbolic, Some((t, _)) if *t == topology);
+        if !reuse {
+            let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
+                .map_err(|e| SolveError(format!("symbolic factorisation: {e:?}")))?;
+            self.symbolic = Some((topology, sym));
+            self.symbolic_count += 1;
+        }
+        let sym = self.symbolic.as_ref().unwrap().1.clone();
+        let llt = Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Lower).map_err(|e| {
+            SolveError(format!(
+                "Cholesky factorisation failed (matrix not positive definite): {e:?}"
+            ))
+        })?;
+        self.numeric_count += 1;
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| asm.rhs[i]);
+        let x = llt.solve(&b);
+        let out: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+        if out.iter().all(|v| v.is_finite()) {
+            Ok(out)
+        } else {
+            Err(SolveError("non-finite solution".into()))
+        }
+    }
+}

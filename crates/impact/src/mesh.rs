@@ -1,0 +1,293 @@
+//! Quadratic (P2) triangle meshes of the droplet's meridian section (r ≥ 0, z).
+//!
+//! A mesh is made from a closed boundary polyline traversed counter-clockwise (domain on the
+//! left), with each boundary segment's midpoint given so that curved boundaries stay curved. The
+//! interior is triangulated by spade's constrained Delaunay refinement (minimum angle 28°,
+//! area bound from the target size); the boundary segments are kept as constraint edges and the
+//! caller pre-splits them to the wanted spacing (spade silently ignores the area bound on long
+//! constraint edges otherwise). Midside nodes of interior edges sit at the chord midpoints, those
+//! of boundary edges at the given midpoints.
+//!
+//! Node numbering: vertices first (the polyline points, then spade's added vertices), then
+//! midside nodes. Triangle `[a, b, c, m_ab, m_bc, m_ca]`, counter-clockwise in (r, z).
+
+use spade::{ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
+use std::collections::HashMap;
+
+/// Which part of the boundary an edge lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The symmetry axis r = 0.
+    Axis,
+    /// Free surface (or substrate contact, decided by the contact set).
+    Surface,
+}
+
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    /// Node positions (r, z) (m).
+    pub x: Vec<[f64; 2]>,
+    /// P2 triangles `[a, b, c, m_ab, m_bc, m_ca]`.
+    pub tri: Vec<[usize; 6]>,
+    /// Boundary edges `[a, m, b]` in counter-clockwise order around the domain, with their side.
+    pub boundary: Vec<([usize; 3], Side)>,
+    /// Number of vertex nodes (they are numbered first).
+    pub vertices: usize,
+}
+
+/// A closed boundary polyline: points counter-clockwise, the midpoint of each segment i → i+1
+/// (the last closes the loop), and the side of each segment.
+#[derive(Debug, Clone)]
+pub struct Outline {
+    pub points: Vec<[f64; 2]>,
+    pub midpoints: Vec<[f64; 2]>,
+    pub sides: Vec<Side>,
+}
+
+/// Failure to build a mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshError(pub String);
+
+impl std::fmt::Display for MeshError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "mesh generation failed: {}", self.0)
+    }
+}
+
+impl Outline {
+    /// Meridian of a sphere of radius `radius` with its lowest point at (0, z_bottom):
+    /// the arc from the bottom pole to the top pole, then down the axis. Arc spacing follows
+    /// `size(z)`; the axis is split at the same spacing.
+    pub fn sphere(radius: f64, z_bottom: f64, size: impl Fn(f64, f64) -> f64) -> Outline {
+        let zc = z_bottom + radius;
+        let mut angles = vec![-std::f64::consts::FRAC_PI_2];
+        while *angles.last().unwrap() < std::f64::consts::FRAC_PI_2 {
+            let a = *angles.last().unwrap();
+            let (r, z) = (radius * a.cos(), zc + radius * a.sin());
+            angles.push(a + size(r, z) / radius);
+        }
+        let n = angles.len() - 1;
+        let da = std::f64::consts::PI / n as f64;
+        // even out the last step: rescale the cumulative angles to end at +π/2
+        let span = angles[n] - angles[0];
+        let angles: Vec<f64> = angles
+            .iter()
+            .map(|a| -std::f64::consts::FRAC_PI_2 + (a - angles[0]) / span * std::f64::consts::PI)
+            .collect();
+        let _ = da;
+        let on_arc = |a: f64| [(radius * a.cos()).max(0.0), zc + radius * a.sin()];
+        let mut points = vec![];
+        let mut midpoints = vec![];
+        let mut sides = vec![];
+        for k in 0..n {
+            let mut p = on_arc(angles[k]);
+            if k == 0 {
+                p[0] = 0.0;
+            }
+            points.push(p);
+            midpoints.push(on_arc(0.5 * (angles[k] + angles[k + 1])));
+            sides.push(Side::Surface);
+        }
+        // top pole, then down the axis
+        let top = [0.0, zc + radius];
+        let h_axis = size(0.0, zc);
+        let m = ((2.0 * radius) / h_axis).ceil().max(2.0) as usize;
+        for k in 0..m {
+            let z = top[1] - 2.0 * radius * k as f64 / m as f64;
+            points.push([0.0, z]);
+            midpoints.push([0.0, z - radius / m as f64]);
+            sides.push(Side::Axis);
+        }
+        Outline {
+            points,
+            midpoints,
+            sides,
+        }
+    }
+
+    /// Enclosed volume of the revolved outline, 2π ∮ (r²/2) dz over the quadratic segments
+    /// (each segment through its endpoints and midpoint), (m³).
+    pub fn revolved_volume(&self) -> f64 {
+        let n = self.points.len();
+        let mut v = 0.0;
+        for i in 0..n {
+            let (a, m, b) = (self.points[i], self.midpoints[i], self.points[(i + 1) % n]);
+            v += revolved_segment(a, m, b);
+        }
+        v
+    }
+}
+
+/// π ∫ r² dz along a quadratic segment a→m→b (3-point Gauss on the exact quadratic); summed
+/// over a counter-clockwise closed meridian this is the revolved volume.
+pub fn revolved_segment(a: [f64; 2], m: [f64; 2], b: [f64; 2]) -> f64 {
+    let g = [
+        (-0.774_596_669_241_483_4, 5.0 / 9.0),
+        (0.0, 8.0 / 9.0),
+        (0.774_596_669_241_483_4, 5.0 / 9.0),
+    ];
+    let mut s = 0.0;
+    for (xi, w) in g {
+        let n = [0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)];
+        let dn = [xi - 0.5, -2.0 * xi, xi + 0.5];
+        let r = n[0] * a[0] + n[1] * m[0] + n[2] * b[0];
+        let dz = dn[0] * a[1] + dn[1] * m[1] + dn[2] * b[1];
+        s += w * r * r * dz;
+    }
+    std::f64::consts::PI * s
+}
+
+impl Mesh {
+    /// Triangulates the outline with triangles of about `h` (m) edge length.
+    pub fn from_outline(outline: &Outline, h: f64) -> Result<Mesh, MeshError> {
+        let n = outline.points.len();
+        if n < 3 {
+            return Err(MeshError("outline with fewer than three points".into()));
+        }
+        let pts: Vec<Point2<f64>> = outline
+            .points
+            .iter()
+            .map(|p| Point2::new(p[0], p[1]))
+            .collect();
+        let edges: Vec<[usize; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
+        let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(pts, edges)
+            .map_err(|e| MeshError(format!("{e:?}")))?;
+        let area = 0.5 * 3f64.sqrt() / 2.0 * h * h * 1.3;
+        let result = cdt.refine(
+            RefinementParameters::new()
+                .exclude_outer_faces(true)
+                .keep_constraint_edges()
+                .with_angle_limit(spade::AngleLimit::from_deg(28.0))
+                .with_max_allowed_area(area)
+                .with_max_additional_vertices(200_000),
+        );
+        if !result.refinement_complete {
+            return Err(MeshError("refinement did not complete".into()));
+        }
+        if cdt.num_vertices() < n {
+            return Err(MeshError("outline has coincident points".into()));
+        }
+        let excluded: std::collections::HashSet<_> =
+            result.excluded_faces.iter().map(|f| f.index()).collect();
+        let mut x: Vec<[f64; 2]> = cdt
+            .vertices()
+            .map(|v| [v.position().x, v.position().y])
+            .collect();
+        let vertices = x.len();
+        let mut mid: HashMap<(usize, usize), usize> = HashMap::new();
+        // boundary midside nodes first, at the outline's midpoints
+        let mut boundary = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, b) = (i, (i + 1) % n);
+            let id = x.len();
+            x.push(outline.midpoints[i]);
+            mid.insert((a.min(b), a.max(b)), id);
+            boundary.push(([a, id, b], outline.sides[i]));
+        }
+        let mut tri = vec![];
+        for f in cdt.inner_faces() {
+            if excluded.contains(&f.fix().index()) {
+                continue;
+            }
+            let v = f.vertices().map(|h| h.fix().index());
+            let [a, b, c] = v;
+            let mut m = |p: usize, q: usize, x: &mut Vec<[f64; 2]>| -> usize {
+                *mid.entry((p.min(q), p.max(q))).or_insert_with(|| {
+                    x.push([0.5 * (x[p][0] + x[q][0]), 0.5 * (x[p][1] + x[q][1])]);
+                    x.len() - 1
+                })
+            };
+            let (mab, mbc, mca) = (m(a, b, &mut x), m(b, c, &mut x), m(c, a, &mut x));
+            tri.push([a, b, c, mab, mbc, mca]);
+        }
+        let mesh = Mesh {
+            x,
+            tri,
+            boundary,
+            vertices,
+        };
+        for (k, t) in mesh.tri.iter().enumerate() {
+            if mesh.vertex_area(t) <= 0.0 {
+                return Err(MeshError(format!("triangle {k} is not counter-clockwise")));
+            }
+        }
+        Ok(mesh)
+    }
+
+    /// Signed area of the straight triangle through the vertices of `t` (m²).
+    pub fn vertex_area(&self, t: &[usize; 6]) -> f64 {
+        let (a, b, c) = (self.x[t[0]], self.x[t[1]], self.x[t[2]]);
+        0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+    }
+
+    /// Nodes on the axis (r = 0 boundary edges).
+    pub fn axis_nodes(&self) -> Vec<bool> {
+        let mut on = vec![false; self.x.len()];
+        for (e, side) in &self.boundary {
+            if *side == Side::Axis {
+                for &i in e {
+                    on[i] = true;
+                }
+            }
+        }
+        on
+    }
+
+    /// The current boundary as an outline (points, midpoints, sides), counter-clockwise.
+    pub fn outline(&self) -> Outline {
+        Outline {
+            points: self.boundary.iter().map(|(e, _)| self.x[e[0]]).collect(),
+            midpoints: self.boundary.iter().map(|(e, _)| self.x[e[1]]).collect(),
+            sides: self.boundary.iter().map(|(_, s)| *s).collect(),
+        }
+    }
+
+    /// Minimum angle over the vertex triangles (degrees): the remeshing quality measure.
+    pub fn min_angle_deg(&self) -> f64 {
+        let mut worst = 180.0f64;
+        for t in &self.tri {
+            let p = [self.x[t[0]], self.x[t[1]], self.x[t[2]]];
+            for k in 0..3 {
+                let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+                let u = [b[0] - a[0], b[1] - a[1]];
+                let v = [c[0] - a[0], c[1] - a[1]];
+                let cos = (u[0] * v[0] + u[1] * v[1]) / ((u[0].hypot(u[1])) * (v[0].hypot(v[1])));
+                worst = worst.min(cos.clamp(-1.0, 1.0).acos().to_degrees());
+            }
+        }
+        worst
+    }
+
+    /// Shortest vertex-edge length (m).
+    pub fn min_edge(&self) -> f64 {
+        let mut h = f64::INFINITY;
+        for t in &self.tri {
+            for k in 0..3 {
+                let (a, b) = (self.x[t[k]], self.x[t[(k + 1) % 3]]);
+                h = h.min((b[0] - a[0]).hypot(b[1] - a[1]));
+            }
+        }
+        h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_mesh_is_valid_and_its_outline_encloses_the_sphere_volume() {
+        let r = 10e-6;
+        let o = Outline::sphere(r, 0.0, |_, _| 1e-6);
+        let exact = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        // quadratic segments through points on the arc: error O(h^4)
+        assert!(
+            (o.revolved_volume() - exact).abs() < 1e-5 * exact,
+            "{} vs {exact}",
+            o.revolved_volume()
+        );
+        let m = Mesh::from_outline(&o, 1e-6).unwrap();
+        assert!(m.min_angle_deg() > 20.0, "{}", m.min_angle_deg());
+        assert!(m.tri.len() > 100);
+    }
+}
