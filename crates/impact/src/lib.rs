@@ -6,4 +6,7 @@ pub mod fem;
 pub mod flow;
 pub mod linsys;
 pub mod mesh;
+pub mod model;
+pub mod remesh;
+pub mod solver;
 pub mod surface;

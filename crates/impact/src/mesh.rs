@@ -200,7 +200,7 @@ impl Mesh {
             let (mab, mbc, mca) = (m(a, b, &mut x), m(b, c, &mut x), m(c, a, &mut x));
             tri.push([a, b, c, mab, mbc, mca]);
         }
-        let mesh = Mesh {
+        let mut mesh = Mesh {
             x,
             tri,
             boundary,
@@ -211,7 +211,37 @@ impl Mesh {
                 return Err(MeshError(format!("triangle {k} is not counter-clockwise")));
             }
         }
+        mesh.straighten_inverted_boundary_elements()?;
         Ok(mesh)
+    }
+
+    /// A curved boundary edge on a thin element can fold the isoparametric map: such edges are
+    /// made straight (their midside node moved to the chord midpoint). Fails if the element is
+    /// still inverted.
+    pub fn straighten_inverted_boundary_elements(&mut self) -> Result<usize, MeshError> {
+        let mut moved = 0;
+        for k in 0..self.tri.len() {
+            let t = self.tri[k];
+            if crate::fem::quadrature(&crate::flow::element_nodes(&self.x, &t)).is_ok() {
+                continue;
+            }
+            for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
+                if m >= self.vertices && self.boundary.iter().any(|(e, _)| e[1] == m) {
+                    self.x[m] = [
+                        0.5 * (self.x[a][0] + self.x[b][0]),
+                        0.5 * (self.x[a][1] + self.x[b][1]),
+                    ];
+                    moved += 1;
+                }
+            }
+            if let Err(q) = crate::fem::quadrature(&crate::flow::element_nodes(&self.x, &t)) {
+                return Err(MeshError(format!(
+                    "element {k} inverted at r = {:.3e}, z = {:.3e}",
+                    q.r, q.z
+                )));
+            }
+        }
+        Ok(moved)
     }
 
     /// Signed area of the straight triangle through the vertices of `t` (m²).

@@ -1,0 +1,60 @@
+//! Exploration run of the reference case (n = 1, isothermal): `cargo run --release -p impact --example explore -- [mesh_size_over_d]`
+use impact::model::Physics;
+use impact::solver::{initial_droplet, run, Numerics};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let mut num = Numerics::default();
+    if let Some(h) = args.get(1) {
+        num.mesh_size_over_d = h.parse().unwrap();
+    }
+    if let Some(s) = args.get(2) {
+        num.max_steps = s.parse().unwrap();
+    }
+    let mut phys = Physics::default();
+    if let Ok(f) = std::env::var("FRICTION") {
+        phys.friction = f.parse().unwrap();
+    }
+    if let Ok(f) = std::env::var("SIGMA") {
+        phys.surface_tension_N_m = f.parse().unwrap();
+    }
+    if let Ok(f) = std::env::var("PENALTY") {
+        num.penalty_factor = f.parse().unwrap();
+    }
+    if let Ok(f) = std::env::var("CONTACT") {
+        num.contact_factor = f.parse().unwrap();
+    }
+    if let Ok(f) = std::env::var("COURANT") {
+        num.courant = f.parse().unwrap();
+    }
+    let d = 20e-6;
+    let drop = initial_droplet(d, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
+    eprintln!(
+        "nodes {} elements {}",
+        drop.mesh.x.len(),
+        drop.mesh.tri.len()
+    );
+    let t0 = std::time::Instant::now();
+    match run(drop, d, &phys, &num, Some(3400.0), 0) {
+        Ok(o) => {
+            eprintln!(
+                "xi {:.4} xi_c {:.4} t {:.3e} steps {} rejected {} remeshes {} vol {:.2e} maxremesh {:.2e} closure {:.3e} wall {:.1}s elements {}",
+                o.xi, o.xi_contact, o.t_spread_s, o.steps, o.rejected_steps, o.remeshes, o.volume_rel_error, o.max_remesh_volume_change, o.budget.closure_rel_error(), t0.elapsed().as_secs_f64(), o.droplet.mesh.tri.len()
+            );
+            eprintln!("{:?}", o.budget);
+            for h in o
+                .xi_history
+                .iter()
+                .step_by((o.xi_history.len() / 20).max(1))
+            {
+                eprintln!("  t {:.3e} xi {:.4}", h[0], h[1]);
+            }
+        }
+        Err(f) => eprintln!(
+            "FAILED at t = {:.3e}: {} (wall {:.1}s)",
+            f.last_good.t,
+            f.message,
+            t0.elapsed().as_secs_f64()
+        ),
+    }
+}

@@ -1,0 +1,82 @@
+//! Material laws and parameters of the impact (Tables I and II of the paper).
+//!
+//! Viscosity, eq. (37): `μ = A exp(4620 K / T)` mPa s above the liquidus (A = 9.70 gives 42 mPa s
+//! at 3200 K; A = 0.97 is the low-viscosity case n = 10). Below the liquidus it rises smoothly
+//! (exponentially in T) to the solid value `μ_solid` at the solidus and stays there below it
+//! (Section 3, Fig. 2 bottom): `μ = μ_L (μ_solid/μ_L)^s`, `s = (T_L − T)/(T_L − T_S)` clamped to
+//! [0, 1]. The size of the rise, μ_solid/μ_L, is a modelling choice (the thermal issue shows ξ is
+//! insensitive to it).
+
+use serde::{Deserialize, Serialize};
+
+/// Physical parameters of one impact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Physics {
+    pub density_kg_m3: f64,
+    pub surface_tension_N_m: f64,
+    /// A of eq. (37) (mPa s).
+    pub viscosity_A_mPa_s: f64,
+    /// B of eq. (37) (K).
+    pub viscosity_B_K: f64,
+    pub solidus_K: f64,
+    pub liquidus_K: f64,
+    /// Viscosity of solid material (Pa s).
+    pub solid_viscosity_Pa_s: f64,
+    /// Coulomb friction coefficient c_f (eq. (22)).
+    pub friction: f64,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Physics {
+            density_kg_m3: 5550.0,
+            surface_tension_N_m: 0.5,
+            viscosity_A_mPa_s: 9.70,
+            viscosity_B_K: 4620.0,
+            solidus_K: 2880.0,
+            liquidus_K: 2980.0,
+            solid_viscosity_Pa_s: 1e3,
+            friction: 0.2,
+        }
+    }
+}
+
+impl Physics {
+    /// Viscosity μ(T) (Pa s), eq. (37) with the smooth rise below the liquidus.
+    pub fn viscosity_Pa_s(&self, t_k: f64) -> f64 {
+        let liquid = |t: f64| 1e-3 * self.viscosity_A_mPa_s * (self.viscosity_B_K / t).exp();
+        if t_k >= self.liquidus_K {
+            return liquid(t_k);
+        }
+        let mu_l = liquid(self.liquidus_K);
+        let width = (self.liquidus_K - self.solidus_K).max(1e-9);
+        let s = ((self.liquidus_K - t_k) / width).clamp(0.0, 1.0);
+        mu_l * (self.solid_viscosity_Pa_s / mu_l).max(1.0).powf(s)
+    }
+}
+
+/// Reynolds number ρ V d / μ.
+pub fn reynolds(density: f64, velocity: f64, diameter: f64, viscosity: f64) -> f64 {
+    density * velocity * diameter / viscosity
+}
+
+/// Weber number ρ V² d / σ.
+pub fn weber(density: f64, velocity: f64, diameter: f64, sigma: f64) -> f64 {
+    density * velocity * velocity * diameter / sigma
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reference_viscosity_is_42_mpa_s_at_3200_k() {
+        let p = Physics::default();
+        // the paper rounds: A = 9.70 gives 41.1 mPa s (it quotes 42)
+        assert!((p.viscosity_Pa_s(3200.0) - 0.042).abs() < 0.0015);
+        assert!((p.viscosity_Pa_s(2000.0) - 1e3).abs() < 1e-9);
+        // continuous at the liquidus
+        assert!((p.viscosity_Pa_s(2980.0 - 1e-9) - p.viscosity_Pa_s(2980.0)).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,281 @@
+//! Remeshing: regenerate the mesh from the current boundary and carry the fields over.
+//!
+//! 1. The boundary is split into chains at its corners (the poles on the axis and the contact
+//!    line, where the free surface leaves the substrate). Each chain is resampled by arc length
+//!    on the old quadratic edges (so the boundary curve, hence the volume, is kept to the order
+//!    of the quadratic interpolation), at the spacing of the size field.
+//! 2. The interior is triangulated again (`Mesh::from_outline`).
+//! 3. Nodal fields are interpolated (eq. (35)): each new node is located in an old element and
+//!    the old P2 interpolant evaluated there (inverse isoparametric map by Newton iteration).
+
+use crate::fem::shape;
+use crate::mesh::{Mesh, MeshError, Outline, Side};
+
+/// Point and arc-length derivative on a quadratic edge at ξ ∈ [−1, 1].
+fn edge_point(x: &[[f64; 2]; 3], xi: f64) -> ([f64; 2], f64) {
+    let n = [0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)];
+    let dn = [xi - 0.5, -2.0 * xi, xi + 0.5];
+    let mut p = [0.0; 2];
+    let mut d = [0.0; 2];
+    for k in 0..3 {
+        for c in 0..2 {
+            p[c] += n[k] * x[k][c];
+            d[c] += dn[k] * x[k][c];
+        }
+    }
+    (p, d[0].hypot(d[1]))
+}
+
+/// A chain of consecutive boundary edges, sampled finely for arc-length lookup.
+struct Chain {
+    samples: Vec<([f64; 2], f64)>, // (point, arc length from the chain start)
+    side: Side,
+}
+
+impl Chain {
+    fn new(edges: &[[[f64; 2]; 3]], side: Side) -> Chain {
+        let mut samples = vec![(edges[0][0], 0.0)];
+        let mut s = 0.0;
+        const SUB: usize = 16;
+        for e in edges {
+            let mut prev = e[0];
+            for k in 1..=SUB {
+                let xi = -1.0 + 2.0 * k as f64 / SUB as f64;
+                let (p, _) = edge_point(e, xi);
+                s += (p[0] - prev[0]).hypot(p[1] - prev[1]);
+                samples.push((p, s));
+                prev = p;
+            }
+        }
+        Chain { samples, side }
+    }
+
+    fn length(&self) -> f64 {
+        self.samples.last().unwrap().1
+    }
+
+    fn at(&self, s: f64) -> [f64; 2] {
+        let i = self
+            .samples
+            .partition_point(|(_, si)| *si < s)
+            .clamp(1, self.samples.len() - 1);
+        let (a, sa) = self.samples[i - 1];
+        let (b, sb) = self.samples[i];
+        let w = if sb > sa {
+            ((s - sa) / (sb - sa)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        [a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1])]
+    }
+}
+
+/// New outline from the mesh boundary with spacing `size(r, z)`; `is_corner(node)` marks the
+/// boundary nodes that must be kept (chain ends).
+pub fn resample_outline(
+    mesh: &Mesh,
+    is_corner: &dyn Fn(usize) -> bool,
+    size: &dyn Fn(f64, f64) -> f64,
+) -> Outline {
+    let b = &mesh.boundary;
+    let n = b.len();
+    // start the traversal at a corner
+    let start = (0..n)
+        .find(|&k| is_corner(b[k].0[0]) || b[k].1 != b[(k + n - 1) % n].1)
+        .unwrap_or(0);
+    let mut out = Outline {
+        points: vec![],
+        midpoints: vec![],
+        sides: vec![],
+    };
+    let mut k = 0;
+    while k < n {
+        let mut edges = vec![];
+        let side = b[(start + k) % n].1;
+        loop {
+            let (e, s) = b[(start + k) % n];
+            edges.push([mesh.x[e[0]], mesh.x[e[1]], mesh.x[e[2]]]);
+            k += 1;
+            let next = b[(start + k) % n];
+            if k >= n || is_corner(next.0[0]) || next.1 != s {
+                break;
+            }
+        }
+        let chain = Chain::new(&edges, side);
+        let len = chain.length();
+        // spacing from the size field at the chain's points, at least two segments per chain
+        let mut stations = vec![0.0];
+        while *stations.last().unwrap() < len {
+            let s = *stations.last().unwrap();
+            let p = chain.at(s);
+            stations.push(s + size(p[0], p[1]).max(1e-3 * len));
+        }
+        let m = (stations.len() - 1).max(1);
+        for j in 0..m {
+            let s0 = len * j as f64 / m as f64;
+            let s1 = len * (j as f64 + 0.5) / m as f64;
+            let mut p = chain.at(s0);
+            let mut q = chain.at(s1);
+            if side == Side::Axis {
+                p[0] = 0.0;
+                q[0] = 0.0;
+            }
+            out.points.push(p);
+            out.midpoints.push(q);
+            out.sides.push(chain.side);
+        }
+    }
+    out
+}
+
+/// Interpolates nodal fields of `old` at the nodes of `new` (eq. (35)). `fields` is a list of
+/// node-wise vectors with `stride` values per node.
+pub fn transfer(old: &Mesh, new: &Mesh, fields: &[(&[f64], usize)]) -> Vec<Vec<f64>> {
+    let locator = Locator::new(old);
+    let mut out: Vec<Vec<f64>> = fields
+        .iter()
+        .map(|(_, s)| vec![0.0; new.x.len() * s])
+        .collect();
+    for (i, p) in new.x.iter().enumerate() {
+        let (t, xi, eta) = locator.locate(old, *p);
+        let (n, _) = shape(xi, eta);
+        let tri = &old.tri[t];
+        for (f, (values, stride)) in fields.iter().enumerate() {
+            for c in 0..*stride {
+                out[f][i * stride + c] = (0..6).map(|a| n[a] * values[tri[a] * stride + c]).sum();
+            }
+        }
+    }
+    out
+}
+
+/// Bucket grid over the old triangles for point location.
+struct Locator {
+    origin: [f64; 2],
+    cell: f64,
+    dims: [usize; 2],
+    buckets: Vec<Vec<usize>>,
+}
+
+impl Locator {
+    fn new(mesh: &Mesh) -> Locator {
+        let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+        for p in &mesh.x {
+            for c in 0..2 {
+                lo[c] = lo[c].min(p[c]);
+                hi[c] = hi[c].max(p[c]);
+            }
+        }
+        let n = (mesh.tri.len() as f64).sqrt().ceil().max(1.0);
+        let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / n).max(1e-300);
+        let dims = [
+            ((hi[0] - lo[0]) / cell) as usize + 1,
+            ((hi[1] - lo[1]) / cell) as usize + 1,
+        ];
+        let mut buckets = vec![vec![]; dims[0] * dims[1]];
+        for (t, tri) in mesh.tri.iter().enumerate() {
+            let (mut a, mut b) = ([f64::MAX; 2], [f64::MIN; 2]);
+            for &k in tri {
+                for c in 0..2 {
+                    a[c] = a[c].min(mesh.x[k][c]);
+                    b[c] = b[c].max(mesh.x[k][c]);
+                }
+            }
+            let i0 = ((a[0] - lo[0]) / cell) as usize;
+            let i1 = (((b[0] - lo[0]) / cell) as usize).min(dims[0] - 1);
+            let j0 = ((a[1] - lo[1]) / cell) as usize;
+            let j1 = (((b[1] - lo[1]) / cell) as usize).min(dims[1] - 1);
+            for i in i0..=i1 {
+                for j in j0..=j1 {
+                    buckets[i * dims[1] + j].push(t);
+                }
+            }
+        }
+        Locator {
+            origin: lo,
+            cell,
+            dims,
+            buckets,
+        }
+    }
+
+    /// Element and reference coordinates of the point; outside the mesh, the nearest element
+    /// with clamped coordinates.
+    fn locate(&self, mesh: &Mesh, p: [f64; 2]) -> (usize, f64, f64) {
+        let i = (((p[0] - self.origin[0]) / self.cell).max(0.0) as usize).min(self.dims[0] - 1);
+        let j = (((p[1] - self.origin[1]) / self.cell).max(0.0) as usize).min(self.dims[1] - 1);
+        let mut best = (usize::MAX, f64::MIN, 0.0, 0.0);
+        for radius in 0..self.dims[0].max(self.dims[1]) {
+            let (ia, ib) = (i.saturating_sub(radius), (i + radius).min(self.dims[0] - 1));
+            let (ja, jb) = (j.saturating_sub(radius), (j + radius).min(self.dims[1] - 1));
+            for ii in ia..=ib {
+                for jj in ja..=jb {
+                    for &t in &self.buckets[ii * self.dims[1] + jj] {
+                        let (xi, eta) = inverse_map(mesh, t, p);
+                        let inside = (1.0 - xi - eta).min(xi).min(eta);
+                        if inside > best.1 {
+                            best = (t, inside, xi, eta);
+                        }
+                    }
+                }
+            }
+            if best.1 >= -1e-9 {
+                break;
+            }
+            if radius > 2 && best.0 != usize::MAX {
+                break;
+            }
+        }
+        let (t, _, mut xi, mut eta) = best;
+        // clamp into the reference triangle
+        xi = xi.max(0.0);
+        eta = eta.max(0.0);
+        let s = xi + eta;
+        if s > 1.0 {
+            xi /= s;
+            eta /= s;
+        }
+        (t, xi, eta)
+    }
+}
+
+/// Reference coordinates of `p` in element `t` (Newton on the isoparametric map, from the
+/// straight-triangle guess).
+fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
+    let tri = &mesh.tri[t];
+    let x: Vec<[f64; 2]> = tri.iter().map(|&k| mesh.x[k]).collect();
+    let (a, b, c) = (x[0], x[1], x[2]);
+    let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+    let mut xi = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / det;
+    let mut eta = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / det;
+    for _ in 0..4 {
+        let (n, dn) = shape(xi, eta);
+        let mut f = [-p[0], -p[1]];
+        let mut j = [[0.0; 2]; 2];
+        for k in 0..6 {
+            for d in 0..2 {
+                f[d] += n[k] * x[k][d];
+                j[d][0] += x[k][d] * dn[k][0];
+                j[d][1] += x[k][d] * dn[k][1];
+            }
+        }
+        let dj = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if dj.abs() < 1e-300 {
+            break;
+        }
+        xi -= (j[1][1] * f[0] - j[0][1] * f[1]) / dj;
+        eta -= (-j[1][0] * f[0] + j[0][0] * f[1]) / dj;
+    }
+    (xi, eta)
+}
+
+/// Regenerates `mesh` with target size `h` and boundary spacing `size`.
+pub fn regenerate(
+    mesh: &Mesh,
+    is_corner: &dyn Fn(usize) -> bool,
+    size: &dyn Fn(f64, f64) -> f64,
+    h: f64,
+) -> Result<Mesh, MeshError> {
+    let outline = resample_outline(mesh, is_corner, size);
+    Mesh::from_outline(&outline, h)
+}

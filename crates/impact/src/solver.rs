@@ -1,0 +1,707 @@
+//! The impact: time integration, contact with friction, remeshing and the energy budget.
+//!
+//! Implicit step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1: backward Euler on the
+//! velocity, positions updated with the new velocity), assembled on the geometry of the start
+//! of the step (the iteration of eq. (18)-(19) with the gradient (19) reduces to one linear solve
+//! per contact iterate because the penalty viscous operator is linear in v):
+//!
+//! ```text
+//! (M/τ + D̄(μ) + τ S_σ + K) V^{n+1} = M V^n/τ + F_σ(X^n) + K V_target      X^{n+1} = X^n + τ V^{n+1}
+//! ```
+//!
+//! with M the consistent mass, D̄ the viscous + penalty matrix (`flow`), S_σ, F_σ the
+//! semi-implicit surface tension (`surface`) and K the diagonal contact hypermatrix of eq. (23):
+//! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target =
+//!   −z^n/τ (lands the node on z = 0); a node joins when its new position would cross z = 0;
+//!   k_n is `contact_factor` times the node's diagonal of the rest of the matrix (tied to the
+//!   local stiffness, NUMERICS.md);
+//! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
+//!   k_max)`, with F_n, v_r of the previous step (lagged), k_max = `sticking_factor` k_n.
+//!
+//! Step size `τ = min(C h_min/|v|_max, τ_max)`; an inverted element or a failed solve halves it;
+//! below τ_min the mesh is regenerated once, and if that does not help the run stops with the
+//! last good state. The mesh is regenerated when its minimum angle falls below `remesh_angle_deg`.
+//! The run ends when the kinetic energy is below `kinetic_stop` of its initial value.
+
+use crate::flow::{
+    element_nodes, element_pressure, mass_matrix, penalty_divergence, viscous_matrix, ElementMatrix,
+};
+use crate::linsys::{Assembler, CholeskySolver, DofMap};
+use crate::mesh::{Mesh, Outline, Side};
+use crate::model::Physics;
+use crate::remesh;
+use crate::surface::{edge_area, surface_tension_load, surface_tension_matrix};
+use serde::{Deserialize, Serialize};
+
+/// Numerical parameters (chosen by the convergence study; defaults are its choice).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Element size of the initial sphere as a fraction of the diameter.
+    pub mesh_size_over_d: f64,
+    /// Smallest element size (fraction of d) the remesher may use across the thin splat.
+    pub min_size_over_d: f64,
+    /// Elements across the splat thickness the remesher aims for.
+    pub elements_across: f64,
+    /// κ/μ of the volumetric penalty.
+    pub penalty_factor: f64,
+    /// k_n relative to the node's diagonal stiffness.
+    pub contact_factor: f64,
+    /// k_max relative to k_n.
+    pub sticking_factor: f64,
+    /// C of τ = C h_min / |v|_max.
+    pub courant: f64,
+    pub dt_max_s: f64,
+    pub dt_min_s: f64,
+    /// Stop when the kinetic energy is below this fraction of the initial one.
+    pub kinetic_stop: f64,
+    /// Remesh when the minimum angle falls below this (degrees).
+    pub remesh_angle_deg: f64,
+    pub max_steps: usize,
+    /// Give up after this physical time (s).
+    pub t_max_s: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            mesh_size_over_d: 1.0 / 24.0,
+            min_size_over_d: 1.0 / 400.0,
+            elements_across: 4.0,
+            penalty_factor: 1e7,
+            contact_factor: 1e4,
+            sticking_factor: 1.0,
+            courant: 0.2,
+            dt_max_s: 5e-9,
+            dt_min_s: 1e-14,
+            kinetic_stop: 1e-4,
+            remesh_angle_deg: 15.0,
+            max_steps: 200_000,
+            t_max_s: 20e-6,
+        }
+    }
+}
+
+/// Energy budget (J): where the initial kinetic and surface energy went.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergyBudget {
+    pub initial_kinetic_J: f64,
+    pub initial_surface_J: f64,
+    pub kinetic_J: f64,
+    pub surface_J: f64,
+    /// Viscous dissipation, including the volumetric penalty part.
+    pub dissipated_J: f64,
+    pub friction_J: f64,
+    /// Work of the contact penalty (normal).
+    pub contact_J: f64,
+    /// Dissipation of backward Euler itself, ½|V^{n+1} − V^n|²_M per step.
+    pub numerical_J: f64,
+}
+
+impl EnergyBudget {
+    /// Initial energy minus everything accounted for, relative to the initial kinetic energy.
+    pub fn closure_rel_error(&self) -> f64 {
+        let start = self.initial_kinetic_J + self.initial_surface_J;
+        let end = self.kinetic_J
+            + self.surface_J
+            + self.dissipated_J
+            + self.friction_J
+            + self.contact_J
+            + self.numerical_J;
+        (start - end).abs() / self.initial_kinetic_J.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// The droplet at one time.
+#[derive(Debug, Clone)]
+pub struct Droplet {
+    pub mesh: Mesh,
+    pub v: Vec<[f64; 2]>,
+    /// Nodal temperature (K); carried through remeshing.
+    pub temperature: Vec<f64>,
+    pub in_contact: Vec<bool>,
+    /// Contact force of each node (N, +z on the droplet), from the last step.
+    pub contact_force: Vec<f64>,
+    pub t: f64,
+    /// Mesh generation counter (sparsity pattern identity).
+    pub topology: usize,
+    /// Element mass matrices of the mesh's reference configuration (its generation): mass is
+    /// conserved node by node in the Lagrangian motion, so M does not follow the deformed
+    /// volume (which the P0 penalty keeps only in the element mean).
+    pub mass: Vec<ElementMatrix>,
+}
+
+/// Consistent element mass matrices of a mesh at its current positions.
+pub fn reference_mass(mesh: &Mesh, density: f64) -> Result<Vec<ElementMatrix>, String> {
+    mesh.tri
+        .iter()
+        .map(|t| {
+            crate::fem::quadrature(&element_nodes(&mesh.x, t))
+                .map(|qp| mass_matrix(&qp, density))
+                .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))
+        })
+        .collect()
+}
+
+/// Why a run stopped without finishing.
+#[derive(Debug, Clone)]
+pub struct Failure {
+    pub message: String,
+    pub last_good: Box<Droplet>,
+}
+
+/// Result of a whole impact.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub droplet: Droplet,
+    pub xi: f64,
+    pub xi_contact: f64,
+    pub t_spread_s: f64,
+    pub xi_history: Vec<[f64; 2]>,
+    pub volume_initial_m3: f64,
+    pub volume_rel_error: f64,
+    pub max_remesh_volume_change: f64,
+    pub budget: EnergyBudget,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub remeshes: usize,
+    pub factorizations: usize,
+    pub frames: Vec<Droplet>,
+}
+
+/// Initial sphere of diameter `d` touching z = 0 at its lowest point, moving down at `speed`.
+pub fn initial_droplet(
+    d: f64,
+    speed: f64,
+    temperature: &dyn Fn(f64, f64) -> f64,
+    density: f64,
+    num: &Numerics,
+) -> Result<Droplet, String> {
+    let h = num.mesh_size_over_d * d;
+    let radius = 0.5 * d;
+    // finer near the first contact point (the bottom pole)
+    let size = |r: f64, z: f64| {
+        let dist = r.hypot(z) / d;
+        h * (0.35 + 0.65 * (dist / 0.5).min(1.0))
+    };
+    let outline = Outline::sphere(radius, 0.0, size);
+    let mesh = Mesh::from_outline(&outline, h).map_err(|e| e.to_string())?;
+    let n = mesh.x.len();
+    let mut in_contact = vec![false; n];
+    for (i, p) in mesh.x.iter().enumerate() {
+        in_contact[i] = p[1] <= 1e-12 * d;
+    }
+    let temperature = mesh
+        .x
+        .iter()
+        .map(|p| temperature(p[0], p[1] - radius))
+        .collect();
+    let mass = reference_mass(&mesh, density)?;
+    Ok(Droplet {
+        v: vec![[0.0, -speed]; n],
+        temperature,
+        in_contact,
+        contact_force: vec![0.0; n],
+        mesh,
+        t: 0.0,
+        topology: 0,
+        mass,
+    })
+}
+
+/// Revolved volume of the mesh (m³).
+pub fn volume(mesh: &Mesh) -> f64 {
+    mesh.outline().revolved_volume()
+}
+
+/// Boundary edges that carry surface tension: free surface, not lying on the substrate.
+fn free_edges<'a>(d: &'a Droplet) -> impl Iterator<Item = [usize; 3]> + 'a {
+    d.mesh
+        .boundary
+        .iter()
+        .filter(move |(e, s)| *s == Side::Surface && !(d.in_contact[e[0]] && d.in_contact[e[2]]))
+        .map(|(e, _)| *e)
+}
+
+fn surface_energy(d: &Droplet, sigma: f64) -> f64 {
+    free_edges(d)
+        .map(|e| sigma * edge_area(&[d.mesh.x[e[0]], d.mesh.x[e[1]], d.mesh.x[e[2]]]))
+        .sum()
+}
+
+fn kinetic_energy(d: &Droplet, _density: f64) -> Result<f64, String> {
+    Ok(d.mesh
+        .tri
+        .iter()
+        .zip(&d.mass)
+        .map(|(t, m)| 0.5 * quad_form(m, &local(&d.v, t), &local(&d.v, t)))
+        .sum())
+}
+
+fn local(v: &[[f64; 2]], t: &[usize; 6]) -> [f64; 12] {
+    let mut out = [0.0; 12];
+    for a in 0..6 {
+        out[2 * a] = v[t[a]][0];
+        out[2 * a + 1] = v[t[a]][1];
+    }
+    out
+}
+
+fn quad_form(m: &ElementMatrix, a: &[f64; 12], b: &[f64; 12]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..12 {
+        for j in 0..12 {
+            s += a[i] * m[i][j] * b[j];
+        }
+    }
+    s
+}
+
+/// Element viscosities from the nodal temperatures (vertex mean), or μ(T_0) when isothermal.
+fn element_viscosity(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> Vec<f64> {
+    d.mesh
+        .tri
+        .iter()
+        .map(|t| match isothermal {
+            Some(t0) => phys.viscosity_Pa_s(t0),
+            None => phys.viscosity_Pa_s(
+                (d.temperature[t[0]] + d.temperature[t[1]] + d.temperature[t[2]]) / 3.0,
+            ),
+        })
+        .collect()
+}
+
+/// Per-step energy terms.
+#[derive(Default)]
+struct StepEnergy {
+    dissipated: f64,
+    friction: f64,
+    contact: f64,
+    numerical: f64,
+}
+
+/// One backward-Euler step of size τ; returns the new droplet or why it failed.
+fn step(
+    d: &Droplet,
+    tau: f64,
+    phys: &Physics,
+    num: &Numerics,
+    mu: &[f64],
+    solver: &mut CholeskySolver,
+) -> Result<(Droplet, StepEnergy), String> {
+    let mesh = &d.mesh;
+    let x = &mesh.x;
+    let on_axis = mesh.axis_nodes();
+    let map = DofMap::new(x.len(), |i, c| {
+        if on_axis[i] && c == 0 {
+            Some(0.0)
+        } else {
+            None
+        }
+    });
+    let mut base = Assembler::new(&map, mesh.tri.len() * 78 + 64);
+    let mut diag = vec![0.0; map.n];
+    let mut element_ops = Vec::with_capacity(mesh.tri.len());
+    for (k, t) in mesh.tri.iter().enumerate() {
+        let qp = crate::fem::quadrature(&element_nodes(x, t))
+            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let m = d.mass[k];
+        let kv = viscous_matrix(&qp, mu[k]); // (1) viscous
+        let kp = penalty_divergence(&qp, num.penalty_factor * mu[k]); // (2) penalty
+        let vn = local(&d.v, t);
+        let mut ke = [[0.0; 12]; 12];
+        let mut fe = [0.0; 12];
+        for i in 0..12 {
+            for j in 0..12 {
+                ke[i][j] = m[i][j] / tau + kv[i][j] + kp[i][j]; // (3) inertia
+                fe[i] += m[i][j] / tau * vn[j];
+            }
+        }
+        for a in 0..12 {
+            if let Some(i) = map.index[t[a / 2]][a % 2] {
+                diag[i] += ke[a][a];
+            }
+        }
+        base.add_element(t, &ke, &fe);
+        element_ops.push((m, kv, kp));
+    }
+    // (4) surface tension on the free surface, semi-implicit
+    for e in free_edges(d) {
+        let xe = [x[e[0]], x[e[1]], x[e[2]]];
+        let f = surface_tension_load(&xe, phys.surface_tension_N_m);
+        let ks = surface_tension_matrix(&xe, phys.surface_tension_N_m, tau);
+        for a in 0..3 {
+            for c in 0..2 {
+                let Some(i) = map.index[e[a]][c] else {
+                    continue;
+                };
+                base.rhs[i] += f[a][c];
+                for b in 0..3 {
+                    for c2 in 0..2 {
+                        let kv = ks[2 * a + c][2 * b + c2];
+                        match map.index[e[b]][c2] {
+                            Some(j) if j <= i => {
+                                base.triplets.push(faer::sparse::Triplet::new(i, j, kv))
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                diag[i] += ks[2 * a + c][2 * a + c];
+            }
+        }
+    }
+    // (5) contact and friction, iterated on the contact set
+    let mut contact = d.in_contact.clone();
+    let mut v;
+    let mut k_n = vec![0.0; x.len()];
+    let mut k_t = vec![0.0; x.len()];
+    let mut iterations = 0;
+    loop {
+        iterations += 1;
+        let mut asm = Assembler {
+            map: &map,
+            triplets: base.triplets.clone(),
+            rhs: base.rhs.clone(),
+        };
+        for i in 0..x.len() {
+            if !contact[i] {
+                continue;
+            }
+            let iz = map.index[i][1].unwrap();
+            k_n[i] = num.contact_factor * diag[iz];
+            let target = -x[i][1] / tau;
+            asm.add_diagonal(i, 1, k_n[i]); // eq. (20)
+            asm.add_load(i, 1, k_n[i] * target);
+            if let Some(ir) = map.index[i][0] {
+                let vt = d.v[i][0].abs().max(1e-6);
+                let kmax = num.sticking_factor * num.contact_factor * diag[ir];
+                k_t[i] = (phys.friction * d.contact_force[i].abs() / vt).min(kmax); // eq. (21)-(22)
+                asm.add_diagonal(i, 0, k_t[i]);
+            }
+        }
+        let sol = solver.solve(&asm, d.topology).map_err(|e| e.0)?;
+        v = map.expand(&sol);
+        let mut added = false;
+        for i in 0..x.len() {
+            if !contact[i] && x[i][1] + tau * v[i][1] < 0.0 {
+                contact[i] = true;
+                added = true;
+            }
+        }
+        if !added || iterations > 8 {
+            break;
+        }
+    }
+    let mut new = d.clone();
+    let mut energy = StepEnergy::default();
+    for i in 0..x.len() {
+        new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
+        new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
+        if contact[i] {
+            let target = -x[i][1] / tau;
+            new.contact_force[i] = -k_n[i] * (v[i][1] - target);
+            energy.contact += tau * k_n[i] * (v[i][1] - target).powi(2);
+            energy.friction += tau * k_t[i] * v[i][0].powi(2);
+            new.mesh.x[i][1] = 0.0;
+        } else {
+            new.contact_force[i] = 0.0;
+        }
+        if on_axis[i] {
+            new.mesh.x[i][0] = 0.0;
+        }
+    }
+    for (k, t) in mesh.tri.iter().enumerate() {
+        let (m, kv, kp) = &element_ops[k];
+        let (a, b) = (local(&v, t), local(&d.v, t));
+        let mut dv = [0.0; 12];
+        for i in 0..12 {
+            dv[i] = a[i] - b[i];
+        }
+        energy.dissipated += tau * (quad_form(kv, &a, &a) + quad_form(kp, &a, &a));
+        energy.numerical += 0.5 * quad_form(m, &dv, &dv);
+    }
+    new.v = v;
+    new.in_contact = contact;
+    new.t = d.t + tau;
+    // the new geometry must be valid
+    for t in &new.mesh.tri {
+        crate::fem::quadrature(&element_nodes(&new.mesh.x, t))
+            .map_err(|q| format!("element inverted at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+    }
+    Ok((new, energy))
+}
+
+/// Element size of the remesher: the initial size, shrunk so that `elements_across` fit
+/// across the splat height.
+fn target_size(d: &Droplet, diameter: f64, num: &Numerics) -> f64 {
+    let height = d.mesh.x.iter().map(|p| p[1]).fold(0.0, f64::max);
+    (num.mesh_size_over_d * diameter)
+        .min(height / num.elements_across)
+        .max(num.min_size_over_d * diameter)
+}
+
+/// Regenerates the droplet's mesh and carries velocity, temperature and contact over.
+pub fn remesh_droplet(
+    d: &Droplet,
+    diameter: f64,
+    density: f64,
+    num: &Numerics,
+) -> Result<(Droplet, f64), String> {
+    let h = target_size(d, diameter, num);
+    let contact = &d.in_contact;
+    let mesh = &d.mesh;
+    // corners: where the boundary changes side (the poles on the axis) and the contact line,
+    // the last substrate vertex before the free surface (counter-clockwise)
+    let mut corner = vec![false; mesh.x.len()];
+    let nb = mesh.boundary.len();
+    for k in 0..nb {
+        let (e, s) = mesh.boundary[k];
+        let (en, sn) = mesh.boundary[(k + 1) % nb];
+        if s != sn {
+            corner[e[2]] = true;
+        }
+        if s == Side::Surface
+            && contact[e[0]]
+            && contact[e[2]]
+            && !(contact[en[0]] && contact[en[2]])
+        {
+            corner[e[2]] = true;
+        }
+    }
+    let contact_line = mesh
+        .x
+        .iter()
+        .zip(contact)
+        .filter(|(_, c)| **c)
+        .map(|(p, _)| p[0])
+        .fold(0.0, f64::max);
+    let size = |r: f64, z: f64| {
+        let dist = (r - contact_line).hypot(z) / h;
+        h * (0.5 + 0.5 * (dist / 4.0).min(1.0))
+    };
+    let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h).map_err(|e| e.to_string())?;
+    let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
+    let fields = remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)]);
+    let n = new_mesh.x.len();
+    let eps = 1e-9 * diameter;
+    let in_contact: Vec<bool> = new_mesh.x.iter().map(|p| p[1] <= eps).collect();
+    let axis = new_mesh.axis_nodes();
+    let v: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            [
+                if axis[i] { 0.0 } else { fields[0][2 * i] },
+                fields[0][2 * i + 1],
+            ]
+        })
+        .collect();
+    // contact forces are re-estimated from the next step (lagged friction starts from zero)
+    for t in &new_mesh.tri {
+        crate::fem::quadrature(&element_nodes(&new_mesh.x, t)).map_err(|q| {
+            format!(
+                "remeshing produced an inverted element at r = {:.3e} m, z = {:.3e} m",
+                q.r, q.z
+            )
+        })?;
+    }
+    let mass = reference_mass(&new_mesh, density)?;
+    let new = Droplet {
+        mesh: new_mesh,
+        v,
+        temperature: fields[1].clone(),
+        in_contact,
+        contact_force: vec![0.0; n],
+        t: d.t,
+        topology: d.topology + 1,
+        mass,
+    };
+    let change = (volume(&new.mesh) - volume(&d.mesh)) / volume(&d.mesh);
+    Ok((new, change))
+}
+
+/// Spreading degree 2 max r / d and contact diameter ratio.
+pub fn spreading(d: &Droplet, diameter: f64) -> (f64, f64) {
+    let rmax = d.mesh.x.iter().map(|p| p[0]).fold(0.0, f64::max);
+    let rc = d
+        .mesh
+        .x
+        .iter()
+        .zip(&d.in_contact)
+        .filter(|(_, c)| **c)
+        .map(|(p, _)| p[0])
+        .fold(0.0, f64::max);
+    (2.0 * rmax / diameter, 2.0 * rc / diameter)
+}
+
+/// Runs the impact to the end of spreading.
+pub fn run(
+    mut d: Droplet,
+    diameter: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    frames: usize,
+) -> Result<Outcome, Failure> {
+    let fail = |m: String, d: &Droplet| Failure {
+        message: m,
+        last_good: Box::new(d.clone()),
+    };
+    let mut solver = CholeskySolver::default();
+    let v0 = volume(&d.mesh);
+    let ke0 = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+    let mut budget = EnergyBudget {
+        initial_kinetic_J: ke0,
+        initial_surface_J: surface_energy(&d, phys.surface_tension_N_m),
+        ..Default::default()
+    };
+    let speed0 = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+    let t_frame = if frames > 0 {
+        2.0 * diameter / speed0.max(1e-9) / frames as f64
+    } else {
+        f64::INFINITY
+    };
+    let mut next_frame = 0.0;
+    let mut out_frames = vec![];
+    let (mut steps, mut rejected, mut remeshes) = (0, 0, 0);
+    let mut max_remesh_dv = 0.0f64;
+    let mut history = vec![[0.0, spreading(&d, diameter).0]];
+    let mut tau_factor = 1.0f64;
+    let mut ke = ke0;
+    let mut remeshed_for_failure = false;
+    let mut consecutive_rejections = 0;
+    let mut last_contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
+    while ke > num.kinetic_stop * ke0 {
+        if steps >= num.max_steps || d.t > num.t_max_s {
+            return Err(fail(format!("spreading did not end within {} steps / {:.2e} s (kinetic energy {:.2e} of the initial)", num.max_steps, num.t_max_s, ke / ke0), &d));
+        }
+        if d.t >= next_frame {
+            out_frames.push(d.clone());
+            next_frame += t_frame;
+        }
+        let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(1e-12, f64::max);
+        let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * tau_factor;
+        if std::env::var_os("IMPACT_DEBUG").is_some() && (steps % 20 == 0 || tau < 1e-12) {
+            let imax = (0..d.v.len())
+                .max_by(|&a, &b| {
+                    d.v[a][0]
+                        .hypot(d.v[a][1])
+                        .total_cmp(&d.v[b][0].hypot(d.v[b][1]))
+                })
+                .unwrap();
+            eprintln!("t {:.4e} tau {tau:.3e} h_min {:.3e} vmax {vmax:.1} at ({:.3e}, {:.3e}) v=({:.1},{:.1}) contact {} vertex {} elements {} xi {:.4} ke {:.3e}", d.t, d.mesh.min_edge(), d.mesh.x[imax][0], d.mesh.x[imax][1], d.v[imax][0], d.v[imax][1], d.in_contact[imax], imax < d.mesh.vertices, d.mesh.tri.len(), spreading(&d, diameter).0, ke / ke0);
+        }
+        if tau < num.dt_min_s {
+            if !remeshed_for_failure {
+                let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
+                    .map_err(|m| fail(m, &d))?;
+                d = nd;
+                remeshes += 1;
+                max_remesh_dv = max_remesh_dv.max(dv.abs());
+                remeshed_for_failure = true;
+                tau_factor = 1.0;
+                continue;
+            }
+            return Err(fail(
+                format!(
+                    "time step fell below {:.1e} s at t = {:.4e} s",
+                    num.dt_min_s, d.t
+                ),
+                &d,
+            ));
+        }
+        let mu = element_viscosity(&d, phys, isothermal);
+        match step(&d, tau, phys, num, &mu, &mut solver) {
+            Ok((nd, e)) => {
+                budget.dissipated_J += e.dissipated;
+                budget.friction_J += e.friction;
+                budget.contact_J += e.contact;
+                budget.numerical_J += e.numerical;
+                d = nd;
+                steps += 1;
+                tau_factor = (tau_factor * 1.25).min(1.0);
+                remeshed_for_failure = false;
+                consecutive_rejections = 0;
+                ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                if !ke.is_finite() {
+                    return Err(fail(
+                        format!("non-finite kinetic energy at t = {:.4e} s", d.t),
+                        &d,
+                    ));
+                }
+                history.push([d.t, spreading(&d, diameter).0]);
+                let contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
+                let touched_down = contact_vertices > last_contact_vertices
+                    && std::env::var_os("NO_TOUCHDOWN_REMESH").is_none();
+                last_contact_vertices = contact_vertices;
+                if touched_down || d.mesh.min_angle_deg() < num.remesh_angle_deg {
+                    let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
+                        .map_err(|m| fail(m, &d))?;
+                    d = nd;
+                    remeshes += 1;
+                    max_remesh_dv = max_remesh_dv.max(dv.abs());
+                    ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                    last_contact_vertices =
+                        (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
+                }
+            }
+            Err(message) => {
+                if std::env::var_os("IMPACT_DEBUG").is_some() {
+                    eprintln!(
+                        "step rejected at t = {:.4e} s, τ = {tau:.3e} s: {message}",
+                        d.t
+                    );
+                }
+                rejected += 1;
+                tau_factor *= 0.5;
+                consecutive_rejections += 1;
+                if consecutive_rejections == 3 {
+                    // a failing step usually means a degenerating element at the contact line:
+                    // regenerate the mesh instead of cutting the step further
+                    let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
+                        .map_err(|m| fail(m, &d))?;
+                    d = nd;
+                    remeshes += 1;
+                    max_remesh_dv = max_remesh_dv.max(dv.abs());
+                    tau_factor = 1.0;
+                }
+            }
+        }
+    }
+    budget.kinetic_J = ke;
+    budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
+    let (xi, xi_contact) = spreading(&d, diameter);
+    let vol = volume(&d.mesh);
+    out_frames.push(d.clone());
+    Ok(Outcome {
+        xi,
+        xi_contact,
+        t_spread_s: d.t,
+        xi_history: history,
+        volume_initial_m3: v0,
+        volume_rel_error: (vol - v0) / v0,
+        max_remesh_volume_change: max_remesh_dv,
+        budget,
+        steps,
+        rejected_steps: rejected,
+        remeshes,
+        factorizations: solver.numeric_count,
+        frames: out_frames,
+        droplet: d,
+    })
+}
+
+/// Element pressures (Pa) of the droplet for a given viscosity field.
+pub fn pressures(d: &Droplet, mu: &[f64], num: &Numerics) -> Vec<f64> {
+    d.mesh
+        .tri
+        .iter()
+        .enumerate()
+        .map(|(k, t)| {
+            let qp = crate::fem::quadrature(&element_nodes(&d.mesh.x, t)).expect("valid mesh");
+            let ve = [
+                d.v[t[0]], d.v[t[1]], d.v[t[2]], d.v[t[3]], d.v[t[4]], d.v[t[5]],
+            ];
+            element_pressure(&qp, num.penalty_factor * mu[k], &ve)
+        })
+        .collect()
+}
