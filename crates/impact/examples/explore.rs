@@ -24,6 +24,9 @@ fn main() {
     if let Ok(f) = std::env::var("CONTACT") {
         num.contact_factor = f.parse().unwrap();
     }
+    if let Ok(f) = std::env::var("REMESH_ANGLE") {
+        num.remesh_angle_deg = f.parse().unwrap();
+    }
     if let Ok(f) = std::env::var("COURANT") {
         num.courant = f.parse().unwrap();
     }
@@ -42,6 +45,7 @@ fn main() {
                 o.xi, o.xi_contact, o.t_spread_s, o.steps, o.rejected_steps, o.remeshes, o.volume_rel_error, o.max_remesh_volume_change, o.budget.closure_rel_error(), t0.elapsed().as_secs_f64(), o.droplet.mesh.tri.len()
             );
             eprintln!("{:?}", o.budget);
+            dump(&o.droplet);
             for h in o
                 .xi_history
                 .iter()
@@ -50,11 +54,25 @@ fn main() {
                 eprintln!("  t {:.3e} xi {:.4}", h[0], h[1]);
             }
         }
-        Err(f) => eprintln!(
-            "FAILED at t = {:.3e}: {} (wall {:.1}s)",
-            f.last_good.t,
-            f.message,
-            t0.elapsed().as_secs_f64()
-        ),
+        Err(f) => {
+            eprintln!(
+                "FAILED at t = {:.3e}: {} (wall {:.1}s)",
+                f.last_good.t,
+                f.message,
+                t0.elapsed().as_secs_f64()
+            );
+            dump(&f.last_good);
+        }
     }
+}
+
+fn dump(d: &impact::solver::Droplet) {
+    let tri: Vec<[usize; 6]> = d.mesh.tri.clone();
+    let doc =
+        serde_json::json!({"t": d.t, "x": d.mesh.x, "tri": tri, "v": d.v, "contact": d.in_contact});
+    std::fs::write(
+        std::env::var("DUMP").unwrap_or("/tmp/impact-dump.json".into()),
+        doc.to_string(),
+    )
+    .unwrap();
 }

@@ -29,25 +29,35 @@ fn edge_point(x: &[[f64; 2]; 3], xi: f64) -> ([f64; 2], f64) {
 /// A chain of consecutive boundary edges, sampled finely for arc-length lookup.
 struct Chain {
     samples: Vec<([f64; 2], f64)>, // (point, arc length from the chain start)
+    /// (edge, ξ) of each sample: points are evaluated on the quadratic edge itself.
+    params: Vec<(usize, f64)>,
+    edges: Vec<[[f64; 2]; 3]>,
     side: Side,
 }
 
 impl Chain {
     fn new(edges: &[[[f64; 2]; 3]], side: Side) -> Chain {
         let mut samples = vec![(edges[0][0], 0.0)];
+        let mut params = vec![(0, -1.0)];
         let mut s = 0.0;
-        const SUB: usize = 16;
-        for e in edges {
+        const SUB: usize = 32;
+        for (j, e) in edges.iter().enumerate() {
             let mut prev = e[0];
             for k in 1..=SUB {
                 let xi = -1.0 + 2.0 * k as f64 / SUB as f64;
                 let (p, _) = edge_point(e, xi);
                 s += (p[0] - prev[0]).hypot(p[1] - prev[1]);
                 samples.push((p, s));
+                params.push((j, xi));
                 prev = p;
             }
         }
-        Chain { samples, side }
+        Chain {
+            samples,
+            params,
+            edges: edges.to_vec(),
+            side,
+        }
     }
 
     fn length(&self) -> f64 {

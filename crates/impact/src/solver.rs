@@ -47,6 +47,9 @@ pub struct Numerics {
     pub penalty_factor: f64,
     /// k_n relative to the node's diagonal stiffness.
     pub contact_factor: f64,
+    /// A node closer to the substrate than this (fraction of d) at the end of a step joins
+    /// the contact set (no air film is modelled).
+    pub contact_gap_over_d: f64,
     /// k_max relative to k_n.
     pub sticking_factor: f64,
     /// C of τ = C h_min / |v|_max.
@@ -70,6 +73,7 @@ impl Default for Numerics {
             elements_across: 4.0,
             penalty_factor: 1e7,
             contact_factor: 1e4,
+            contact_gap_over_d: 1e-3,
             sticking_factor: 1.0,
             courant: 0.2,
             dt_max_s: 5e-9,
@@ -283,6 +287,7 @@ struct StepEnergy {
 /// One backward-Euler step of size τ; returns the new droplet or why it failed.
 fn step(
     d: &Droplet,
+    diameter: f64,
     tau: f64,
     phys: &Physics,
     num: &Numerics,
@@ -384,7 +389,7 @@ fn step(
         v = map.expand(&sol);
         let mut added = false;
         for i in 0..x.len() {
-            if !contact[i] && x[i][1] + tau * v[i][1] < 0.0 {
+            if !contact[i] && x[i][1] + tau * v[i][1] < num.contact_gap_over_d * diameter {
                 contact[i] = true;
                 added = true;
             }
@@ -469,6 +474,15 @@ pub fn remesh_droplet(
             corner[e[2]] = true;
         }
     }
+    // boundary spacing: `elements_across` elements over the local thickness of the splat
+    // (height of the free surface above the substrate at that radius), between the minimum
+    // size and h; finer still at the contact line
+    let free: Vec<[f64; 2]> = mesh
+        .boundary
+        .iter()
+        .filter(|(e, s)| *s == Side::Surface && !(contact[e[0]] && contact[e[2]]))
+        .map(|(e, _)| mesh.x[e[0]])
+        .collect();
     let contact_line = mesh
         .x
         .iter()
@@ -476,9 +490,27 @@ pub fn remesh_droplet(
         .filter(|(_, c)| **c)
         .map(|(p, _)| p[0])
         .fold(0.0, f64::max);
+    let h_min = num.min_size_over_d * diameter;
+    let h0 = num.mesh_size_over_d * diameter;
+    let thickness_at = |r: f64| {
+        // the free surface above r: the highest free-surface point within h0 in r
+        free.iter()
+            .filter(|p| (p[0] - r).abs() <= h0)
+            .map(|p| p[1])
+            .fold(0.0, f64::max)
+            .max(h_min)
+    };
     let size = |r: f64, z: f64| {
-        let dist = (r - contact_line).hypot(z) / h;
-        h * (0.5 + 0.5 * (dist / 4.0).min(1.0))
+        let local = if z <= 1e-9 * diameter {
+            thickness_at(r)
+        } else {
+            thickness_at(r).min(2.0 * z.max(h_min))
+        };
+        let dist = (r - contact_line).hypot(z);
+        let near_line = h_min.max(0.5 * dist);
+        (local / num.elements_across)
+            .min(near_line)
+            .clamp(h_min, h0)
     };
     let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h).map_err(|e| e.to_string())?;
     let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
@@ -590,6 +622,17 @@ pub fn run(
                 .unwrap();
             eprintln!("t {:.4e} tau {tau:.3e} h_min {:.3e} vmax {vmax:.1} at ({:.3e}, {:.3e}) v=({:.1},{:.1}) contact {} vertex {} elements {} xi {:.4} ke {:.3e}", d.t, d.mesh.min_edge(), d.mesh.x[imax][0], d.mesh.x[imax][1], d.v[imax][0], d.v[imax][1], d.in_contact[imax], imax < d.mesh.vertices, d.mesh.tri.len(), spreading(&d, diameter).0, ke / ke0);
         }
+        if let Some(limit) = std::env::var("IMPACT_VMAX_FAIL")
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok())
+        {
+            if vmax > limit {
+                return Err(fail(
+                    format!("debug: |v| = {vmax:.1} m/s above IMPACT_VMAX_FAIL"),
+                    &d,
+                ));
+            }
+        }
         if tau < num.dt_min_s {
             if !remeshed_for_failure {
                 let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
@@ -610,7 +653,7 @@ pub fn run(
             ));
         }
         let mu = element_viscosity(&d, phys, isothermal);
-        match step(&d, tau, phys, num, &mu, &mut solver) {
+        match step(&d, diameter, tau, phys, num, &mu, &mut solver) {
             Ok((nd, e)) => {
                 budget.dissipated_J += e.dissipated;
                 budget.friction_J += e.friction;
@@ -688,6 +731,25 @@ pub fn run(
         frames: out_frames,
         droplet: d,
     })
+}
+
+/// Advances `steps` fixed steps of size `tau` without remeshing or a stop criterion (for
+/// verification of the step itself).
+pub fn advance(
+    mut d: Droplet,
+    diameter: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    tau: f64,
+    steps: usize,
+) -> Result<Droplet, String> {
+    let mut solver = CholeskySolver::default();
+    for _ in 0..steps {
+        let mu = element_viscosity(&d, phys, isothermal);
+        d = step(&d, diameter, tau, phys, num, &mu, &mut solver)?.0;
+    }
+    Ok(d)
 }
 
 /// Element pressures (Pa) of the droplet for a given viscosity field.
