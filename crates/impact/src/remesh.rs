@@ -64,19 +64,25 @@ impl Chain {
         self.samples.last().unwrap().1
     }
 
+    /// The point at arc length s, on the quadratic edge (ξ interpolated between samples).
     fn at(&self, s: f64) -> [f64; 2] {
         let i = self
             .samples
             .partition_point(|(_, si)| *si < s)
             .clamp(1, self.samples.len() - 1);
-        let (a, sa) = self.samples[i - 1];
-        let (b, sb) = self.samples[i];
+        let (sa, sb) = (self.samples[i - 1].1, self.samples[i].1);
         let w = if sb > sa {
             ((s - sa) / (sb - sa)).clamp(0.0, 1.0)
         } else {
             0.0
         };
-        [a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1])]
+        let (edge, xi_b) = self.params[i];
+        let xi_a = if self.params[i - 1].0 == edge {
+            self.params[i - 1].1
+        } else {
+            -1.0
+        };
+        edge_point(&self.edges[edge], xi_a + w * (xi_b - xi_a)).0
     }
 }
 
@@ -288,4 +294,71 @@ pub fn regenerate(
 ) -> Result<Mesh, MeshError> {
     let outline = resample_outline(mesh, is_corner, size);
     Mesh::from_outline(&outline, h)
+}
+
+/// L² projection of nodal fields of `old` onto the P2 space of `new`:
+/// `M_new u = ∫ N_new u_old dV`, the old field evaluated at the new quadrature points. It
+/// conserves ∫ u dV (momentum, for the velocity) and cannot increase ∫ u² dV (kinetic energy):
+/// the projection onto a subspace is a contraction, unlike nodal interpolation, which injects
+/// energy where the old field is steep.
+pub fn project(
+    old: &Mesh,
+    new: &Mesh,
+    fields: &[(&[f64], usize)],
+) -> Result<Vec<Vec<f64>>, String> {
+    use crate::fem::quadrature;
+    use crate::flow::element_nodes;
+    use crate::linsys::{Assembler, CholeskySolver, DofMap};
+    let locator = Locator::new(old);
+    let n = new.x.len();
+    // scalar mass matrix in the r slot of a DofMap with the z components fixed
+    let map = DofMap::new(n, |_, c| if c == 1 { Some(0.0) } else { None });
+    let mut asm = Assembler::new(&map, new.tri.len() * 78);
+    let columns: usize = fields.iter().map(|(_, s)| s).sum();
+    let mut rhs = vec![vec![0.0; n]; columns];
+    for t in &new.tri {
+        let qp = quadrature(&element_nodes(&new.x, t))
+            .map_err(|q| format!("inverted element at r = {:.3e}, z = {:.3e}", q.r, q.z))?;
+        let mut ke = [[0.0; 12]; 12];
+        for q in &qp {
+            let (e, xi, eta) = locator.locate(old, [q.r, q.z]);
+            let (no, _) = shape(xi, eta);
+            let tri_old = &old.tri[e];
+            let mut col = 0;
+            for (values, stride) in fields {
+                for c in 0..*stride {
+                    let u: f64 = (0..6)
+                        .map(|a| no[a] * values[tri_old[a] * stride + c])
+                        .sum();
+                    for a in 0..6 {
+                        rhs[col][t[a]] += q.n[a] * u * q.dv;
+                    }
+                    col += 1;
+                }
+            }
+            for a in 0..6 {
+                for b in 0..6 {
+                    ke[2 * a][2 * b] += q.n[a] * q.n[b] * q.dv;
+                }
+            }
+        }
+        asm.add_element(t, &ke, &[0.0; 12]);
+    }
+    let mut solver = CholeskySolver::default();
+    let mut out: Vec<Vec<f64>> = fields.iter().map(|(_, s)| vec![0.0; n * s]).collect();
+    let mut col = 0;
+    for (f, (_, stride)) in fields.iter().enumerate() {
+        for c in 0..*stride {
+            asm.rhs
+                .iter_mut()
+                .enumerate()
+                .for_each(|(i, r)| *r = rhs[col][i]);
+            let sol = solver.solve(&asm, 0).map_err(|e| e.0)?;
+            for i in 0..n {
+                out[f][i * stride + c] = sol[map.index[i][0].unwrap()];
+            }
+            col += 1;
+        }
+    }
+    Ok(out)
 }

@@ -100,6 +100,8 @@ pub struct EnergyBudget {
     pub contact_J: f64,
     /// Dissipation of backward Euler itself, ½|V^{n+1} − V^n|²_M per step.
     pub numerical_J: f64,
+    /// Kinetic energy lost (positive) or gained in the field transfers of remeshing.
+    pub remesh_J: f64,
 }
 
 impl EnergyBudget {
@@ -111,7 +113,8 @@ impl EnergyBudget {
             + self.dissipated_J
             + self.friction_J
             + self.contact_J
-            + self.numerical_J;
+            + self.numerical_J
+            + self.remesh_J;
         (start - end).abs() / self.initial_kinetic_J.max(f64::MIN_POSITIVE)
     }
 }
@@ -514,7 +517,11 @@ pub fn remesh_droplet(
     };
     let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h).map_err(|e| e.to_string())?;
     let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
-    let fields = remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)]);
+    let fields = if std::env::var_os("IMPACT_INTERPOLATE").is_some() {
+        remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])
+    } else {
+        remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])?
+    };
     let n = new_mesh.x.len();
     let eps = 1e-9 * diameter;
     let in_contact: Vec<bool> = new_mesh.x.iter().map(|p| p[1] <= eps).collect();
@@ -637,9 +644,12 @@ pub fn run(
             if !remeshed_for_failure {
                 let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
                     .map_err(|m| fail(m, &d))?;
+                let ke_before = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
                 d = nd;
                 remeshes += 1;
                 max_remesh_dv = max_remesh_dv.max(dv.abs());
+                ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                budget.remesh_J += ke_before - ke;
                 remeshed_for_failure = true;
                 tau_factor = 1.0;
                 continue;
@@ -679,9 +689,13 @@ pub fn run(
                 if touched_down || d.mesh.min_angle_deg() < num.remesh_angle_deg {
                     let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
                         .map_err(|m| fail(m, &d))?;
+                    let ke_before =
+                        kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
                     d = nd;
                     remeshes += 1;
                     max_remesh_dv = max_remesh_dv.max(dv.abs());
+                    ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                    budget.remesh_J += ke_before - ke;
                     ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
                     last_contact_vertices =
                         (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
@@ -702,9 +716,13 @@ pub fn run(
                     // regenerate the mesh instead of cutting the step further
                     let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
                         .map_err(|m| fail(m, &d))?;
+                    let ke_before =
+                        kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
                     d = nd;
                     remeshes += 1;
                     max_remesh_dv = max_remesh_dv.max(dv.abs());
+                    ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                    budget.remesh_J += ke_before - ke;
                     tau_factor = 1.0;
                 }
             }
