@@ -544,6 +544,30 @@ pub fn remesh_droplet(
         })?;
     }
     let mass = reference_mass(&new_mesh, density)?;
+    if std::env::var_os("IMPACT_DEBUG").is_some() {
+        let current = reference_mass(mesh, density)?;
+        let ke = |m: &[ElementMatrix], msh: &Mesh, v: &[[f64; 2]]| -> f64 {
+            msh.tri
+                .iter()
+                .zip(m)
+                .map(|(t, m)| 0.5 * quad_form(m, &local(v, t), &local(v, t)))
+                .sum()
+        };
+        let vnew: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                [
+                    if axis[i] { 0.0 } else { fields[0][2 * i] },
+                    fields[0][2 * i + 1],
+                ]
+            })
+            .collect();
+        eprintln!(
+            "remesh KE: reference mass {:.6e}, current-geometry mass {:.6e}, new {:.6e}",
+            ke(&d.mass, mesh, &d.v),
+            ke(&current, mesh, &d.v),
+            ke(&mass, &new_mesh, &vnew)
+        );
+    }
     let new = Droplet {
         mesh: new_mesh,
         v,

@@ -1,0 +1,275 @@
+//! `impact`: spreading of a droplet on a rigid substrate, one JSON line per particle.
+//!
+//! Sample runs:
+//! ```text
+//! impact --uniform-temperature-K 3400 --diameter-m 20e-6 --velocity-m-s 180 --isothermal
+//! flight --scene data/scenes/flight-offset-3.5mm.json | impact          # profile lines on stdin
+//! ```
+//! Heat conduction is not part of this stage yet: without `--isothermal` the viscosity follows
+//! the initial temperature field, frozen (the output's `model` says so).
+
+use clap::Parser;
+use impact::model::Physics;
+use impact::solver::{initial_droplet, run, Numerics, Outcome};
+use std::io::{BufRead, Write};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "impact",
+    version,
+    about = "Axisymmetric Lagrangian finite elements of a droplet hitting a rigid substrate; one JSON line per particle"
+)]
+struct Cli {
+    /// Uniform initial temperature (K); without it, flight profile lines are read on stdin.
+    #[arg(long = "uniform-temperature-K")]
+    uniform_temperature_k: Option<f64>,
+    /// Droplet diameter (m) (overrides the profile's).
+    #[arg(long = "diameter-m", allow_hyphen_values = true)]
+    diameter_m: Option<f64>,
+    /// Impact velocity (m/s) (overrides the profile's).
+    #[arg(long = "velocity-m-s", allow_hyphen_values = true)]
+    velocity_m_s: Option<f64>,
+    /// Viscosity μ(T_0) everywhere.
+    #[arg(long)]
+    isothermal: bool,
+    /// Substrate temperature T_∞ (K) (recorded; used by the thermal stage).
+    #[arg(long = "substrate-temperature-K", default_value_t = 1200.0)]
+    substrate_temperature_k: f64,
+    /// Substrate heat-transfer coefficient α_c (W/m²K) (recorded; used by the thermal stage).
+    #[arg(long = "alpha-c-W-m2K", default_value_t = 1e6)]
+    alpha_c: f64,
+    /// Gas temperature T_G (K) (recorded; used by the thermal stage).
+    #[arg(long = "gas-temperature-K", default_value_t = 1800.0)]
+    gas_temperature_k: f64,
+    /// Coulomb friction coefficient c_f.
+    #[arg(long, default_value_t = 0.2)]
+    friction: f64,
+    /// A of eq. (37) (mPa s).
+    #[arg(long = "viscosity-A", default_value_t = 9.70)]
+    viscosity_a: f64,
+    /// Surface tension (N/m).
+    #[arg(long = "surface-tension-N-m", default_value_t = 0.5)]
+    surface_tension: f64,
+    /// Initial element size as a fraction of the diameter.
+    #[arg(long = "mesh-size-over-d")]
+    mesh_size_over_d: Option<f64>,
+    /// Snapshots (nodes, elements, fields) to add to the output line.
+    #[arg(long, default_value_t = 0)]
+    frames: usize,
+}
+
+fn fail(msg: &str, code: i32) -> ! {
+    eprintln!("impact: {msg}");
+    std::process::exit(code)
+}
+
+fn check(field: &str, v: f64, lo: f64, hi: f64) {
+    if !(v.is_finite() && v >= lo && v <= hi) {
+        fail(
+            &format!(
+                "arguments: field `{field}` = {v}: accepted a finite number in [{lo:e}, {hi:e}]"
+            ),
+            2,
+        );
+    }
+}
+
+/// A particle to run: diameter, velocity, temperature as a function of distance from the centre.
+struct Particle {
+    diameter: f64,
+    velocity: f64,
+    radius_m: Vec<f64>,
+    temperature_k: Vec<f64>,
+    source: serde_json::Value,
+}
+
+impl Particle {
+    fn temperature_at(&self, rho: f64) -> f64 {
+        let r = &self.radius_m;
+        let t = &self.temperature_k;
+        if r.len() == 1 {
+            return t[0];
+        }
+        let x = rho.clamp(r[0], *r.last().unwrap());
+        let i = r.partition_point(|v| *v <= x).clamp(1, r.len() - 1);
+        let w = (x - r[i - 1]) / (r[i] - r[i - 1]);
+        t[i - 1] + w * (t[i] - t[i - 1])
+    }
+}
+
+fn particles(cli: &Cli) -> Vec<Particle> {
+    if let Some(t0) = cli.uniform_temperature_k {
+        check("uniform-temperature-K", t0, 300.0, 5000.0);
+        let d = cli.diameter_m.unwrap_or(20e-6);
+        return vec![Particle {
+            diameter: d,
+            velocity: cli.velocity_m_s.unwrap_or(180.0),
+            radius_m: vec![0.0],
+            temperature_k: vec![t0],
+            source: serde_json::json!({"uniform_temperature_K": t0}),
+        }];
+    }
+    let stdin = std::io::stdin();
+    let mut out = vec![];
+    for (k, line) in stdin.lock().lines().enumerate() {
+        let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), 1));
+        if line.trim().is_empty() {
+            continue;
+        }
+        let p: flight::profile::Profile = serde_json::from_str(&line).unwrap_or_else(|e| {
+            fail(
+                &format!("stdin line {}: not a flight profile ({e})", k + 1),
+                2,
+            )
+        });
+        if p.schema != flight::profile::PROFILE_SCHEMA {
+            fail(
+                &format!(
+                    "stdin line {}: field `schema` = {}: accepted \"{}\"",
+                    k + 1,
+                    p.schema,
+                    flight::profile::PROFILE_SCHEMA
+                ),
+                2,
+            );
+        }
+        let outer = p.radius_m.last().copied().unwrap_or(0.0);
+        if (outer - 0.5 * p.diameter_m).abs() > 1e-9 * p.diameter_m
+            || p.radius_m.len() != p.temperature_K.len()
+        {
+            fail(&format!("stdin line {}: field `radius_m` must run to diameter_m/2 with one temperature per node", k + 1), 2);
+        }
+        let velocity = cli
+            .velocity_m_s
+            .or(p.impact_velocity_m_s)
+            .unwrap_or_else(|| {
+                fail(
+                    &format!(
+                        "stdin line {}: no `impact_velocity_m_s`; give --velocity-m-s",
+                        k + 1
+                    ),
+                    2,
+                )
+            });
+        let scale = cli.diameter_m.map(|d| d / p.diameter_m).unwrap_or(1.0);
+        out.push(Particle {
+            diameter: p.diameter_m * scale,
+            velocity,
+            radius_m: p.radius_m.iter().map(|r| r * scale).collect(),
+            temperature_k: p.temperature_K.clone(),
+            source: serde_json::json!({"profile_line": k + 1, "melted_fraction": p.melted_fraction}),
+        });
+    }
+    if out.is_empty() {
+        fail(
+            "no --uniform-temperature-K and no profile lines on stdin",
+            2,
+        );
+    }
+    out
+}
+
+fn frames_json(o: &Outcome) -> serde_json::Value {
+    serde_json::Value::Array(
+        o.frames
+            .iter()
+            .map(|d| serde_json::json!({"t_s": d.t, "nodes_m": d.mesh.x, "triangles_p2": d.mesh.tri, "velocity_m_s": d.v, "temperature_K": d.temperature, "in_contact": d.in_contact}))
+            .collect(),
+    )
+}
+
+fn main() {
+    let cli = Cli::parse();
+    check("friction", cli.friction, 0.0, 100.0);
+    check("viscosity-A", cli.viscosity_a, 1e-3, 1e3);
+    check("surface-tension-N-m", cli.surface_tension, 0.0, 10.0);
+    check("alpha-c-W-m2K", cli.alpha_c, 0.0, 1e9);
+    if let Some(d) = cli.diameter_m {
+        check("diameter-m", d, 1e-6, 1e-3);
+    }
+    if let Some(v) = cli.velocity_m_s {
+        check("velocity-m-s", v, 1.0, 2000.0);
+    }
+    let phys = Physics {
+        friction: cli.friction,
+        viscosity_A_mPa_s: cli.viscosity_a,
+        surface_tension_N_m: cli.surface_tension,
+        ..Physics::default()
+    };
+    let mut num = Numerics::default();
+    if let Some(h) = cli.mesh_size_over_d {
+        check("mesh-size-over-d", h, 1e-3, 0.25);
+        num.mesh_size_over_d = h;
+    }
+    let command: Vec<String> = std::env::args().collect();
+    let mut code = 0;
+    let stdout = std::io::stdout();
+    for p in particles(&cli) {
+        let start = std::time::Instant::now();
+        let t0 = p.temperature_at(0.0);
+        let drop = initial_droplet(
+            p.diameter,
+            p.velocity,
+            &|r, z| p.temperature_at(r.hypot(z)),
+            phys.density_kg_m3,
+            &num,
+        )
+        .unwrap_or_else(|e| fail(&e, 3));
+        let isothermal = if cli.isothermal {
+            Some(p.temperature_at(0.5 * p.diameter))
+        } else {
+            None
+        };
+        let model = if cli.isothermal {
+            "fem-isothermal"
+        } else {
+            "fem-frozen-temperature (no heat conduction yet)"
+        };
+        let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
+        let elements = drop.mesh.tri.len();
+        let line = match run(drop, p.diameter, &phys, &num, isothermal, cli.frames) {
+            Ok(o) => serde_json::json!({
+                "schema": "splat.impact-result/1",
+                "model": model,
+                "diameter_m": p.diameter,
+                "velocity_m_s": p.velocity,
+                "reynolds": impact::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
+                "xi": o.xi,
+                "xi_contact": o.xi_contact,
+                "t_spread_s": o.t_spread_s,
+                "xi_history": o.xi_history.iter().step_by((o.xi_history.len() / 200).max(1)).collect::<Vec<_>>(),
+                "volume_rel_error": o.volume_rel_error,
+                "energy_budget": o.budget,
+                "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
+                "steps": o.steps,
+                "rejected_steps": o.rejected_steps,
+                "remeshes": o.remeshes,
+                "wall_s": start.elapsed().as_secs_f64(),
+                "elements": o.droplet.mesh.tri.len(),
+                "initial_elements": elements,
+                "frames": if cli.frames > 0 { frames_json(&o) } else { serde_json::Value::Null },
+                "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source,
+                    "physics": phys, "numerics": num, "substrate_temperature_K": cli.substrate_temperature_k, "alpha_c_W_m2K": cli.alpha_c, "gas_temperature_K": cli.gas_temperature_k},
+            }),
+            Err(f) => {
+                eprintln!(
+                    "impact: numerical failure: {} (last good state at t = {:.4e} s)",
+                    f.message, f.last_good.t
+                );
+                code = 3;
+                serde_json::json!({
+                    "schema": "splat.impact-result/1",
+                    "failed": f.message,
+                    "last_good_t_s": f.last_good.t,
+                    "xi_at_failure": impact::solver::spreading(&f.last_good, p.diameter).0,
+                    "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source},
+                })
+            }
+        };
+        let mut out = stdout.lock();
+        if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
+            std::process::exit(0); // reader closed the pipe
+        }
+    }
+    std::process::exit(code);
+}
