@@ -365,6 +365,7 @@ fn step(
     let mut k_n = vec![0.0; x.len()];
     let mut k_t = vec![0.0; x.len()];
     let mut iterations = 0;
+    let mut iterate: Option<Vec<[f64; 2]>> = None;
     loop {
         iterations += 1;
         let mut asm = Assembler {
@@ -382,9 +383,13 @@ fn step(
             asm.add_diagonal(i, 1, k_n[i]); // eq. (20)
             asm.add_load(i, 1, k_n[i] * target);
             if let Some(ir) = map.index[i][0] {
-                let vt = d.v[i][0].abs().max(1e-6);
+                // F_n and v_t of the previous iterate (of the previous step at the first)
+                let (fn_i, vt) = match &iterate {
+                    Some(vi) => (k_n[i] * (target - vi[i][1]), vi[i][0].abs().max(1e-6)),
+                    None => (d.contact_force[i], d.v[i][0].abs().max(1e-6)),
+                };
                 let kmax = num.sticking_factor * num.contact_factor * diag[ir];
-                k_t[i] = (phys.friction * d.contact_force[i].abs() / vt).min(kmax); // eq. (21)-(22)
+                k_t[i] = (phys.friction * fn_i.abs() / vt).min(kmax); // eq. (21)-(22)
                 asm.add_diagonal(i, 0, k_t[i]);
             }
         }
@@ -397,7 +402,15 @@ fn step(
                 added = true;
             }
         }
-        if !added || iterations > 8 {
+        // iterate the regularised friction on the current normal forces until k_t settles
+        let friction_settled = phys.friction == 0.0
+            || iterate.as_ref().is_some_and(|vi: &Vec<[f64; 2]>| {
+                (0..x.len())
+                    .filter(|&i| contact[i])
+                    .all(|i| (v[i][0] - vi[i][0]).abs() <= 1e-2 * v[i][0].abs().max(1e-2))
+            });
+        iterate = Some(v.clone());
+        if (!added && friction_settled) || iterations >= 4 {
             break;
         }
     }
