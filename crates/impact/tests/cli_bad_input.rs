@@ -58,3 +58,28 @@ fn malformed_profile_lines_are_refused() {
     assert_refused(&[], "{\"not\": \"a profile\"}\n", "stdin line 1");
     assert_refused(&[], "", "no --uniform-temperature-K");
 }
+
+/// A run that cannot finish (here: a step budget too small for the spreading) stops with exit
+/// code 3, says why on stderr, and its line carries the failure and the last good time instead
+/// of a spreading degree — never a plausible ξ.
+#[test]
+fn unfinished_run_exits_3_with_the_last_good_state_and_no_xi() {
+    let (code, out, err) = impact(
+        &[
+            "--uniform-temperature-K",
+            "3400",
+            "--isothermal",
+            "--mesh-size-over-d",
+            "0.125",
+            "--max-steps",
+            "20",
+        ],
+        "",
+    );
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("numerical failure"), "{err}");
+    let line: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert!(line.get("xi").is_none(), "{line}");
+    assert!(line["failed"].as_str().unwrap().contains("20 steps"));
+    assert!(line["last_good_t_s"].as_f64().unwrap() > 0.0);
+}

@@ -53,6 +53,10 @@ struct Cli {
     /// Initial element size as a fraction of the diameter.
     #[arg(long = "mesh-size-over-d")]
     mesh_size_over_d: Option<f64>,
+    /// Step budget: a run that has not finished spreading after this many steps stops with
+    /// exit code 3 and its last good state.
+    #[arg(long = "max-steps")]
+    max_steps: Option<usize>,
     /// Snapshots (nodes, elements, fields) to add to the output line.
     #[arg(long, default_value_t = 0)]
     frames: usize,
@@ -200,6 +204,9 @@ fn main() {
     if let Some(h) = cli.mesh_size_over_d {
         check("mesh-size-over-d", h, 1e-3, 0.25);
         num.mesh_size_over_d = h;
+    }
+    if let Some(n) = cli.max_steps {
+        num.max_steps = n;
     }
     let command: Vec<String> = std::env::args().collect();
     let mut code = 0;
