@@ -21,7 +21,7 @@ pub struct QuadPoint {
 }
 
 /// Dunavant's 7-point rule: (ξ, η, weight) with weights summing to ½ (the reference area).
-const RULE7: [(f64, f64, f64); 7] = {
+pub const RULE7: [(f64, f64, f64); 7] = {
     const A1: f64 = 0.059_715_871_789_770;
     const B1: f64 = 0.470_142_064_105_115;
     const W1: f64 = 0.132_394_152_788_506 / 2.0;

@@ -362,3 +362,9 @@ pub fn project(
     }
     Ok(out)
 }
+
+/// Element and reference coordinates (ξ, η) of each point in the old mesh.
+pub fn locate_points(old: &Mesh, points: &[[f64; 2]]) -> Vec<(usize, f64, f64)> {
+    let locator = Locator::new(old);
+    points.iter().map(|p| locator.locate(old, *p)).collect()
+}

@@ -24,7 +24,7 @@
 //! The run ends when the kinetic energy is below `kinetic_stop` of its initial value.
 
 use crate::flow::{
-    element_nodes, element_pressure, mass_matrix, penalty_divergence, viscous_matrix, ElementMatrix,
+    element_nodes, element_pressure, penalty_divergence, viscous_matrix, ElementMatrix,
 };
 use crate::linsys::{Assembler, CholeskySolver, DofMap};
 use crate::mesh::{Mesh, Outline, Side};
@@ -136,18 +136,45 @@ pub struct Droplet {
     /// conserved node by node in the Lagrangian motion, so M does not follow the deformed
     /// volume (which the P0 penalty keeps only in the element mean).
     pub mass: Vec<ElementMatrix>,
+    /// Mass per reference volume at each element's quadrature points (kg/m³), and the
+    /// reference volume weights: ρ_q dV_q is the (conserved) mass the point carries. Remeshing
+    /// resets it to the uniform density on the new mesh.
+    pub density_q: Vec<[f64; 7]>,
+    pub ref_dv: Vec<[f64; 7]>,
 }
 
-/// Consistent element mass matrices of a mesh at its current positions.
+/// Element mass matrices Σ_q ρ_q N_a N_b dV_q at the mesh's current positions, with the
+/// reference volume weights.
+pub fn mass_with_density(
+    mesh: &Mesh,
+    density_q: &[[f64; 7]],
+) -> Result<(Vec<ElementMatrix>, Vec<[f64; 7]>), String> {
+    let mut masses = Vec::with_capacity(mesh.tri.len());
+    let mut dvs = Vec::with_capacity(mesh.tri.len());
+    for (t, rho) in mesh.tri.iter().zip(density_q) {
+        let qp = crate::fem::quadrature(&element_nodes(&mesh.x, t))
+            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let mut m = [[0.0; 12]; 12];
+        let mut dv = [0.0; 7];
+        for (k, q) in qp.iter().enumerate() {
+            dv[k] = q.dv;
+            for a in 0..6 {
+                for b in 0..6 {
+                    let w = rho[k] * q.n[a] * q.n[b] * q.dv;
+                    m[2 * a][2 * b] += w;
+                    m[2 * a + 1][2 * b + 1] += w;
+                }
+            }
+        }
+        masses.push(m);
+        dvs.push(dv);
+    }
+    Ok((masses, dvs))
+}
+
+/// Uniform-density mass matrices (the initial state); see [`mass_with_density`].
 pub fn reference_mass(mesh: &Mesh, density: f64) -> Result<Vec<ElementMatrix>, String> {
-    mesh.tri
-        .iter()
-        .map(|t| {
-            crate::fem::quadrature(&element_nodes(&mesh.x, t))
-                .map(|qp| mass_matrix(&qp, density))
-                .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))
-        })
-        .collect()
+    Ok(mass_with_density(mesh, &vec![[density; 7]; mesh.tri.len()])?.0)
 }
 
 /// Why a run stopped without finishing.
@@ -203,7 +230,8 @@ pub fn initial_droplet(
         .iter()
         .map(|p| temperature(p[0], p[1] - radius))
         .collect();
-    let mass = reference_mass(&mesh, density)?;
+    let density_q = vec![[density; 7]; mesh.tri.len()];
+    let (mass, ref_dv) = mass_with_density(&mesh, &density_q)?;
     Ok(Droplet {
         v: vec![[0.0, -speed]; n],
         temperature,
@@ -213,6 +241,8 @@ pub fn initial_droplet(
         t: 0.0,
         topology: 0,
         mass,
+        density_q,
+        ref_dv,
     })
 }
 
@@ -556,9 +586,13 @@ pub fn remesh_droplet(
             )
         })?;
     }
-    let mass = reference_mass(&new_mesh, density)?;
+    // uniform density on the new mesh: carrying the effective density ρ dV_ref/dV over was
+    // tried and fails (the P0 penalty lets quadrature-point volumes drift by tens of per cent
+    // within an element near the contact, so the carried field is not a density)
+    let density_q = vec![[density; 7]; new_mesh.tri.len()];
+    let (mass, ref_dv) = mass_with_density(&new_mesh, &density_q)?;
     if std::env::var_os("IMPACT_DEBUG").is_some() {
-        let current = reference_mass(mesh, density)?;
+        let current = reference_mass(mesh, 5550.0)?;
         let ke = |m: &[ElementMatrix], msh: &Mesh, v: &[[f64; 2]]| -> f64 {
             msh.tri
                 .iter()
@@ -590,6 +624,8 @@ pub fn remesh_droplet(
         t: d.t,
         topology: d.topology + 1,
         mass,
+        density_q,
+        ref_dv,
     };
     let change = (volume(&new.mesh) - volume(&d.mesh)) / volume(&d.mesh);
     Ok((new, change))

@@ -47,7 +47,7 @@ fn l2_oscillation_has_lambs_frequency_and_damping() {
         *p = [r * s, zc + z * s];
     }
     d.in_contact.iter_mut().for_each(|c| *c = false);
-    d.mass = impact::solver::reference_mass(&d.mesh, phys.density_kg_m3).unwrap();
+    (d.mass, d.ref_dv) = impact::solver::mass_with_density(&d.mesh, &d.density_q).unwrap();
     let omega = (8.0 * phys.surface_tension_N_m / (phys.density_kg_m3 * radius.powi(3))).sqrt();
     let gamma = 5.0 * mu / phys.density_kg_m3 / radius.powi(2);
     let tau = 1e-8;
