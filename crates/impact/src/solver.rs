@@ -73,7 +73,7 @@ impl Default for Numerics {
             elements_across: 4.0,
             penalty_factor: 1e7,
             contact_factor: 1e4,
-            contact_gap_over_d: 1e-3,
+            contact_gap_over_d: 2e-4,
             sticking_factor: 1.0,
             courant: 0.2,
             dt_max_s: 5e-9,
