@@ -63,6 +63,12 @@ pub struct Numerics {
     pub max_steps: usize,
     /// Give up after this physical time (s).
     pub t_max_s: f64,
+    /// Regenerate the mesh whenever a vertex touches down (besides the angle criterion).
+    pub remesh_on_touchdown: bool,
+    /// Carry fields by L² projection (true) or nodal interpolation (false) when remeshing.
+    pub transfer_by_projection: bool,
+    /// Log steps and rejections on stderr.
+    pub trace: bool,
 }
 
 impl Default for Numerics {
@@ -82,6 +88,9 @@ impl Default for Numerics {
             remesh_angle_deg: 15.0,
             max_steps: 200_000,
             t_max_s: 20e-6,
+            remesh_on_touchdown: true,
+            transfer_by_projection: true,
+            trace: false,
         }
     }
 }
@@ -560,7 +569,7 @@ pub fn remesh_droplet(
     };
     let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h).map_err(|e| e.to_string())?;
     let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
-    let fields = if std::env::var_os("IMPACT_INTERPOLATE").is_some() {
+    let fields = if !num.transfer_by_projection {
         remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])
     } else {
         remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])?
@@ -591,30 +600,6 @@ pub fn remesh_droplet(
     // within an element near the contact, so the carried field is not a density)
     let density_q = vec![[density; 7]; new_mesh.tri.len()];
     let (mass, ref_dv) = mass_with_density(&new_mesh, &density_q)?;
-    if std::env::var_os("IMPACT_DEBUG").is_some() {
-        let current = reference_mass(mesh, 5550.0)?;
-        let ke = |m: &[ElementMatrix], msh: &Mesh, v: &[[f64; 2]]| -> f64 {
-            msh.tri
-                .iter()
-                .zip(m)
-                .map(|(t, m)| 0.5 * quad_form(m, &local(v, t), &local(v, t)))
-                .sum()
-        };
-        let vnew: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                [
-                    if axis[i] { 0.0 } else { fields[0][2 * i] },
-                    fields[0][2 * i + 1],
-                ]
-            })
-            .collect();
-        eprintln!(
-            "remesh KE: reference mass {:.6e}, current-geometry mass {:.6e}, new {:.6e}",
-            ke(&d.mass, mesh, &d.v),
-            ke(&current, mesh, &d.v),
-            ke(&mass, &new_mesh, &vnew)
-        );
-    }
     let new = Droplet {
         mesh: new_mesh,
         v,
@@ -692,7 +677,7 @@ pub fn run(
         }
         let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(1e-12, f64::max);
         let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * tau_factor;
-        if std::env::var_os("IMPACT_DEBUG").is_some() && (steps % 20 == 0 || tau < 1e-12) {
+        if num.trace && (steps % 20 == 0 || tau < 1e-12) {
             let imax = (0..d.v.len())
                 .max_by(|&a, &b| {
                     d.v[a][0]
@@ -701,17 +686,6 @@ pub fn run(
                 })
                 .unwrap();
             eprintln!("t {:.4e} tau {tau:.3e} h_min {:.3e} vmax {vmax:.1} at ({:.3e}, {:.3e}) v=({:.1},{:.1}) contact {} vertex {} elements {} xi {:.4} ke {:.3e}", d.t, d.mesh.min_edge(), d.mesh.x[imax][0], d.mesh.x[imax][1], d.v[imax][0], d.v[imax][1], d.in_contact[imax], imax < d.mesh.vertices, d.mesh.tri.len(), spreading(&d, diameter).0, ke / ke0);
-        }
-        if let Some(limit) = std::env::var("IMPACT_VMAX_FAIL")
-            .ok()
-            .and_then(|v| v.parse::<f64>().ok())
-        {
-            if vmax > limit {
-                return Err(fail(
-                    format!("debug: |v| = {vmax:.1} m/s above IMPACT_VMAX_FAIL"),
-                    &d,
-                ));
-            }
         }
         if tau < num.dt_min_s {
             if !remeshed_for_failure {
@@ -756,8 +730,8 @@ pub fn run(
                 }
                 history.push([d.t, spreading(&d, diameter).0]);
                 let contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
-                let touched_down = contact_vertices > last_contact_vertices
-                    && std::env::var_os("NO_TOUCHDOWN_REMESH").is_none();
+                let touched_down =
+                    contact_vertices > last_contact_vertices && num.remesh_on_touchdown;
                 last_contact_vertices = contact_vertices;
                 if touched_down || d.mesh.min_angle_deg() < num.remesh_angle_deg {
                     let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
@@ -775,7 +749,7 @@ pub fn run(
                 }
             }
             Err(message) => {
-                if std::env::var_os("IMPACT_DEBUG").is_some() {
+                if num.trace {
                     eprintln!(
                         "step rejected at t = {:.4e} s, τ = {tau:.3e} s: {message}",
                         d.t
