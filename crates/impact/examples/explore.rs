@@ -27,6 +27,9 @@ fn main() {
     num.trace = std::env::var_os("IMPACT_DEBUG").is_some();
     num.remesh_on_touchdown = std::env::var_os("NO_TOUCHDOWN_REMESH").is_none();
     num.transfer_by_projection = std::env::var_os("IMPACT_INTERPOLATE").is_none();
+    if let Ok(f) = std::env::var("CONTACT_ITERATIONS") {
+        num.max_contact_iterations = f.parse().unwrap();
+    }
     if let Ok(f) = std::env::var("REMESH_ANGLE") {
         num.remesh_angle_deg = f.parse().unwrap();
     }

@@ -63,6 +63,8 @@ pub struct Numerics {
     pub max_steps: usize,
     /// Give up after this physical time (s).
     pub t_max_s: f64,
+    /// Solves per step for the contact set and the friction iteration (at least 1).
+    pub max_contact_iterations: usize,
     /// Regenerate the mesh whenever a vertex touches down (besides the angle criterion).
     pub remesh_on_touchdown: bool,
     /// Carry fields by L² projection (true) or nodal interpolation (false) when remeshing.
@@ -88,6 +90,7 @@ impl Default for Numerics {
             remesh_angle_deg: 15.0,
             max_steps: 200_000,
             t_max_s: 20e-6,
+            max_contact_iterations: 2,
             remesh_on_touchdown: true,
             transfer_by_projection: true,
             trace: false,
@@ -449,7 +452,7 @@ fn step(
                     .all(|i| (v[i][0] - vi[i][0]).abs() <= 1e-2 * v[i][0].abs().max(1e-2))
             });
         iterate = Some(v.clone());
-        if (!added && friction_settled) || iterations >= 4 {
+        if (!added && friction_settled) || iterations >= num.max_contact_iterations {
             break;
         }
     }

@@ -251,6 +251,7 @@ fn main() {
                 "steps": o.steps,
                 "rejected_steps": o.rejected_steps,
                 "remeshes": o.remeshes,
+                "factorizations": o.factorizations,
                 "wall_s": start.elapsed().as_secs_f64(),
                 "elements": o.droplet.mesh.tri.len(),
                 "initial_elements": elements,
