@@ -1,0 +1,18 @@
+//! Wall time of the reference impact (n = 1 of Table III, isothermal, sticking contact) to the
+//! end of spreading, at the default numerics: `cargo bench -p impact --bench reference_impact`.
+//! Three samples of one run each (a run is several seconds); quote the median.
+
+use impact::model::Physics;
+use impact::solver::{initial_droplet, run, Numerics};
+
+fn main() {
+    divan::main();
+}
+
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn reference_case_to_end_of_spreading() -> f64 {
+    let num = Numerics::default();
+    let phys = Physics { friction: 10.0, ..Physics::default() };
+    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
+    run(d, 20e-6, &phys, &num, Some(3400.0), 0).map_err(|f| f.message).unwrap().xi
+}
