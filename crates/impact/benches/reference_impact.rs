@@ -12,7 +12,13 @@ fn main() {
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn reference_case_to_end_of_spreading() -> f64 {
     let num = Numerics::default();
-    let phys = Physics { friction: 10.0, ..Physics::default() };
+    let phys = Physics {
+        friction: 10.0,
+        ..Physics::default()
+    };
     let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    run(d, 20e-6, &phys, &num, Some(3400.0), 0).map_err(|f| f.message).unwrap().xi
+    run(d, 20e-6, &phys, &num, Some(3400.0), 0)
+        .map_err(|f| f.message)
+        .unwrap()
+        .xi
 }

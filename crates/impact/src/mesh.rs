@@ -150,8 +150,18 @@ impl Mesh {
             .map(|p| Point2::new(p[0], p[1]))
             .collect();
         let edges: Vec<[usize; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
-        let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(pts, edges)
+        // a self-intersecting outline (a rim folding onto the splat, a sheet touching itself)
+        // is reported, not triangulated (spade's plain bulk load panics on it)
+        let mut conflicts = vec![];
+        let mut cdt =
+            ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(pts, edges, |e| {
+                conflicts.push(e)
+            })
             .map_err(|e| MeshError(format!("{e:?}")))?;
+        if let Some(e) = conflicts.first() {
+            let p = outline.points[e[0].min(n - 1)];
+            return Err(MeshError(format!("the boundary intersects itself near r = {:.3e} m, z = {:.3e} m ({} crossing segments)", p[0], p[1], conflicts.len())));
+        }
         let area = 0.5 * 3f64.sqrt() / 2.0 * h * h * 1.3;
         let result = cdt.refine(
             RefinementParameters::new()
@@ -304,6 +314,23 @@ impl Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn self_intersecting_outline_is_an_error_not_a_panic() {
+        // a bow tie: (0,0) → (1,1) → (1,0) → (0,1) crosses itself
+        let pts = vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
+        let mids = (0..4).map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % 4]);
+            [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+        });
+        let o = Outline {
+            midpoints: mids.collect(),
+            sides: vec![Side::Surface; 4],
+            points: pts,
+        };
+        let e = Mesh::from_outline(&o, 0.2).unwrap_err();
+        assert!(e.0.contains("intersects itself"), "{}", e.0);
+    }
 
     #[test]
     fn sphere_mesh_is_valid_and_its_outline_encloses_the_sphere_volume() {
