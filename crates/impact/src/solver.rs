@@ -3,25 +3,31 @@
 //! Implicit step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1: backward Euler on the
 //! velocity, positions updated with the new velocity), assembled on the geometry of the start
 //! of the step (the iteration of eq. (18)-(19) with the gradient (19) reduces to one linear solve
-//! per contact iterate because the penalty viscous operator is linear in v):
+//! per contact/friction iterate because the penalty viscous operator is linear in v):
 //!
 //! ```text
 //! (M/τ + D̄(μ) + τ S_σ + K) V^{n+1} = M V^n/τ + F_σ(X^n) + K V_target      X^{n+1} = X^n + τ V^{n+1}
 //! ```
 //!
-//! with M the consistent mass, D̄ the viscous + penalty matrix (`flow`), S_σ, F_σ the
-//! semi-implicit surface tension (`surface`) and K the diagonal contact hypermatrix of eq. (23):
+//! with M the consistent mass of the mesh's reference configuration (Lagrangian: mass moves with
+//! the nodes; evaluating it on the deformed geometry made the near-axis nodes unstable), D̄ the
+//! viscous + penalty matrix (`flow`), S_σ, F_σ the semi-implicit surface tension (`surface`) and
+//! K the diagonal contact hypermatrix of eq. (23):
 //! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target =
-//!   −z^n/τ (lands the node on z = 0); a node joins when its new position would cross z = 0;
-//!   k_n is `contact_factor` times the node's diagonal of the rest of the matrix (tied to the
-//!   local stiffness, NUMERICS.md);
+//!   −z^n/τ (lands the node on z = 0); a node joins when its new position would come within
+//!   `contact_gap_over_d`·d of z = 0 (no air film is modelled); k_n is `contact_factor` times the
+//!   node's diagonal of the rest of the matrix (tied to the local stiffness, NUMERICS.md);
 //! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
-//!   k_max)`, with F_n, v_r of the previous step (lagged), k_max = `sticking_factor` k_n.
+//!   k_max)`, k_max = `sticking_factor` k_n, with F_n and v_r of the previous iterate of the same
+//!   step (of the previous step at the first); `max_contact_iterations` solves per step cover the
+//!   growth of the contact set and this fixed point.
 //!
-//! Step size `τ = min(C h_min/|v|_max, τ_max)`; an inverted element or a failed solve halves it;
-//! below τ_min the mesh is regenerated once, and if that does not help the run stops with the
-//! last good state. The mesh is regenerated when its minimum angle falls below `remesh_angle_deg`.
-//! The run ends when the kinetic energy is below `kinetic_stop` of its initial value.
+//! Step size `τ = min(C h_min/|v|_max, τ_max)`; an inverted element or a failed solve halves it,
+//! three failures in a row regenerate the mesh; below τ_min the mesh is regenerated once more and
+//! then the run stops with the last good state. The mesh is regenerated (`remesh`) when its
+//! minimum angle falls below `remesh_angle_deg` or a vertex touches down; velocity and
+//! temperature are carried by L² projection. The run ends when the kinetic energy is below
+//! `kinetic_stop` of its initial value.
 
 use crate::flow::{
     element_nodes, element_pressure, penalty_divergence, viscous_matrix, ElementMatrix,
