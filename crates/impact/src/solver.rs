@@ -625,6 +625,33 @@ pub fn remesh_droplet(
     Ok((new, change))
 }
 
+/// What remeshing did over a run.
+#[derive(Default)]
+struct RemeshLog {
+    count: usize,
+    max_volume_change: f64,
+    /// Kinetic energy before minus after, summed (J).
+    kinetic_lost_J: f64,
+}
+
+/// Remeshes and books the count, the volume change and the kinetic energy the transfer
+/// changed; returns the new droplet and its kinetic energy.
+fn remesh_accounted(
+    d: &Droplet,
+    diameter: f64,
+    density: f64,
+    num: &Numerics,
+    log: &mut RemeshLog,
+) -> Result<(Droplet, f64), String> {
+    let ke_before = kinetic_energy(d, density)?;
+    let (new, dv) = remesh_droplet(d, diameter, density, num)?;
+    let ke_after = kinetic_energy(&new, density)?;
+    log.count += 1;
+    log.max_volume_change = log.max_volume_change.max(dv.abs());
+    log.kinetic_lost_J += ke_before - ke_after;
+    Ok((new, ke_after))
+}
+
 /// Spreading degree 2 max r / d and contact diameter ratio.
 pub fn spreading(d: &Droplet, diameter: f64) -> (f64, f64) {
     let rmax = d.mesh.x.iter().map(|p| p[0]).fold(0.0, f64::max);
@@ -668,8 +695,8 @@ pub fn run(
     };
     let mut next_frame = 0.0;
     let mut out_frames = vec![];
-    let (mut steps, mut rejected, mut remeshes) = (0, 0, 0);
-    let mut max_remesh_dv = 0.0f64;
+    let (mut steps, mut rejected) = (0, 0);
+    let mut remesh_log = RemeshLog::default();
     let mut history = vec![[0.0, spreading(&d, diameter).0]];
     let mut tau_factor = 1.0f64;
     let mut ke = ke0;
@@ -698,14 +725,8 @@ pub fn run(
         }
         if tau < num.dt_min_s {
             if !remeshed_for_failure {
-                let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
+                (d, ke) = remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
                     .map_err(|m| fail(m, &d))?;
-                let ke_before = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
-                d = nd;
-                remeshes += 1;
-                max_remesh_dv = max_remesh_dv.max(dv.abs());
-                ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
-                budget.remesh_J += ke_before - ke;
                 remeshed_for_failure = true;
                 tau_factor = 1.0;
                 continue;
@@ -743,16 +764,9 @@ pub fn run(
                     contact_vertices > last_contact_vertices && num.remesh_on_touchdown;
                 last_contact_vertices = contact_vertices;
                 if touched_down || d.mesh.min_angle_deg() < num.remesh_angle_deg {
-                    let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
-                        .map_err(|m| fail(m, &d))?;
-                    let ke_before =
-                        kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
-                    d = nd;
-                    remeshes += 1;
-                    max_remesh_dv = max_remesh_dv.max(dv.abs());
-                    ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
-                    budget.remesh_J += ke_before - ke;
-                    ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                    (d, ke) =
+                        remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
+                            .map_err(|m| fail(m, &d))?;
                     last_contact_vertices =
                         (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
                 }
@@ -770,20 +784,15 @@ pub fn run(
                 if consecutive_rejections == 3 {
                     // a failing step usually means a degenerating element at the contact line:
                     // regenerate the mesh instead of cutting the step further
-                    let (nd, dv) = remesh_droplet(&d, diameter, phys.density_kg_m3, num)
-                        .map_err(|m| fail(m, &d))?;
-                    let ke_before =
-                        kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
-                    d = nd;
-                    remeshes += 1;
-                    max_remesh_dv = max_remesh_dv.max(dv.abs());
-                    ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
-                    budget.remesh_J += ke_before - ke;
+                    (d, ke) =
+                        remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
+                            .map_err(|m| fail(m, &d))?;
                     tau_factor = 1.0;
                 }
             }
         }
     }
+    budget.remesh_J = remesh_log.kinetic_lost_J;
     budget.kinetic_J = ke;
     budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
     let (xi, xi_contact) = spreading(&d, diameter);
@@ -796,11 +805,11 @@ pub fn run(
         xi_history: history,
         volume_initial_m3: v0,
         volume_rel_error: (vol - v0) / v0,
-        max_remesh_volume_change: max_remesh_dv,
+        max_remesh_volume_change: remesh_log.max_volume_change,
         budget,
         steps,
         rejected_steps: rejected,
-        remeshes,
+        remeshes: remesh_log.count,
         factorizations: solver.numeric_count,
         frames: out_frames,
         droplet: d,
