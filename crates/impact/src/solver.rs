@@ -71,6 +71,10 @@ pub struct Numerics {
     pub t_max_s: f64,
     /// Solves per step for the contact set and the friction iteration (at least 1).
     pub max_contact_iterations: usize,
+    /// Stop when the step stays below this fraction of the first step …
+    pub stall_fraction: f64,
+    /// … for more than this many consecutive steps.
+    pub stall_steps: usize,
     /// Regenerate the mesh whenever a vertex touches down (besides the angle criterion).
     pub remesh_on_touchdown: bool,
     /// Carry fields by L² projection (true) or nodal interpolation (false) when remeshing.
@@ -97,6 +101,8 @@ impl Default for Numerics {
             max_steps: 200_000,
             t_max_s: 20e-6,
             max_contact_iterations: 2,
+            stall_fraction: 1e-3,
+            stall_steps: 200,
             remesh_on_touchdown: true,
             transfer_by_projection: true,
             trace: false,
@@ -697,6 +703,8 @@ pub fn run(
     let mut out_frames = vec![];
     let (mut steps, mut rejected) = (0, 0);
     let mut remesh_log = RemeshLog::default();
+    let mut first_tau: Option<f64> = None;
+    let mut stalled_steps = 0usize;
     let mut history = vec![[0.0, spreading(&d, diameter).0]];
     let mut tau_factor = 1.0f64;
     let mut ke = ke0;
@@ -713,6 +721,23 @@ pub fn run(
         }
         let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(1e-12, f64::max);
         let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * tau_factor;
+        // stall: a step that stays far below the first one means an unresolved thin feature
+        // (an ejecta sheet at the contact line); stop instead of crawling on
+        let tau_first = *first_tau.get_or_insert(tau);
+        stalled_steps = if tau < num.stall_fraction * tau_first {
+            stalled_steps + 1
+        } else {
+            0
+        };
+        if stalled_steps > num.stall_steps {
+            return Err(fail(
+                format!(
+                    "time step stalled below {:.1e} of the first one ({tau:.2e} s) for {} steps at t = {:.4e} s: an unresolved thin feature, likely an ejecta sheet at the contact line (ξ = {:.3})",
+                    num.stall_fraction, num.stall_steps, d.t, spreading(&d, diameter).0
+                ),
+                &d,
+            ));
+        }
         if num.trace && (steps % 20 == 0 || tau < 1e-12) {
             let imax = (0..d.v.len())
                 .max_by(|&a, &b| {
