@@ -104,7 +104,7 @@ fn main() {
 
 fn real_main(cli: Cli) -> Result<(), Error> {
     if let Some(Command::Study { out, quick }) = &cli.command {
-        return flight_study::run_study(out, *quick);
+        return flight::study::run_study(out, *quick);
     }
     let command: Vec<String> = std::env::args().collect();
     let table = PlasmaTable::ar_h2();
@@ -300,9 +300,7 @@ fn write_history(case: &Case, table: &PlasmaTable, path: &Path) -> Result<(), Er
             .history
         }
     };
-    flight_study::write_atomic(path, history.to_csv().as_bytes())
+    flight::study::write_atomic(path, history.to_csv().as_bytes())
 }
-
-mod flight_study {
-    pub use flight::study::{run_study, write_atomic};
+;
 }
