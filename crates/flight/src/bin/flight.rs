@@ -302,5 +302,3 @@ fn write_history(case: &Case, table: &PlasmaTable, path: &Path) -> Result<(), Er
     };
     flight::study::write_atomic(path, history.to_csv().as_bytes())
 }
-;
-}
