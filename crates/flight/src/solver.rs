@@ -211,6 +211,8 @@ pub struct Problem<'a> {
     pub surface: &'a SurfaceCondition,
     pub method: Method,
     pub settings: Settings,
+    /// Face conductances G_{i+1/2} = λ r_{i+1/2}² / (r_{i+1} − r_i) (W/(K sr)), computed once.
+    conductance: Vec<f64>,
 }
 
 impl<'a> Problem<'a> {
@@ -223,12 +225,20 @@ impl<'a> Problem<'a> {
     ) -> Result<Problem<'a>> {
         settings.validate("settings")?;
         method.check_material(material, "material")?;
+        let grid = SphereGrid::new(radius_m, settings.cells, settings.grading);
+        let conductance = grid
+            .face_area
+            .iter()
+            .zip(&grid.spacing)
+            .map(|(a, h)| material.conductivity_W_mK * a / h)
+            .collect();
         Ok(Problem {
             material,
-            grid: SphereGrid::new(radius_m, settings.cells, settings.grading),
+            grid,
             surface,
             method,
             settings,
+            conductance,
         })
     }
 
@@ -242,10 +252,8 @@ impl<'a> Problem<'a> {
         flows: &mut [f64],
     ) -> (SurfaceFlux, f64) {
         let g = &self.grid;
-        let lambda = self.material.conductivity_W_mK;
         flows.iter_mut().for_each(|f| *f = 0.0);
-        for j in 0..g.spacing.len() {
-            let conductance = lambda * g.face_area[j] / g.spacing[j];
+        for (j, conductance) in self.conductance.iter().enumerate() {
             let q = conductance * (temp[j + 1] - temp[j]);
             flows[j] += q; // conduction in from the outer neighbour
             flows[j + 1] -= q; // and out of it
@@ -279,7 +287,6 @@ impl<'a> Problem<'a> {
         let g = &self.grid;
         let m = self.material;
         let theta = self.settings.theta;
-        let lambda = m.conductivity_W_mK;
         let n = x.len() - 1;
         let mut norm = 0.0f64;
         for i in 0..=n {
@@ -299,16 +306,8 @@ impl<'a> Problem<'a> {
             };
             norm = norm.max(r.abs() / scale);
             lin.rhs[i] = -r;
-            let g_in = if i > 0 {
-                lambda * g.face_area[i - 1] / g.spacing[i - 1]
-            } else {
-                0.0
-            };
-            let g_out = if i < n {
-                lambda * g.face_area[i] / g.spacing[i]
-            } else {
-                0.0
-            };
+            let g_in = if i > 0 { self.conductance[i - 1] } else { 0.0 };
+            let g_out = if i < n { self.conductance[i] } else { 0.0 };
             let mut d_flow = -g_in - g_out;
             if i == n {
                 d_flow += d_surface;
