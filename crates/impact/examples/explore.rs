@@ -12,30 +12,24 @@ fn main() {
         num.max_steps = s.parse().unwrap();
     }
     let mut phys = Physics::default();
-    if let Ok(f) = std::env::var("FRICTION") {
-        phys.friction = f.parse().unwrap();
-    }
-    if let Ok(f) = std::env::var("SIGMA") {
-        phys.surface_tension_N_m = f.parse().unwrap();
-    }
-    if let Ok(f) = std::env::var("PENALTY") {
-        num.penalty_factor = f.parse().unwrap();
-    }
-    if let Ok(f) = std::env::var("CONTACT") {
-        num.contact_factor = f.parse().unwrap();
+    // overrides from the environment: NAME=value sets the field when given
+    let set = |name: &str, field: &mut f64| {
+        if let Ok(v) = std::env::var(name) {
+            *field = v.parse().unwrap_or_else(|_| panic!("{name}: not a number"));
+        }
+    };
+    set("FRICTION", &mut phys.friction);
+    set("SIGMA", &mut phys.surface_tension_N_m);
+    set("PENALTY", &mut num.penalty_factor);
+    set("CONTACT", &mut num.contact_factor);
+    set("REMESH_ANGLE", &mut num.remesh_angle_deg);
+    set("COURANT", &mut num.courant);
+    if let Ok(v) = std::env::var("CONTACT_ITERATIONS") {
+        num.max_contact_iterations = v.parse().unwrap();
     }
     num.trace = std::env::var_os("IMPACT_DEBUG").is_some();
     num.remesh_on_touchdown = std::env::var_os("NO_TOUCHDOWN_REMESH").is_none();
     num.transfer_by_projection = std::env::var_os("IMPACT_INTERPOLATE").is_none();
-    if let Ok(f) = std::env::var("CONTACT_ITERATIONS") {
-        num.max_contact_iterations = f.parse().unwrap();
-    }
-    if let Ok(f) = std::env::var("REMESH_ANGLE") {
-        num.remesh_angle_deg = f.parse().unwrap();
-    }
-    if let Ok(f) = std::env::var("COURANT") {
-        num.courant = f.parse().unwrap();
-    }
     let d = 20e-6;
     let drop = initial_droplet(d, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
     eprintln!(

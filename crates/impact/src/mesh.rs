@@ -67,14 +67,12 @@ impl Outline {
             angles.push(a + size(r, z) / radius);
         }
         let n = angles.len() - 1;
-        let da = std::f64::consts::PI / n as f64;
         // even out the last step: rescale the cumulative angles to end at +π/2
         let span = angles[n] - angles[0];
         let angles: Vec<f64> = angles
             .iter()
             .map(|a| -std::f64::consts::FRAC_PI_2 + (a - angles[0]) / span * std::f64::consts::PI)
             .collect();
-        let _ = da;
         let on_arc = |a: f64| [(radius * a.cos()).max(0.0), zc + radius * a.sin()];
         let mut points = vec![];
         let mut midpoints = vec![];

@@ -290,13 +290,14 @@ fn surface_energy(d: &Droplet, sigma: f64) -> f64 {
         .sum()
 }
 
-fn kinetic_energy(d: &Droplet, _density: f64) -> Result<f64, String> {
-    Ok(d.mesh
+/// ½ Vᵀ M V with the droplet's (reference) mass matrices (J).
+fn kinetic_energy(d: &Droplet) -> f64 {
+    d.mesh
         .tri
         .iter()
         .zip(&d.mass)
         .map(|(t, m)| 0.5 * quad_form(m, &local(&d.v, t), &local(&d.v, t)))
-        .sum())
+        .sum()
 }
 
 fn local(v: &[[f64; 2]], t: &[usize; 6]) -> [f64; 12] {
@@ -649,9 +650,9 @@ fn remesh_accounted(
     num: &Numerics,
     log: &mut RemeshLog,
 ) -> Result<(Droplet, f64), String> {
-    let ke_before = kinetic_energy(d, density)?;
+    let ke_before = kinetic_energy(d);
     let (new, dv) = remesh_droplet(d, diameter, density, num)?;
-    let ke_after = kinetic_energy(&new, density)?;
+    let ke_after = kinetic_energy(&new);
     log.count += 1;
     log.max_volume_change = log.max_volume_change.max(dv.abs());
     log.kinetic_lost_J += ke_before - ke_after;
@@ -687,7 +688,7 @@ pub fn run(
     };
     let mut solver = CholeskySolver::default();
     let v0 = volume(&d.mesh);
-    let ke0 = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+    let ke0 = kinetic_energy(&d);
     let mut budget = EnergyBudget {
         initial_kinetic_J: ke0,
         initial_surface_J: surface_energy(&d, phys.surface_tension_N_m),
@@ -776,7 +777,7 @@ pub fn run(
                 tau_factor = (tau_factor * 1.25).min(1.0);
                 remeshed_for_failure = false;
                 consecutive_rejections = 0;
-                ke = kinetic_energy(&d, phys.density_kg_m3).map_err(|m| fail(m, &d))?;
+                ke = kinetic_energy(&d);
                 if !ke.is_finite() {
                     return Err(fail(
                         format!("non-finite kinetic energy at t = {:.4e} s", d.t),
