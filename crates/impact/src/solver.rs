@@ -196,11 +196,6 @@ pub fn mass_with_density(
     Ok((masses, dvs))
 }
 
-/// Uniform-density mass matrices (the initial state); see [`mass_with_density`].
-pub fn reference_mass(mesh: &Mesh, density: f64) -> Result<Vec<ElementMatrix>, String> {
-    Ok(mass_with_density(mesh, &vec![[density; 7]; mesh.tri.len()])?.0)
-}
-
 /// Why a run stopped without finishing.
 #[derive(Debug, Clone)]
 pub struct Failure {
