@@ -13,7 +13,7 @@ fn main() {
 fn reference_case_to_end_of_spreading() -> f64 {
     let num = Numerics::default();
     let phys = Physics {
-        friction: 10.0,
+        wall: impact::model::Wall::NoSlip,
         ..Physics::default()
     };
     let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();

@@ -1,62 +1,130 @@
-//! Convergence of ξ and t_s for the reference case (n = 1 of Table III, isothermal, sticking
-//! contact) over mesh size and step size (Courant number):
-//! `cargo run --release -p impact --example convergence -- OUT.csv [quick]`
-//! Each row: mesh size d/N, Courant C, ξ, ξ_contact, t_s, volume error, energy closure, steps,
-//! remeshes, wall time (s).
+//! Convergence studies of the reference impact (n = 1 of Table III, isothermal at 3400 K,
+//! no-slip contact), each writing one CSV:
+//!
+//! ```text
+//! cargo run --release -p impact --example convergence -- mesh OUT.csv [quick]
+//!     initial mesh size d/N × Courant number C of τ = C h_min/|v|_max
+//! cargo run --release -p impact --example convergence -- grad-div OUT.csv
+//!     γ/μ of the grad-div term (flow::divergence_fluctuation) at the default mesh and step
+//! cargo run --release -p impact --example convergence -- splat-resolution OUT.csv
+//!     elements across the splat × smallest element size d/M of the remesher
+//! ```
+//!
+//! Each row: the varied settings, ξ, ξ_contact, t_s, volume error, energy-budget closure, the
+//! kinetic energy the remeshing transfers changed (fraction of the initial), steps, remeshes,
+//! wall time (s) and the status.
 
-use impact::model::Physics;
+use impact::model::{Physics, Wall};
 use impact::solver::{initial_droplet, run, Numerics};
 use std::io::Write;
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let out = args
-        .get(1)
-        .cloned()
-        .unwrap_or_else(|| "impact-convergence.csv".into());
-    let quick = args.iter().any(|a| a == "quick");
+const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,steps,remeshes,wall_s,status";
+
+/// One run of the reference case with these numerics, as the CSV columns after the settings.
+fn row(num: &Numerics) -> String {
     let phys = Physics {
-        friction: 10.0,
+        wall: Wall::NoSlip,
         ..Physics::default()
     };
-    let sizes: &[f64] = if quick {
-        &[12.0, 16.0]
-    } else {
-        &[12.0, 16.0, 24.0, 32.0, 48.0]
-    };
-    let courants: &[f64] = if quick { &[0.2] } else { &[0.4, 0.2, 0.1] };
-    let mut csv = String::from("cells_per_diameter,courant,xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,steps,remeshes,wall_s,status\n");
-    for &n in sizes {
-        for &c in courants {
-            let num = Numerics {
-                mesh_size_over_d: 1.0 / n,
-                courant: c,
-                ..Numerics::default()
-            };
-            let t0 = std::time::Instant::now();
-            let d =
-                initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-            let row = match run(d, 20e-6, &phys, &num, Some(3400.0), 0) {
-                Ok(o) => format!(
-                    "{n},{c},{:.5},{:.5},{:.4e},{:.3e},{:.3e},{},{},{:.2},ok\n",
-                    o.xi,
-                    o.xi_contact,
-                    o.t_spread_s,
-                    o.volume_rel_error,
-                    o.budget.closure_rel_error(),
-                    o.steps,
-                    o.remeshes,
-                    t0.elapsed().as_secs_f64()
-                ),
-                Err(f) => format!(
-                    "{n},{c},,,,,,,,{:.2},failed: {}\n",
-                    t0.elapsed().as_secs_f64(),
-                    f.message.replace(',', ";")
-                ),
-            };
-            eprint!("{row}");
-            csv.push_str(&row);
+    let t0 = std::time::Instant::now();
+    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, num).unwrap();
+    match run(d, 20e-6, &phys, num, Some(3400.0), 0) {
+        Ok(o) if o.sheet.is_some() => {
+            let sh = o.sheet.unwrap();
+            format!(
+                ",,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3})",
+                o.steps,
+                o.remeshes,
+                t0.elapsed().as_secs_f64(),
+                sh.t_s,
+                sh.xi_root,
+                sh.xi_tip
+            )
         }
+        Ok(o) => format!(
+            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok",
+            o.xi,
+            o.xi_contact,
+            o.t_spread_s,
+            o.volume_rel_error,
+            o.budget.closure_rel_error(),
+            o.budget.remesh_J / o.budget.initial_kinetic_J,
+            o.steps,
+            o.remeshes,
+            t0.elapsed().as_secs_f64()
+        ),
+        Err(f) => format!(
+            ",,,,,,,,{:.2},failed: {}",
+            t0.elapsed().as_secs_f64(),
+            f.message.replace(',', ";")
+        ),
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let usage = "usage: convergence (mesh|grad-div|splat-resolution) OUT.csv [quick]";
+    let study = args.get(1).expect(usage).as_str();
+    let out = args.get(2).expect(usage).clone();
+    let quick = args.iter().any(|a| a == "quick");
+    let base = Numerics::default();
+    let mut runs: Vec<(String, Numerics)> = vec![];
+    let settings_header = match study {
+        "mesh" => {
+            let sizes: &[f64] = if quick {
+                &[12.0, 16.0]
+            } else {
+                &[12.0, 16.0, 24.0, 32.0, 48.0]
+            };
+            let courants: &[f64] = if quick { &[0.2] } else { &[0.4, 0.2, 0.1] };
+            for &n in sizes {
+                for &c in courants {
+                    runs.push((
+                        format!("{n},{c}"),
+                        Numerics {
+                            mesh_size_over_d: 1.0 / n,
+                            courant: c,
+                            ..base
+                        },
+                    ));
+                }
+            }
+            "cells_per_diameter,courant"
+        }
+        "grad-div" => {
+            for g in [0.0, 10.0, 30.0, 100.0, 300.0, 1000.0] {
+                runs.push((
+                    format!("{g}"),
+                    Numerics {
+                        grad_div_factor: g,
+                        ..base
+                    },
+                ));
+            }
+            "grad_div_over_mu"
+        }
+        "splat-resolution" => {
+            for across in [3.0, 4.0, 6.0] {
+                for m in [200.0, 400.0, 800.0] {
+                    runs.push((
+                        format!("{across},{m}"),
+                        Numerics {
+                            elements_across: across,
+                            min_size_over_d: 1.0 / m,
+                            ..base
+                        },
+                    ));
+                }
+            }
+            "elements_across,min_size_d_over"
+        }
+        _ => panic!("{usage}"),
+    };
+    let mut csv = format!("{settings_header},{HEADER}\n");
+    for (settings, num) in &runs {
+        let line = format!("{settings},{}\n", row(num));
+        eprint!("{line}");
+        csv.push_str(&line);
     }
     let tmp = format!("{out}.tmp");
     std::fs::File::create(&tmp)

@@ -18,12 +18,18 @@ fn main() {
             *field = v.parse().unwrap_or_else(|_| panic!("{name}: not a number"));
         }
     };
-    set("FRICTION", &mut phys.friction);
+    if let Ok(v) = std::env::var("FRICTION") {
+        phys.wall = impact::model::Wall::parse(&v).unwrap();
+    }
     set("SIGMA", &mut phys.surface_tension_N_m);
     set("PENALTY", &mut num.penalty_factor);
     set("CONTACT", &mut num.contact_factor);
     set("REMESH_ANGLE", &mut num.remesh_angle_deg);
     set("COURANT", &mut num.courant);
+    set("GAP", &mut num.contact_gap_over_d);
+    set("ELEMENTS_ACROSS", &mut num.elements_across);
+    set("MIN_SIZE", &mut num.min_size_over_d);
+    set("GRAD_DIV", &mut num.grad_div_factor);
     if let Ok(v) = std::env::var("CONTACT_ITERATIONS") {
         num.max_contact_iterations = v.parse().unwrap();
     }
@@ -41,8 +47,8 @@ fn main() {
     match run(drop, d, &phys, &num, Some(3400.0), 0) {
         Ok(o) => {
             eprintln!(
-                "xi {:.4} xi_c {:.4} t {:.3e} steps {} rejected {} remeshes {} vol {:.2e} maxremesh {:.2e} closure {:.3e} wall {:.1}s elements {}",
-                o.xi, o.xi_contact, o.t_spread_s, o.steps, o.rejected_steps, o.remeshes, o.volume_rel_error, o.max_remesh_volume_change, o.budget.closure_rel_error(), t0.elapsed().as_secs_f64(), o.droplet.mesh.tri.len()
+                "xi {:.4} xi_c {:.4} t {:.3e} steps {} rejected {} remeshes {} vol {:.2e} maxremesh {:.2e} restored {:.2e} closure {:.3e} wall {:.1}s elements {}",
+                o.xi, o.xi_contact, o.t_spread_s, o.steps, o.rejected_steps, o.remeshes, o.volume_rel_error, o.max_remesh_volume_change, o.volume_restored_rel, o.budget.closure_rel_error(), t0.elapsed().as_secs_f64(), o.droplet.mesh.tri.len()
             );
             eprintln!("{:?}", o.budget);
             dump(&o.droplet);

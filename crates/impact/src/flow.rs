@@ -79,6 +79,23 @@ pub fn penalty_divergence(qp: &[QuadPoint; 7], kappa: f64) -> ElementMatrix {
     k
 }
 
+/// Grad-div stabilisation of the divergence left inside the element:
+/// ∫ γ (∇·N_a − Π₀∇·N_a)(∇·N_b − Π₀∇·N_b) dV (kg/s). Bounded γ (a few μ … 10³ μ) does not lock.
+pub fn divergence_fluctuation(qp: &[QuadPoint; 7], gamma: f64) -> ElementMatrix {
+    let (g, v) = divergence_vector(qp);
+    let mut k = [[0.0; 12]; 12];
+    for q in qp {
+        let d = divergence_row(q);
+        for i in 0..12 {
+            let di = d[i] - g[i] / v;
+            for j in 0..12 {
+                k[i][j] += gamma * di * (d[j] - g[j] / v) * q.dv;
+            }
+        }
+    }
+    k
+}
+
 /// Element pressure p_e = −κ Π₀(∇·v) (Pa) from the element's nodal velocities.
 pub fn element_pressure(qp: &[QuadPoint; 7], kappa: f64, v: &[[f64; 2]; 6]) -> f64 {
     let (g, vol) = divergence_vector(qp);

@@ -3,7 +3,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat, Triplet};
 use faer::{Mat, Side};
 
 /// Global numbering of the velocity dofs; constrained dofs carry a prescribed value instead.
@@ -112,20 +112,56 @@ impl<'a> Assembler<'a> {
 pub struct SolveError(pub String);
 
 /// Sparse Cholesky (lower triangle) with the symbolic factorisation reused.
+///
+/// Two levels of reuse: the assembly pattern (the sequence of triplet positions, mapped once
+/// to the compressed columns by faer's argsort, so a step with the same sequence only sums
+/// values) and the symbolic Cholesky factorisation (kept while the compressed pattern of the
+/// mesh topology is unchanged).
 #[derive(Default)]
 pub struct CholeskySolver {
     symbolic: Option<(usize, SymbolicLlt<usize>)>,
+    pattern: Option<Pattern>,
     /// Numeric factorisations done, and symbolic ones.
     pub numeric_count: usize,
     pub symbolic_count: usize,
 }
 
+/// The triplet positions of the last assembly and their map to the compressed matrix.
+struct Pattern {
+    positions: Vec<(usize, usize)>,
+    matrix: SymbolicSparseColMat<usize>,
+    argsort: Argsort<usize>,
+}
+
 impl CholeskySolver {
-    /// Solves the assembled system. `topology` identifies the sparsity pattern: a new value
-    /// (after a remesh) recomputes the symbolic factorisation.
+    /// Solves the assembled system. `topology` identifies the mesh: a new value (after a
+    /// remesh) recomputes the symbolic factorisation.
     pub fn solve(&mut self, asm: &Assembler<'_>, topology: usize) -> Result<Vec<f64>, SolveError> {
         let n = asm.map.n;
-        let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &asm.triplets)
+        let same_positions = self.pattern.as_ref().is_some_and(|p| {
+            p.positions.len() == asm.triplets.len()
+                && p.positions
+                    .iter()
+                    .zip(&asm.triplets)
+                    .all(|(&(r, c), t)| r == t.row && c == t.col)
+        });
+        if !same_positions {
+            let pairs: Vec<Pair<usize, usize>> = asm
+                .triplets
+                .iter()
+                .map(|t| Pair::new(t.row, t.col))
+                .collect();
+            let (matrix, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
+                .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
+            self.pattern = Some(Pattern {
+                positions: asm.triplets.iter().map(|t| (t.row, t.col)).collect(),
+                matrix,
+                argsort,
+            });
+        }
+        let pattern = self.pattern.as_ref().unwrap();
+        let values: Vec<f64> = asm.triplets.iter().map(|t| t.val).collect();
+        let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
         let reuse = matches!(&self.symbolic, Some((t, _)) if *t == topology);
         if !reuse {

@@ -23,8 +23,51 @@ pub struct Physics {
     pub liquidus_K: f64,
     /// Viscosity of solid material (Pa s).
     pub solid_viscosity_Pa_s: f64,
-    /// Coulomb friction coefficient c_f (eq. (22)).
-    pub friction: f64,
+    /// Tangential condition at the substrate (eq. (21)-(22)).
+    pub wall: Wall,
+    /// Lamella-sheet criterion (`solver::detect_sheet`): film thickness (m) below which the
+    /// part of the splat running ahead on the substrate is a sheet that breaks up …
+    pub sheet_thickness_m: f64,
+    /// … when it is longer than this many thicknesses.
+    pub sheet_aspect: f64,
+}
+
+/// Tangential condition where the melt touches the substrate.
+///
+/// `NoSlip` is the sticking limit of eq. (22) (k_t = k_max, the penalty form of v_t = 0), the
+/// wall condition of a viscous liquid; it is the default. `Coulomb` bounds the tangential force
+/// by c_f |F_n| (the paper's law, c_f = 0.2 in its reference case): near the contact line the
+/// normal force vanishes, so a resolved mesh lets the lamella slip there and run out as a thin
+/// sheet (data/studies/README.md, friction scan), which the paper's coarse mesh did not show.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Wall {
+    NoSlip,
+    Coulomb { friction: f64 },
+}
+
+impl Wall {
+    /// Parses `no-slip` or a Coulomb coefficient c_f in [0, 100].
+    pub fn parse(s: &str) -> Result<Wall, String> {
+        if s == "no-slip" {
+            return Ok(Wall::NoSlip);
+        }
+        match s.parse::<f64>() {
+            Ok(c) if (0.0..=100.0).contains(&c) => Ok(Wall::Coulomb { friction: c }),
+            _ => Err(format!(
+                "friction: `{s}` is neither `no-slip` nor a Coulomb coefficient in [0, 100]"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Wall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Wall::NoSlip => write!(f, "no-slip"),
+            Wall::Coulomb { friction } => write!(f, "{friction}"),
+        }
+    }
 }
 
 impl Default for Physics {
@@ -37,7 +80,9 @@ impl Default for Physics {
             solidus_K: 2880.0,
             liquidus_K: 2980.0,
             solid_viscosity_Pa_s: 1e3,
-            friction: 0.2,
+            wall: Wall::NoSlip,
+            sheet_thickness_m: 100e-9,
+            sheet_aspect: 10.0,
         }
     }
 }

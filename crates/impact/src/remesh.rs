@@ -3,10 +3,14 @@
 //! 1. The boundary is split into chains at its corners (the poles on the axis and the contact
 //!    line, where the free surface leaves the substrate). Each chain is resampled by arc length
 //!    on the old quadratic edges (so the boundary curve, hence the volume, is kept to the order
-//!    of the quadratic interpolation), at the spacing of the size field.
+//!    of the quadratic interpolation), at the spacing of the size field. The free-surface
+//!    points are then offset along the normal by δ = ΔV/A_free so that the enclosed volume is
+//!    the old one to 1e-13 (`keep_volume`; without it the ~1e-6 per remesh added up to 0.5 %
+//!    over the hundreds of remeshes of an impact).
 //! 2. The interior is triangulated again (`Mesh::from_outline`).
-//! 3. Nodal fields are interpolated (eq. (35)): each new node is located in an old element and
-//!    the old P2 interpolant evaluated there (inverse isoparametric map by Newton iteration).
+//! 3. Fields are carried by L² projection (`project`, the default) or nodal interpolation
+//!    (eq. (35), `transfer`): each new point is located in an old element (bucket grid, inverse
+//!    isoparametric map by Newton iteration) and the old P2 interpolant evaluated there.
 
 use crate::fem::shape;
 use crate::mesh::{Mesh, MeshError, Outline, Side};
@@ -136,6 +140,10 @@ pub fn resample_outline(
                 p[0] = 0.0;
                 q[0] = 0.0;
             }
+            // the substrate is impenetrable: a quadratic edge bulging below z = 0 near the
+            // contact line must not put resampled points under it
+            p[1] = p[1].max(0.0);
+            q[1] = q[1].max(0.0);
             out.points.push(p);
             out.midpoints.push(q);
             out.sides.push(chain.side);
@@ -171,6 +179,8 @@ struct Locator {
     cell: f64,
     dims: [usize; 2],
     buckets: Vec<Vec<usize>>,
+    /// Bounding box (low, high corner) of each element.
+    boxes: Vec<([f64; 2], [f64; 2])>,
 }
 
 impl Locator {
@@ -182,13 +192,25 @@ impl Locator {
                 hi[c] = hi[c].max(p[c]);
             }
         }
-        let n = (mesh.tri.len() as f64).sqrt().ceil().max(1.0);
-        let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / n).max(1e-300);
+        // cells of about twice the mean element size (not a fraction of the bounding box, which
+        // for a thin splat puts hundreds of elements in each cell)
+        let area: f64 = mesh
+            .tri
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (mesh.x[t[0]], mesh.x[t[1]], mesh.x[t[2]]);
+                0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])).abs()
+            })
+            .sum();
+        let cell = (2.0 * (area / mesh.tri.len().max(1) as f64).sqrt())
+            .max((hi[0] - lo[0]).max(hi[1] - lo[1]) / 4096.0)
+            .max(1e-300);
         let dims = [
             ((hi[0] - lo[0]) / cell) as usize + 1,
             ((hi[1] - lo[1]) / cell) as usize + 1,
         ];
         let mut buckets = vec![vec![]; dims[0] * dims[1]];
+        let mut boxes = Vec::with_capacity(mesh.tri.len());
         for (t, tri) in mesh.tri.iter().enumerate() {
             let (mut a, mut b) = ([f64::MAX; 2], [f64::MIN; 2]);
             for &k in tri {
@@ -197,6 +219,7 @@ impl Locator {
                     b[c] = b[c].max(mesh.x[k][c]);
                 }
             }
+            boxes.push((a, b));
             let i0 = ((a[0] - lo[0]) / cell) as usize;
             let i1 = (((b[0] - lo[0]) / cell) as usize).min(dims[0] - 1);
             let j0 = ((a[1] - lo[1]) / cell) as usize;
@@ -212,11 +235,12 @@ impl Locator {
             cell,
             dims,
             buckets,
+            boxes,
         }
     }
 
-    /// Element and reference coordinates of the point; outside the mesh, the nearest element
-    /// with clamped coordinates.
+    /// Element and reference coordinates of the point; just outside the mesh, the nearest
+    /// element's coordinates extended; farther out, clamped into the triangle.
     fn locate(&self, mesh: &Mesh, p: [f64; 2]) -> (usize, f64, f64) {
         let i = (((p[0] - self.origin[0]) / self.cell).max(0.0) as usize).min(self.dims[0] - 1);
         let j = (((p[1] - self.origin[1]) / self.cell).max(0.0) as usize).min(self.dims[1] - 1);
@@ -227,10 +251,24 @@ impl Locator {
             for ii in ia..=ib {
                 for jj in ja..=jb {
                     for &t in &self.buckets[ii * self.dims[1] + jj] {
+                        // a point outside the element's box (widened by a tenth) cannot be
+                        // inside it; skip the Newton inversion unless no candidate exists yet
+                        let (lo, hi) = self.boxes[t];
+                        let margin = 0.1 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+                        let outside_box = p[0] < lo[0] - margin
+                            || p[0] > hi[0] + margin
+                            || p[1] < lo[1] - margin
+                            || p[1] > hi[1] + margin;
+                        if outside_box && best.0 != usize::MAX {
+                            continue;
+                        }
                         let (xi, eta) = inverse_map(mesh, t, p);
                         let inside = (1.0 - xi - eta).min(xi).min(eta);
                         if inside > best.1 {
                             best = (t, inside, xi, eta);
+                        }
+                        if inside >= -1e-9 {
+                            return (t, xi.max(0.0), eta.max(0.0));
                         }
                     }
                 }
@@ -242,8 +280,12 @@ impl Locator {
                 break;
             }
         }
-        let (t, _, mut xi, mut eta) = best;
-        // clamp into the reference triangle
+        let (t, inside, mut xi, mut eta) = best;
+        // just outside (the volume-keeping offset of the new boundary, nanometres): the
+        // element's polynomial extended; farther out, clamped into the reference triangle
+        if inside >= -0.05 {
+            return (t, xi, eta);
+        }
         xi = xi.max(0.0);
         eta = eta.max(0.0);
         let s = xi + eta;
@@ -259,7 +301,7 @@ impl Locator {
 /// straight-triangle guess).
 fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
     let tri = &mesh.tri[t];
-    let x: Vec<[f64; 2]> = tri.iter().map(|&k| mesh.x[k]).collect();
+    let x: [[f64; 2]; 6] = std::array::from_fn(|k| mesh.x[tri[k]]);
     let (a, b, c) = (x[0], x[1], x[2]);
     let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
     let mut xi = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / det;
@@ -285,15 +327,87 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
     (xi, eta)
 }
 
-/// Regenerates `mesh` with target size `h` and boundary spacing `size`.
+/// Regenerates `mesh` with target size `h` and boundary spacing `size`, enclosing `volume_m3`.
 pub fn regenerate(
     mesh: &Mesh,
     is_corner: &dyn Fn(usize) -> bool,
     size: &dyn Fn(f64, f64) -> f64,
     h: f64,
+    volume_m3: f64,
 ) -> Result<Mesh, MeshError> {
-    let outline = resample_outline(mesh, is_corner, size);
+    let mut outline = resample_outline(mesh, is_corner, size);
+    keep_volume(&mut outline, volume_m3);
     Mesh::from_outline(&outline, h)
+}
+
+/// Restores the enclosed volume after resampling: the free-surface points (not those on the
+/// substrate z = 0 or the axis r = 0 direction) move along the outline's outward normal by
+/// δ = ΔV / A_free, A_free = ∮ 2πr ds of the moved part (the first-order volume change of a
+/// normal offset), repeated until the relative volume error is below 1e-13. The offset is of
+/// the order of the resampling error of the quadratic edges (nanometres), far below the
+/// element size, so the boundary shape is unchanged to that order.
+pub fn keep_volume(outline: &mut Outline, target_m3: f64) {
+    let n = outline.points.len();
+    let extent = outline
+        .points
+        .iter()
+        .map(|p| p[0].abs().max(p[1].abs()))
+        .fold(0.0, f64::max);
+    let on_substrate = |p: [f64; 2]| p[1] <= 1e-9 * extent;
+    // a point moves when it is on a free-surface segment (before or after it) and not on z = 0
+    let free: Vec<bool> = (0..n)
+        .map(|i| {
+            outline.sides[i] == Side::Surface
+                && !(on_substrate(outline.points[i]) && on_substrate(outline.points[(i + 1) % n]))
+        })
+        .collect();
+    let free_segment = |i: usize| free[i];
+    let moves: Vec<bool> = (0..n)
+        .map(|i| !on_substrate(outline.points[i]) && (free[i] || free[(i + n - 1) % n]))
+        .collect();
+    for _ in 0..4 {
+        let v = outline.revolved_volume();
+        if ((target_m3 - v) / target_m3).abs() < 1e-13 {
+            break;
+        }
+        // outward normals (counter-clockwise outline: n = (t_z, −t_r)) of points and midpoints
+        let normal = |a: [f64; 2], b: [f64; 2]| {
+            let t = [b[0] - a[0], b[1] - a[1]];
+            let l = t[0].hypot(t[1]).max(f64::MIN_POSITIVE);
+            [t[1] / l, -t[0] / l]
+        };
+        let mut area = 0.0;
+        for i in 0..n {
+            if free_segment(i) {
+                let (a, b) = (outline.points[i], outline.points[(i + 1) % n]);
+                area += 2.0
+                    * std::f64::consts::PI
+                    * outline.midpoints[i][0]
+                    * (b[0] - a[0]).hypot(b[1] - a[1]);
+            }
+        }
+        if area <= 0.0 {
+            return;
+        }
+        let delta = (target_m3 - v) / area;
+        let old = outline.points.clone();
+        for i in 0..n {
+            if moves[i] {
+                let nv = normal(old[(i + n - 1) % n], old[(i + 1) % n]);
+                let p = &mut outline.points[i];
+                if p[0] > 0.0 {
+                    p[0] += delta * nv[0];
+                }
+                p[1] += delta * nv[1];
+            }
+            if free_segment(i) {
+                let nv = normal(old[i], old[(i + 1) % n]);
+                let m = &mut outline.midpoints[i];
+                m[0] += delta * nv[0];
+                m[1] += delta * nv[1];
+            }
+        }
+    }
 }
 
 /// L² projection of nodal fields of `old` onto the P2 space of `new`:

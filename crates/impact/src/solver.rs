@@ -13,9 +13,10 @@
 //! the nodes; evaluating it on the deformed geometry made the near-axis nodes unstable), D̄ the
 //! viscous + penalty matrix (`flow`), S_σ, F_σ the semi-implicit surface tension (`surface`) and
 //! K the diagonal contact hypermatrix of eq. (23):
-//! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target =
-//!   −z^n/τ (lands the node on z = 0); a node joins when its new position would come within
-//!   `contact_gap_over_d`·d of z = 0 (no air film is modelled); k_n is `contact_factor` times the
+//! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target = 0
+//!   on the substrate; a node joins when its new position would come within
+//!   `contact_gap_over_d`·d of z = 0 (no air film is modelled), keeps at most its approach
+//!   speed (`landing_velocity`) and is placed on z = 0; k_n is `contact_factor` times the
 //!   node's diagonal of the rest of the matrix (tied to the local stiffness, NUMERICS.md);
 //! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
 //!   k_max)`, k_max = `sticking_factor` k_n, with F_n and v_r of the previous iterate of the same
@@ -30,11 +31,12 @@
 //! `kinetic_stop` of its initial value.
 
 use crate::flow::{
-    element_nodes, element_pressure, penalty_divergence, viscous_matrix, ElementMatrix,
+    divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
+    ElementMatrix,
 };
 use crate::linsys::{Assembler, CholeskySolver, DofMap};
 use crate::mesh::{Mesh, Outline, Side};
-use crate::model::Physics;
+use crate::model::{Physics, Wall};
 use crate::remesh;
 use crate::surface::{edge_area, surface_tension_load, surface_tension_matrix};
 use serde::{Deserialize, Serialize};
@@ -51,6 +53,8 @@ pub struct Numerics {
     pub elements_across: f64,
     /// κ/μ of the volumetric penalty.
     pub penalty_factor: f64,
+    /// γ/μ of the grad-div stabilisation of the divergence inside each element.
+    pub grad_div_factor: f64,
     /// k_n relative to the node's diagonal stiffness.
     pub contact_factor: f64,
     /// A node closer to the substrate than this (fraction of d) at the end of a step joins
@@ -79,6 +83,8 @@ pub struct Numerics {
     pub remesh_on_touchdown: bool,
     /// Carry fields by L² projection (true) or nodal interpolation (false) when remeshing.
     pub transfer_by_projection: bool,
+    /// End the run when a lamella sheet forms (`detect_sheet`) instead of following it.
+    pub stop_at_sheet: bool,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -90,6 +96,7 @@ impl Default for Numerics {
             min_size_over_d: 1.0 / 400.0,
             elements_across: 4.0,
             penalty_factor: 1e7,
+            grad_div_factor: 100.0,
             contact_factor: 1e4,
             contact_gap_over_d: 2e-4,
             sticking_factor: 1.0,
@@ -105,6 +112,7 @@ impl Default for Numerics {
             stall_steps: 200,
             remesh_on_touchdown: true,
             transfer_by_projection: true,
+            stop_at_sheet: true,
             trace: false,
         }
     }
@@ -165,6 +173,8 @@ pub struct Droplet {
     /// resets it to the uniform density on the new mesh.
     pub density_q: Vec<[f64; 7]>,
     pub ref_dv: Vec<[f64; 7]>,
+    /// Volume the droplet must keep (m³): that of the initial mesh; remeshing restores it.
+    pub volume_m3: f64,
 }
 
 /// Element mass matrices Σ_q ρ_q N_a N_b dV_q at the mesh's current positions, with the
@@ -213,13 +223,20 @@ pub struct Outcome {
     pub xi_history: Vec<[f64; 2]>,
     pub volume_initial_m3: f64,
     pub volume_rel_error: f64,
+    /// Largest volume restoration of one remesh (relative): the drift of the steps since the
+    /// previous one.
     pub max_remesh_volume_change: f64,
+    /// Sum of the restorations' |ΔV|/V over the run: the volume the steps alone would have lost
+    /// or gained, at most.
+    pub volume_restored_rel: f64,
     pub budget: EnergyBudget,
     pub steps: usize,
     pub rejected_steps: usize,
     pub remeshes: usize,
     pub factorizations: usize,
     pub frames: Vec<Droplet>,
+    /// The lamella sheet that stopped the run (`Numerics::stop_at_sheet`), or was first seen.
+    pub sheet: Option<Sheet>,
 }
 
 /// Initial sphere of diameter `d` touching z = 0 at its lowest point, moving down at `speed`.
@@ -252,6 +269,7 @@ pub fn initial_droplet(
     let density_q = vec![[density; 7]; mesh.tri.len()];
     let (mass, ref_dv) = mass_with_density(&mesh, &density_q)?;
     Ok(Droplet {
+        volume_m3: volume(&mesh),
         v: vec![[0.0, -speed]; n],
         temperature,
         in_contact,
@@ -365,7 +383,15 @@ fn step(
             .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
         let m = d.mass[k];
         let kv = viscous_matrix(&qp, mu[k]); // (1) viscous
-        let kp = penalty_divergence(&qp, num.penalty_factor * mu[k]); // (2) penalty
+        let mut kp = penalty_divergence(&qp, num.penalty_factor * mu[k]); // (2) penalty
+        if num.grad_div_factor > 0.0 {
+            let kg = divergence_fluctuation(&qp, num.grad_div_factor * mu[k]);
+            for i in 0..12 {
+                for j in 0..12 {
+                    kp[i][j] += kg[i][j];
+                }
+            }
+        }
         let vn = local(&d.v, t);
         let mut ke = [[0.0; 12]; 12];
         let mut fe = [0.0; 12];
@@ -383,11 +409,20 @@ fn step(
         base.add_element(t, &ke, &fe);
         element_ops.push((m, kv, kp));
     }
-    // (4) surface tension on the free surface, semi-implicit
-    for e in free_edges(d) {
+    // (4) surface tension on the free surface, semi-implicit; edges lying on the substrate
+    // enter with zero entries so that the assembly pattern stays that of the mesh topology
+    for (e, side) in &mesh.boundary {
+        if *side != Side::Surface {
+            continue;
+        }
+        let sigma = if d.in_contact[e[0]] && d.in_contact[e[2]] {
+            0.0
+        } else {
+            phys.surface_tension_N_m
+        };
         let xe = [x[e[0]], x[e[1]], x[e[2]]];
-        let f = surface_tension_load(&xe, phys.surface_tension_N_m);
-        let ks = surface_tension_matrix(&xe, phys.surface_tension_N_m, tau);
+        let f = surface_tension_load(&xe, sigma);
+        let ks = surface_tension_matrix(&xe, sigma, tau);
         for a in 0..3 {
             for c in 0..2 {
                 let Some(i) = map.index[e[a]][c] else {
@@ -425,11 +460,14 @@ fn step(
         };
         for i in 0..x.len() {
             if !contact[i] {
+                // zero entries keep the assembly pattern fixed while the contact set grows
+                asm.add_diagonal(i, 1, 0.0);
+                asm.add_diagonal(i, 0, 0.0);
                 continue;
             }
             let iz = map.index[i][1].unwrap();
             k_n[i] = num.contact_factor * diag[iz];
-            let target = -x[i][1] / tau;
+            let target = landing_velocity(x[i][1], d.v[i][1], tau);
             asm.add_diagonal(i, 1, k_n[i]); // eq. (20)
             asm.add_load(i, 1, k_n[i] * target);
             if let Some(ir) = map.index[i][0] {
@@ -439,7 +477,10 @@ fn step(
                     None => (d.contact_force[i], d.v[i][0].abs().max(1e-6)),
                 };
                 let kmax = num.sticking_factor * num.contact_factor * diag[ir];
-                k_t[i] = (phys.friction * fn_i.abs() / vt).min(kmax); // eq. (21)-(22)
+                k_t[i] = match phys.wall {
+                    Wall::NoSlip => kmax, // the sticking limit of eq. (22)
+                    Wall::Coulomb { friction } => (friction * fn_i.abs() / vt).min(kmax), // eq. (21)-(22)
+                };
                 asm.add_diagonal(i, 0, k_t[i]);
             }
         }
@@ -453,7 +494,7 @@ fn step(
             }
         }
         // iterate the regularised friction on the current normal forces until k_t settles
-        let friction_settled = phys.friction == 0.0
+        let friction_settled = matches!(phys.wall, Wall::NoSlip | Wall::Coulomb { friction: 0.0 })
             || iterate.as_ref().is_some_and(|vi: &Vec<[f64; 2]>| {
                 (0..x.len())
                     .filter(|&i| contact[i])
@@ -470,9 +511,11 @@ fn step(
         new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
         new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
         if contact[i] {
-            let target = -x[i][1] / tau;
+            let target = landing_velocity(x[i][1], d.v[i][1], tau);
             new.contact_force[i] = -k_n[i] * (v[i][1] - target);
-            energy.contact += tau * k_n[i] * (v[i][1] - target).powi(2);
+            // work of the contact force over the step, −τ F_n v_z: it includes the landing of the
+            // node onto z = 0 (target ≠ 0), the inelastic loss of its normal momentum
+            energy.contact += tau * k_n[i] * (v[i][1] - target) * v[i][1];
             energy.friction += tau * k_t[i] * v[i][0].powi(2);
             new.mesh.x[i][1] = 0.0;
         } else {
@@ -501,6 +544,15 @@ fn step(
             .map_err(|q| format!("element inverted at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
     }
     Ok((new, energy))
+}
+
+/// Normal velocity a node in contact is held to: 0 on the substrate; a node captured within the
+/// gap above it keeps at most its own approach speed, `max(−z/τ, min(v_z, 0))`, and is placed on
+/// z = 0 at the end of the step. (Landing it within the step, −z/τ, pulled nodes down at
+/// hundreds of m/s when τ was small: the contact force then did positive work of ~8 % of the
+/// initial kinetic energy over an impact, lost again as numerical dissipation.)
+fn landing_velocity(z_m: f64, v_z_m_s: f64, tau_s: f64) -> f64 {
+    (-z_m / tau_s).max(v_z_m_s.min(0.0))
 }
 
 /// Element size of the remesher: the initial size, shrunk so that `elements_across` fit
@@ -578,7 +630,11 @@ pub fn remesh_droplet(
             .min(near_line)
             .clamp(h_min, h0)
     };
-    let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h).map_err(|e| e.to_string())?;
+    // the new outline encloses the droplet's initial volume: what the steps let drift since the
+    // last remesh (the penalty's compressibility, nodes placed on z = 0 from the capture gap)
+    // is restored here and booked (`RemeshLog::volume_restored`)
+    let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h, d.volume_m3)
+        .map_err(|e| e.to_string())?;
     let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
     let fields = if !num.transfer_by_projection {
         remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])
@@ -622,6 +678,7 @@ pub fn remesh_droplet(
         mass,
         density_q,
         ref_dv,
+        volume_m3: d.volume_m3,
     };
     let change = (volume(&new.mesh) - volume(&d.mesh)) / volume(&d.mesh);
     Ok((new, change))
@@ -632,6 +689,8 @@ pub fn remesh_droplet(
 struct RemeshLog {
     count: usize,
     max_volume_change: f64,
+    /// Σ |ΔV|/V of the restorations.
+    volume_restored: f64,
     /// Kinetic energy before minus after, summed (J).
     kinetic_lost_J: f64,
 }
@@ -648,10 +707,126 @@ fn remesh_accounted(
     let ke_before = kinetic_energy(d);
     let (new, dv) = remesh_droplet(d, diameter, density, num)?;
     let ke_after = kinetic_energy(&new);
+    if num.trace {
+        let (mg, _) = mass_with_density(&d.mesh, &vec![[density; 7]; d.mesh.tri.len()])?;
+        let ke_geom: f64 = d
+            .mesh
+            .tri
+            .iter()
+            .zip(&mg)
+            .map(|(t, m)| 0.5 * quad_form(m, &local(&d.v, t), &local(&d.v, t)))
+            .sum();
+        eprintln!("REMESH t {:.4e} ke_ref {ke_before:.4e} ke_geom {ke_geom:.4e} ke_after {ke_after:.4e} dv {dv:.3e}", d.t);
+    }
     log.count += 1;
     log.max_volume_change = log.max_volume_change.max(dv.abs());
+    log.volume_restored += dv.abs();
     log.kinetic_lost_J += ke_before - ke_after;
     Ok((new, ke_after))
+}
+
+/// A sheet: a film of the droplet thinner than the rupture thickness (`detect_sheet`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sheet {
+    pub t_s: f64,
+    /// 2 r / d of the sheet's innermost point (for a film ahead of the splat, its root) and
+    /// of the droplet's outermost point.
+    pub xi_root: f64,
+    pub xi_tip: f64,
+    pub length_m: f64,
+    /// Largest speed in the film.
+    pub tip_speed_m_s: f64,
+    /// Taylor–Culick speed of a free edge of the threshold thickness, √(2σ/(ρh)).
+    pub taylor_culick_m_s: f64,
+}
+
+/// Sheet criterion: a part of the droplet thinner than h = `sheet_thickness_m` over more than
+/// `sheet_aspect`·h of its free surface, moving faster than the Taylor–Culick speed
+/// √(2σ/(ρh)) at which surface tension pulls a free edge of that thickness back (Culick 1960):
+/// capillarity cannot hold such a film together, and a film of ~100 nm ruptures (the default
+/// h; the mesh floor d/400 gives it two elements for d = 20 µm). The thickness at a
+/// free-surface node is its distance to the nearest boundary node more than 4h away along the
+/// boundary (the opposite face of a film, whether that is the substrate under a lamella sliding
+/// ahead or the other free face of a jet lifted off it); nodes below h form runs along the
+/// boundary, and the longest run is the sheet. A slipping (Coulomb) contact line produces such
+/// films; a no-slip splat ends in a rim microns thick.
+pub fn detect_sheet(d: &Droplet, diameter: f64, phys: &Physics) -> Option<Sheet> {
+    let h = phys.sheet_thickness_m;
+    let x = &d.mesh.x;
+    // boundary nodes in order (vertex, midpoint per edge), their arc length, free or not
+    let mut nodes = Vec::with_capacity(2 * d.mesh.boundary.len());
+    let mut free = Vec::with_capacity(nodes.capacity());
+    for (e, side) in &d.mesh.boundary {
+        let is_free = *side == Side::Surface && !(d.in_contact[e[0]] && d.in_contact[e[2]]);
+        nodes.push(e[0]);
+        nodes.push(e[1]);
+        free.push(is_free && !d.in_contact[e[0]]);
+        free.push(is_free);
+    }
+    let n = nodes.len();
+    let mut arc = vec![0.0; n + 1];
+    for k in 0..n {
+        let (a, b) = (x[nodes[k]], x[nodes[(k + 1) % n]]);
+        arc[k + 1] = arc[k] + (b[0] - a[0]).hypot(b[1] - a[1]);
+    }
+    let perimeter = arc[n];
+    let exclusion = 4.0 * h;
+    let thin: Vec<bool> = (0..n)
+        .map(|k| {
+            if !free[k] {
+                return false;
+            }
+            let p = x[nodes[k]];
+            (0..n).any(|j| {
+                let along = (arc[j] - arc[k]).abs();
+                let along = along.min(perimeter - along);
+                let q = x[nodes[j]];
+                along > exclusion && (q[0] - p[0]).hypot(q[1] - p[1]) < h
+            })
+        })
+        .collect();
+    // longest run of thin nodes along the boundary (cyclic)
+    let Some(first_thick) = (0..n).find(|&k| !thin[k]) else {
+        return None; // the whole boundary thin: not a splat with a sheet
+    };
+    let (mut best, mut run): (Option<(usize, usize)>, Option<usize>) = (None, None);
+    for step in 1..=n {
+        let k = (first_thick + step) % n;
+        if thin[k] {
+            let start = *run.get_or_insert(k);
+            let len = |a: usize, b: usize| (arc[b] - arc[a]).rem_euclid(perimeter);
+            if best.is_none_or(|(a, b)| len(start, k) > len(a, b)) {
+                best = Some((start, k));
+            }
+        } else {
+            run = None;
+        }
+    }
+    let (a, b) = best?;
+    let length = (arc[b] - arc[a]).rem_euclid(perimeter);
+    let members: Vec<usize> = if a <= b {
+        (a..=b).collect()
+    } else {
+        (a..n).chain(0..=b).collect()
+    };
+    let speed = members
+        .iter()
+        .map(|&k| d.v[nodes[k]][0].hypot(d.v[nodes[k]][1]))
+        .fold(0.0, f64::max);
+    let root = members
+        .iter()
+        .map(|&k| x[nodes[k]][0])
+        .fold(f64::INFINITY, f64::min);
+    let tip = x.iter().map(|p| p[0]).fold(0.0, f64::max);
+    let taylor_culick = (2.0 * phys.surface_tension_N_m / (phys.density_kg_m3 * h)).sqrt();
+    (length > phys.sheet_aspect * h && speed > taylor_culick).then_some(Sheet {
+        t_s: d.t,
+        xi_root: 2.0 * root / diameter,
+        xi_tip: 2.0 * tip / diameter,
+        length_m: length,
+        tip_speed_m_s: speed,
+        taylor_culick_m_s: taylor_culick,
+    })
 }
 
 /// Spreading degree 2 max r / d and contact diameter ratio.
@@ -705,6 +880,7 @@ pub fn run(
     let mut tau_factor = 1.0f64;
     let mut ke = ke0;
     let mut remeshed_for_failure = false;
+    let mut sheet: Option<Sheet> = None;
     let mut consecutive_rejections = 0;
     let mut last_contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
     while ke > num.kinetic_stop * ke0 {
@@ -767,6 +943,15 @@ pub fn run(
                 budget.friction_J += e.friction;
                 budget.contact_J += e.contact;
                 budget.numerical_J += e.numerical;
+                if num.trace {
+                    let ke1 = kinetic_energy(&nd);
+                    let ds = surface_energy(&nd, phys.surface_tension_N_m)
+                        - surface_energy(&d, phys.surface_tension_N_m);
+                    let res = ke1 - ke + ds + e.dissipated + e.friction + e.contact + e.numerical;
+                    if res.abs() > 1e-4 * budget.initial_kinetic_J {
+                        eprintln!("ENERGY t {:.4e} residual {:.3e} of KE0 (dke {:.3e} ds {:.3e} diss {:.3e} num {:.3e} contact {:.3e})", d.t, res / budget.initial_kinetic_J, (ke1 - ke) / budget.initial_kinetic_J, ds / budget.initial_kinetic_J, e.dissipated / budget.initial_kinetic_J, e.numerical / budget.initial_kinetic_J, e.contact / budget.initial_kinetic_J);
+                    }
+                }
                 d = nd;
                 steps += 1;
                 tau_factor = (tau_factor * 1.25).min(1.0);
@@ -780,6 +965,12 @@ pub fn run(
                     ));
                 }
                 history.push([d.t, spreading(&d, diameter).0]);
+                if sheet.is_none() {
+                    sheet = detect_sheet(&d, diameter, phys);
+                    if sheet.is_some() && num.stop_at_sheet {
+                        break;
+                    }
+                }
                 let contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
                 let touched_down =
                     contact_vertices > last_contact_vertices && num.remesh_on_touchdown;
@@ -827,6 +1018,7 @@ pub fn run(
         volume_initial_m3: v0,
         volume_rel_error: (vol - v0) / v0,
         max_remesh_volume_change: remesh_log.max_volume_change,
+        volume_restored_rel: remesh_log.volume_restored,
         budget,
         steps,
         rejected_steps: rejected,
@@ -834,6 +1026,7 @@ pub fn run(
         factorizations: solver.numeric_count,
         frames: out_frames,
         droplet: d,
+        sheet,
     })
 }
 

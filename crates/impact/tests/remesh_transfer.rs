@@ -20,7 +20,14 @@ fn linear_field_survives_remeshing_and_volume_is_kept() {
     let f = |p: [f64; 2]| 3.0 + 2e5 * p[0] - 1e5 * p[1];
     let values: Vec<f64> = old.x.iter().map(|p| f(*p)).collect();
     let corner = |i: usize| old.x[i][0] == 0.0 && (old.x[i][1] == 0.0 || old.x[i][1] == d);
-    let new = regenerate(&old, &corner, &|_, _| d / 30.0, d / 30.0).unwrap();
+    let new = regenerate(
+        &old,
+        &corner,
+        &|_, _| d / 30.0,
+        d / 30.0,
+        old.outline().revolved_volume(),
+    )
+    .unwrap();
     let out = transfer(&old, &new, &[(&values, 1)]);
     let worst = new
         .x

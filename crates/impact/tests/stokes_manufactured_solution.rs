@@ -15,8 +15,11 @@
 //! (P2–P0: the P0 pressure limits it to h²) and does not lock: with κ/μ from 1e4 to 1e8 the
 //! error stays within 10 % of the κ/μ = 1e8 value (a locking element's error would grow with κ).
 //! Tolerances: observed L² order ≥ 1.8; pressure L² error decreasing at order ≥ 0.8 (P0).
+//! The same holds with the grad-div term of the impact solver added (second test).
 
-use impact::flow::{element_nodes, element_pressure, penalty_divergence, viscous_matrix};
+use impact::flow::{
+    divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
+};
 use impact::linsys::{Assembler, CholeskySolver, DofMap};
 use impact::mesh::{Mesh, Outline, Side};
 use std::f64::consts::PI;
@@ -83,7 +86,7 @@ fn square(h: f64) -> Mesh {
 }
 
 /// (L² velocity error, L² pressure error) on a mesh of size h with penalty κ.
-fn solve(h: f64, kappa_over_mu: f64) -> (f64, f64) {
+fn solve(h: f64, kappa_over_mu: f64, gamma_over_mu: f64) -> (f64, f64) {
     let mesh = square(h);
     let on_axis = mesh.axis_nodes();
     // v prescribed on the bottom z = 0; the exact traction σ·n on the right and top sides
@@ -110,10 +113,11 @@ fn solve(h: f64, kappa_over_mu: f64) -> (f64, f64) {
         let qp = impact::fem::quadrature(&element_nodes(x, t)).unwrap();
         let mut ke = viscous_matrix(&qp, MU);
         let kp = penalty_divergence(&qp, kappa);
+        let kg = divergence_fluctuation(&qp, gamma_over_mu * MU);
         let mut fe = [0.0; 12];
         for i in 0..12 {
             for j in 0..12 {
-                ke[i][j] += kp[i][j];
+                ke[i][j] += kp[i][j] + kg[i][j];
             }
         }
         for q in &qp {
@@ -170,7 +174,7 @@ fn order(e: &[f64]) -> f64 {
 #[test]
 fn p2_p0_penalty_converges_at_second_order_without_locking() {
     let hs = [0.25, 0.125, 0.0625, 0.03125];
-    let results: Vec<(f64, f64)> = hs.iter().map(|&h| solve(h, 1e8)).collect();
+    let results: Vec<(f64, f64)> = hs.iter().map(|&h| solve(h, 1e8, 0.0)).collect();
     let ev: Vec<f64> = results.iter().map(|r| r.0).collect();
     let ep: Vec<f64> = results.iter().map(|r| r.1).collect();
     eprintln!(
@@ -190,11 +194,37 @@ fn p2_p0_penalty_converges_at_second_order_without_locking() {
     );
     let reference = ev[2];
     for k in [1e4, 1e6] {
-        let e = solve(hs[2], k).0;
+        let e = solve(hs[2], k, 0.0).0;
         eprintln!("kappa/mu {k:e}: velocity L2 {e:e}");
         assert!(
             (e - reference).abs() < 0.1 * reference,
             "κ/μ = {k:e}: {e} vs {reference}"
+        );
+    }
+}
+
+/// The grad-div term of `flow::divergence_fluctuation` (γ ∫ (∇·v − Π₀∇·v)(∇·w − Π₀∇·w) dV,
+/// consistent: the exact field is divergence-free) must not lock for the γ/μ the impact uses
+/// (100, chosen by data/studies/impact-grad-div.csv): observed order ≥ 1.8 and, on the finest
+/// mesh, an error no larger than without it (measured: γ/μ = 100 is 23× smaller, γ/μ = 1e4
+/// still 6× smaller; at 1e5 the coarse-mesh error exceeds the γ = 0 one, the onset of locking).
+#[test]
+fn grad_div_stabilisation_keeps_second_order_without_locking() {
+    let hs = [0.125, 0.0625, 0.03125];
+    let plain: Vec<f64> = hs.iter().map(|&h| solve(h, 1e8, 0.0).0).collect();
+    for gamma in [10.0, 100.0, 1e3] {
+        let e: Vec<f64> = hs.iter().map(|&h| solve(h, 1e8, gamma).0).collect();
+        eprintln!("γ/μ {gamma:e}: {e:?} order {}", order(&e));
+        assert!(
+            order(&e) >= 1.8,
+            "γ/μ = {gamma}: order {} from {e:?}",
+            order(&e)
+        );
+        assert!(
+            e[2] <= plain[2],
+            "γ/μ = {gamma}: {} vs {} without",
+            e[2],
+            plain[2]
         );
     }
 }

@@ -2,16 +2,18 @@
 //!
 //! Source: incompressibility (the revolved volume is an invariant) and the energy identity of the
 //! backward-Euler step: initial kinetic + surface energy = final kinetic + surface energy +
-//! viscous (and penalty) dissipation + friction + contact work + the scheme's own dissipation
-//! ½|ΔV|²_M + the kinetic energy changed by remeshing transfers.
+//! viscous (penalty and grad-div) dissipation + friction + contact work + the scheme's own
+//! dissipation ½|ΔV|²_M + the kinetic energy changed by remeshing transfers.
 //! Goal: the issue's bounds over the reference impact (n = 1 of Table III, isothermal).
 //! Geometry and parameters: d = 20 µm, V = 180 m/s, T_0 = 3400 K, mesh d/16 (coarse, for CI),
-//! sticking contact (c_f = 10: Coulomb slip at c_f = 0.2 forms an unresolved ejecta sheet and the
-//! run does not finish; see the README).
-//! Tolerances: |ΔV/V| < 0.5 % (the issue's; measured 0.1-0.3 % at d/16-d/48); energy closure
-//! < 5 % of the initial kinetic energy (the issue asks 2 %; measured 0.5-3 % — the remeshing
-//! term is 15-20 % of the initial energy and its bookkeeping is the open item); the run must
-//! finish with ξ between the flattened-sphere bound 1.26 (eq. (39)) and Madejski's 4.44.
+//! no-slip contact (the default; Coulomb slip forms a sheet, see the README).
+//! Tolerances: final |ΔV/V| < 0.5 % (the issue's); the steps' own drift, restored at each remesh
+//! and summed in absolute value, < 2 % (measured ~0.9 % at d/24: the penalty's compressibility
+//! and nodes placed on z = 0 from the capture gap); energy closure < 2 % of the initial kinetic
+//! energy (the issue's; measured 0.3-0.5 %); the kinetic energy the remeshing transfers change
+//! < 2 % of the initial (measured 0.4 %; 17 % before the grad-div term, which keeps the
+//! quadrature-point volumes that the P0 penalty let drift); the run must finish with ξ between
+//! the flattened-sphere bound 1.26 (eq. (39)) and Madejski's 4.44.
 
 use impact::model::Physics;
 use impact::solver::{initial_droplet, run, Numerics};
@@ -23,7 +25,7 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         ..Numerics::default()
     };
     let phys = Physics {
-        friction: 10.0,
+        wall: impact::model::Wall::NoSlip,
         ..Physics::default()
     };
     let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
@@ -31,10 +33,11 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         .map_err(|f| f.message)
         .unwrap();
     eprintln!(
-        "xi {:.4} t_s {:.3e} volume {:.2e} closure {:.2e} remeshes {} budget {:?}",
+        "xi {:.4} t_s {:.3e} volume {:.2e} restored {:.2e} closure {:.2e} remeshes {} budget {:?}",
         o.xi,
         o.t_spread_s,
         o.volume_rel_error,
+        o.volume_restored_rel,
         o.budget.closure_rel_error(),
         o.remeshes,
         o.budget
@@ -44,7 +47,17 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         "volume error {}",
         o.volume_rel_error
     );
-    assert!(o.max_remesh_volume_change < 5e-3);
-    assert!(o.budget.closure_rel_error() < 0.05, "{:?}", o.budget);
+    assert!(
+        o.volume_restored_rel < 2e-2,
+        "volume restored {}",
+        o.volume_restored_rel
+    );
+    assert!(o.budget.closure_rel_error() < 0.02, "{:?}", o.budget);
+    assert!(
+        o.budget.remesh_J.abs() < 0.02 * o.budget.initial_kinetic_J,
+        "{:?}",
+        o.budget
+    );
+    assert!(o.sheet.is_none(), "{:?}", o.sheet);
     assert!(o.xi > 1.26 && o.xi < 4.44, "xi {}", o.xi);
 }

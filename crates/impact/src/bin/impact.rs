@@ -9,7 +9,7 @@
 //! the initial temperature field, frozen (the output's `model` says so).
 
 use clap::Parser;
-use impact::model::Physics;
+use impact::model::{Physics, Wall};
 use impact::solver::{initial_droplet, run, Numerics, Outcome};
 use std::io::{BufRead, Write};
 
@@ -41,9 +41,11 @@ struct Cli {
     /// Gas temperature T_G (K) (recorded; used by the thermal stage).
     #[arg(long = "gas-temperature-K", default_value_t = 1800.0)]
     gas_temperature_k: f64,
-    /// Coulomb friction coefficient c_f.
-    #[arg(long, default_value_t = 0.2)]
-    friction: f64,
+    /// Tangential condition at the substrate: `no-slip` (the default: the wall condition of a
+    /// viscous liquid) or a Coulomb coefficient c_f in [0, 100] (the paper's reference is 0.2;
+    /// see the README on why a resolved mesh needs no-slip).
+    #[arg(long, default_value = "no-slip", value_parser = Wall::parse)]
+    friction: Wall,
     /// A of eq. (37) (mPa s).
     #[arg(long = "viscosity-A", default_value_t = 9.70)]
     viscosity_a: f64,
@@ -174,17 +176,16 @@ fn particles(cli: &Cli) -> Vec<Particle> {
 }
 
 fn frames_json(o: &Outcome) -> serde_json::Value {
-    serde_json::Value::Array(
-        o.frames
-            .iter()
-            .map(|d| serde_json::json!({"t_s": d.t, "nodes_m": d.mesh.x, "triangles_p2": d.mesh.tri, "velocity_m_s": d.v, "temperature_K": d.temperature, "in_contact": d.in_contact}))
-            .collect(),
-    )
+    serde_json::Value::Array(o.frames.iter().map(frame_json).collect())
+}
+
+/// One snapshot: nodes, P2 triangles and nodal fields.
+fn frame_json(d: &impact::solver::Droplet) -> serde_json::Value {
+    serde_json::json!({"t_s": d.t, "nodes_m": d.mesh.x, "triangles_p2": d.mesh.tri, "velocity_m_s": d.v, "temperature_K": d.temperature, "in_contact": d.in_contact})
 }
 
 fn main() {
     let cli = Cli::parse();
-    check("friction", cli.friction, 0.0, 100.0);
     check("viscosity-A", cli.viscosity_a, 1e-3, 1e3);
     check("surface-tension-N-m", cli.surface_tension, 0.0, 10.0);
     check("alpha-c-W-m2K", cli.alpha_c, 0.0, 1e9);
@@ -195,7 +196,7 @@ fn main() {
         check("velocity-m-s", v, 1.0, 2000.0);
     }
     let phys = Physics {
-        friction: cli.friction,
+        wall: cli.friction,
         viscosity_A_mPa_s: cli.viscosity_a,
         surface_tension_N_m: cli.surface_tension,
         ..Physics::default()
@@ -235,30 +236,45 @@ fn main() {
         let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
         let elements = drop.mesh.tri.len();
         let line = match run(drop, p.diameter, &phys, &num, isothermal, cli.frames) {
-            Ok(o) => serde_json::json!({
-                "schema": "splat.impact-result/1",
-                "model": model,
-                "diameter_m": p.diameter,
-                "velocity_m_s": p.velocity,
-                "reynolds": impact::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
-                "xi": o.xi,
-                "xi_contact": o.xi_contact,
-                "t_spread_s": o.t_spread_s,
-                "xi_history": o.xi_history.iter().step_by((o.xi_history.len() / 200).max(1)).collect::<Vec<_>>(),
-                "volume_rel_error": o.volume_rel_error,
-                "energy_budget": o.budget,
-                "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
-                "steps": o.steps,
-                "rejected_steps": o.rejected_steps,
-                "remeshes": o.remeshes,
-                "factorizations": o.factorizations,
-                "wall_s": start.elapsed().as_secs_f64(),
-                "elements": o.droplet.mesh.tri.len(),
-                "initial_elements": elements,
-                "frames": if cli.frames > 0 { frames_json(&o) } else { serde_json::Value::Null },
-                "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source,
-                    "physics": phys, "numerics": num, "substrate_temperature_K": cli.substrate_temperature_k, "alpha_c_W_m2K": cli.alpha_c, "gas_temperature_K": cli.gas_temperature_k},
-            }),
+            Ok(o) => {
+                // a run stopped by the sheet criterion has not finished spreading: no ξ
+                let stopped_by_sheet = o.sheet.is_some() && num.stop_at_sheet;
+                let xi = |v: f64| {
+                    if stopped_by_sheet {
+                        serde_json::Value::Null
+                    } else {
+                        v.into()
+                    }
+                };
+                serde_json::json!({
+                    "schema": "splat.impact-result/1",
+                    "status": if stopped_by_sheet { "lamella-sheet" } else { "spread" },
+                    "sheet": o.sheet,
+                    "model": model,
+                    "diameter_m": p.diameter,
+                    "velocity_m_s": p.velocity,
+                    "reynolds": impact::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
+                    "xi": xi(o.xi),
+                    "xi_contact": xi(o.xi_contact),
+                    "t_spread_s": xi(o.t_spread_s),
+                    "xi_history": o.xi_history.iter().step_by((o.xi_history.len() / 200).max(1)).collect::<Vec<_>>(),
+                    "volume_rel_error": o.volume_rel_error,
+                    "volume_restored_rel": o.volume_restored_rel,
+                    "max_remesh_volume_change": o.max_remesh_volume_change,
+                    "energy_budget": o.budget,
+                    "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
+                    "steps": o.steps,
+                    "rejected_steps": o.rejected_steps,
+                    "remeshes": o.remeshes,
+                    "factorizations": o.factorizations,
+                    "wall_s": start.elapsed().as_secs_f64(),
+                    "elements": o.droplet.mesh.tri.len(),
+                    "initial_elements": elements,
+                    "frames": if cli.frames > 0 { frames_json(&o) } else { serde_json::Value::Null },
+                    "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source,
+                        "physics": phys, "numerics": num, "substrate_temperature_K": cli.substrate_temperature_k, "alpha_c_W_m2K": cli.alpha_c, "gas_temperature_K": cli.gas_temperature_k},
+                })
+            }
             Err(f) => {
                 eprintln!(
                     "impact: numerical failure: {} (last good state at t = {:.4e} s)",
@@ -270,6 +286,7 @@ fn main() {
                     "failed": f.message,
                     "last_good_t_s": f.last_good.t,
                     "xi_at_failure": impact::solver::spreading(&f.last_good, p.diameter).0,
+                    "last_good_state": frame_json(&f.last_good),
                     "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source},
                 })
             }
