@@ -13,7 +13,7 @@ remeshes, wall time (s), and the failure message if any.
 import concurrent.futures, json, os, subprocess, sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.join(ROOT, "target", "release", "impact")
+BIN = os.environ.get("IMPACT_BIN", os.path.join(ROOT, "target", "release", "impact"))
 WALLS = ["0", "0.2", "0.4", "1", "3", "10", "no-slip"]
 COLUMNS = ["wall", "status", "xi", "sheet_t_s", "sheet_xi_root", "sheet_xi_tip", "sheet_tip_speed_m_s",
            "taylor_culick_m_s", "volume_rel_error", "energy_closure", "friction_rel", "steps", "remeshes",

@@ -5,7 +5,8 @@
 //! `p = −κ ∇·v` with κ → ∞. Weak form (eq. (3), (9)-(15)) for test velocity w:
 //!
 //! ```text
-//! ∫ ρ (Dv/Dt)·w dV + ∫ 2μ D(v):D(w) dV + ∫ κ Π₀(∇·v) ∇·w dV = ∫_Γ t·w dS
+//! ∫ ρ (Dv/Dt)·w dV + ∫ 2μ D(v):D(w) dV + ∫ κ Π₀(∇·v) ∇·w dV
+//!     + ∫ γ (I − Π₀)(∇·v) (I − Π₀)(∇·w) dV = ∫_Γ t·w dS
 //! D:D = D_rr² + D_zz² + D_θθ² + 2 D_rz²,  D_θθ = v_r/r,  ∇·v = ∂v_r/∂r + v_r/r + ∂v_z/∂z
 //! ```
 //!
@@ -15,6 +16,14 @@
 //! stable, so the divergence constraint is one per element (not one per quadrature point) and
 //! the velocity stays accurate as κ grows (`tests/stokes_manufactured_solution.rs`). The element
 //! pressure is `p_e = −κ Π₀(∇·v)`.
+//!
+//! The γ term (grad-div stabilisation of the divergence left inside each element, bounded
+//! γ = `grad_div_factor`·μ, consistent because the exact flow is divergence-free) keeps the
+//! quadrature-point volumes that Π₀ alone lets drift by tens of per cent near the contact line
+//! in a Lagrangian impact: the mass carried by the reference configuration then matches the
+//! deformed geometry, and remeshing changes the kinetic energy by 0.4 % of the initial over an
+//! impact instead of 17 % (data/studies/impact-grad-div.csv). It does not lock for γ/μ ≤ 10⁴
+//! and reduces the manufactured-solution error (`tests/stokes_manufactured_solution.rs`).
 
 use crate::fem::{
     divergence_row, element_volume, quadrature, strain_rows, ElementNodes, Inverted, QuadPoint,

@@ -8,5 +8,6 @@ pub mod linsys;
 pub mod mesh;
 pub mod model;
 pub mod remesh;
+pub mod scene;
 pub mod solver;
 pub mod surface;

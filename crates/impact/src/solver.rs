@@ -11,7 +11,7 @@
 //!
 //! with M the consistent mass of the mesh's reference configuration (Lagrangian: mass moves with
 //! the nodes; evaluating it on the deformed geometry made the near-axis nodes unstable), D̄ the
-//! viscous + penalty matrix (`flow`), S_σ, F_σ the semi-implicit surface tension (`surface`) and
+//! viscous + penalty + grad-div matrix (`flow`), S_σ, F_σ the semi-implicit surface tension (`surface`) and
 //! K the diagonal contact hypermatrix of eq. (23):
 //! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target = 0
 //!   on the substrate; a node joins when its new position would come within
@@ -21,14 +21,17 @@
 //! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
 //!   k_max)`, k_max = `sticking_factor` k_n, with F_n and v_r of the previous iterate of the same
 //!   step (of the previous step at the first); `max_contact_iterations` solves per step cover the
-//!   growth of the contact set and this fixed point.
+//!   growth of the contact set and this fixed point. The default wall is no-slip (`Wall`:
+//!   k_t = k_max, no iteration needed).
 //!
 //! Step size `τ = min(C h_min/|v|_max, τ_max)`; an inverted element or a failed solve halves it,
 //! three failures in a row regenerate the mesh; below τ_min the mesh is regenerated once more and
 //! then the run stops with the last good state. The mesh is regenerated (`remesh`) when its
 //! minimum angle falls below `remesh_angle_deg` or a vertex touches down; velocity and
-//! temperature are carried by L² projection. The run ends when the kinetic energy is below
-//! `kinetic_stop` of its initial value.
+//! temperature are carried by L² projection, and the outline is offset to the initial volume.
+//! The run ends when the kinetic energy is below `kinetic_stop` of its initial value, or, when
+//! `stop_at_sheet`, as soon as a film thinner than the rupture thickness forms (`detect_sheet`):
+//! then spreading has not ended and no ξ is reported.
 
 use crate::flow::{
     divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
@@ -367,6 +370,15 @@ fn step(
 ) -> Result<(Droplet, StepEnergy), String> {
     let mesh = &d.mesh;
     let x = &mesh.x;
+    if let Some(k) = mu.iter().position(|m| !(m.is_finite() && *m > 0.0)) {
+        let c = mesh.tri[k].map(|i| x[i]);
+        return Err(format!(
+            "viscosity {:e} Pa s (not finite and positive) in the element at r = {:.3e} m, z = {:.3e} m",
+            mu[k],
+            (c[0][0] + c[1][0] + c[2][0]) / 3.0,
+            (c[0][1] + c[1][1] + c[2][1]) / 3.0
+        ));
+    }
     let on_axis = mesh.axis_nodes();
     let map = DofMap::new(x.len(), |i, c| {
         if on_axis[i] && c == 0 {
@@ -881,6 +893,7 @@ pub fn run(
     let mut ke = ke0;
     let mut remeshed_for_failure = false;
     let mut sheet: Option<Sheet> = None;
+    let mut last_rejection: Option<String> = None;
     let mut consecutive_rejections = 0;
     let mut last_contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
     while ke > num.kinetic_stop * ke0 {
@@ -930,8 +943,10 @@ pub fn run(
             }
             return Err(fail(
                 format!(
-                    "time step fell below {:.1e} s at t = {:.4e} s",
-                    num.dt_min_s, d.t
+                    "time step fell below {:.1e} s at t = {:.4e} s; last rejection: {}",
+                    num.dt_min_s,
+                    d.t,
+                    last_rejection.as_deref().unwrap_or("none")
                 ),
                 &d,
             ));
@@ -984,6 +999,7 @@ pub fn run(
                 }
             }
             Err(message) => {
+                last_rejection = Some(message.clone());
                 if num.trace {
                     eprintln!(
                         "step rejected at t = {:.4e} s, τ = {tau:.3e} s: {message}",
@@ -998,7 +1014,14 @@ pub fn run(
                     // regenerate the mesh instead of cutting the step further
                     (d, ke) =
                         remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
-                            .map_err(|m| fail(m, &d))?;
+                            .map_err(|m| {
+                                fail(
+                                    format!(
+                                        "step cut 3 times, then remeshing failed ({m}); last rejection: {message}"
+                                    ),
+                                    &d,
+                                )
+                            })?;
                     tau_factor = 1.0;
                 }
             }

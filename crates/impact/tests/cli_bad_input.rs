@@ -83,3 +83,38 @@ fn unfinished_run_exits_3_with_the_last_good_state_and_no_xi() {
     assert!(line["failed"].as_str().unwrap().contains("20 steps"));
     assert!(line["last_good_t_s"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn bad_scene_files_are_refused_naming_file_and_key() {
+    let dir = std::env::temp_dir().join(format!("impact-bad-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_string_lossy().into_owned()
+    };
+    let unknown = write(
+        "unknown.json",
+        r#"{"schema": "splat.impact-scene/1", "uniform_temperature_K": 3400, "frictoin": 0.2}"#,
+    );
+    assert_refused(&["--scene", &unknown], "", "frictoin");
+    assert_refused(&["--scene", &unknown], "", "unknown.json");
+    let schema = write("schema.json", r#"{"uniform_temperature_K": 3400}"#);
+    assert_refused(&["--scene", &schema], "", "schema");
+    let range = write(
+        "range.json",
+        r#"{"schema": "splat.impact-scene/1", "uniform_temperature_K": 3400, "velocity_m_s": 1e6}"#,
+    );
+    assert_refused(&["--scene", &range], "", "velocity_m_s");
+    // a flag overriding the scene is checked too
+    let good = write(
+        "good.json",
+        r#"{"schema": "splat.impact-scene/1", "uniform_temperature_K": 3400}"#,
+    );
+    assert_refused(
+        &["--scene", &good, "--surface-tension-N-m", "-1"],
+        "",
+        "surface-tension-N-m",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -9,8 +9,9 @@
 //! the initial temperature field, frozen (the output's `model` says so).
 
 use clap::Parser;
-use impact::model::{Physics, Wall};
-use impact::solver::{initial_droplet, run, Numerics, Outcome};
+use impact::model::Wall;
+use impact::scene::Settings;
+use impact::solver::{initial_droplet, run, Outcome};
 use std::io::{BufRead, Write};
 
 #[derive(Parser, Debug)]
@@ -20,8 +21,12 @@ use std::io::{BufRead, Write};
     about = "Axisymmetric Lagrangian finite elements of a droplet hitting a rigid substrate; one JSON line per particle"
 )]
 struct Cli {
+    /// Settings as JSON (schema splat.impact-scene/1, the keys of these flags with
+    /// underscores); flags given here override the file's values.
+    #[arg(long)]
+    scene: Option<std::path::PathBuf>,
     /// Uniform initial temperature (K); without it, flight profile lines are read on stdin.
-    #[arg(long = "uniform-temperature-K")]
+    #[arg(long = "uniform-temperature-K", allow_hyphen_values = true)]
     uniform_temperature_k: Option<f64>,
     /// Droplet diameter (m) (overrides the profile's).
     #[arg(long = "diameter-m", allow_hyphen_values = true)]
@@ -32,52 +37,81 @@ struct Cli {
     /// Viscosity μ(T_0) everywhere.
     #[arg(long)]
     isothermal: bool,
-    /// Substrate temperature T_∞ (K) (recorded; used by the thermal stage).
-    #[arg(long = "substrate-temperature-K", default_value_t = 1200.0)]
-    substrate_temperature_k: f64,
-    /// Substrate heat-transfer coefficient α_c (W/m²K) (recorded; used by the thermal stage).
-    #[arg(long = "alpha-c-W-m2K", default_value_t = 1e6)]
-    alpha_c: f64,
-    /// Gas temperature T_G (K) (recorded; used by the thermal stage).
-    #[arg(long = "gas-temperature-K", default_value_t = 1800.0)]
-    gas_temperature_k: f64,
-    /// Tangential condition at the substrate: `no-slip` (the default: the wall condition of a
+    /// Substrate temperature T_∞ (K) [default 1200] (recorded; used by the thermal stage).
+    #[arg(long = "substrate-temperature-K", allow_hyphen_values = true)]
+    substrate_temperature_k: Option<f64>,
+    /// Substrate heat-transfer coefficient α_c (W/m²K) [default 1e6] (recorded; used by the
+    /// thermal stage).
+    #[arg(long = "alpha-c-W-m2K", allow_hyphen_values = true)]
+    alpha_c: Option<f64>,
+    /// Gas temperature T_G (K) [default 1800] (recorded; used by the thermal stage).
+    #[arg(long = "gas-temperature-K", allow_hyphen_values = true)]
+    gas_temperature_k: Option<f64>,
+    /// Tangential condition at the substrate: `no-slip` [default] (the wall condition of a
     /// viscous liquid) or a Coulomb coefficient c_f in [0, 100] (the paper's reference is 0.2;
     /// see the README on why a resolved mesh needs no-slip).
-    #[arg(long, default_value = "no-slip", value_parser = Wall::parse)]
-    friction: Wall,
-    /// A of eq. (37) (mPa s).
-    #[arg(long = "viscosity-A", default_value_t = 9.70)]
-    viscosity_a: f64,
-    /// Surface tension (N/m).
-    #[arg(long = "surface-tension-N-m", default_value_t = 0.5)]
-    surface_tension: f64,
-    /// Initial element size as a fraction of the diameter.
-    #[arg(long = "mesh-size-over-d")]
+    #[arg(long, value_parser = Wall::parse)]
+    friction: Option<Wall>,
+    /// A of eq. (37) (mPa s) [default 9.70].
+    #[arg(long = "viscosity-A", allow_hyphen_values = true)]
+    viscosity_a: Option<f64>,
+    /// Surface tension (N/m) [default 0.5].
+    #[arg(long = "surface-tension-N-m", allow_hyphen_values = true)]
+    surface_tension: Option<f64>,
+    /// Initial element size as a fraction of the diameter [default 1/24].
+    #[arg(long = "mesh-size-over-d", allow_hyphen_values = true)]
     mesh_size_over_d: Option<f64>,
     /// Step budget: a run that has not finished spreading after this many steps stops with
     /// exit code 3 and its last good state.
     #[arg(long = "max-steps")]
     max_steps: Option<usize>,
     /// Snapshots (nodes, elements, fields) to add to the output line.
-    #[arg(long, default_value_t = 0)]
-    frames: usize,
+    #[arg(long)]
+    frames: Option<usize>,
+}
+
+/// Defaults, overlaid by the scene file, overlaid by the flags given.
+fn settings(cli: &Cli) -> Settings {
+    let mut s = match &cli.scene {
+        Some(path) => Settings::load(path).unwrap_or_else(|e| fail(&e, 2)),
+        None => Settings::default(),
+    };
+    if cli.uniform_temperature_k.is_some() {
+        s.uniform_temperature_K = cli.uniform_temperature_k;
+    }
+    if cli.diameter_m.is_some() {
+        s.diameter_m = cli.diameter_m;
+    }
+    if cli.velocity_m_s.is_some() {
+        s.velocity_m_s = cli.velocity_m_s;
+    }
+    s.isothermal |= cli.isothermal;
+    s.substrate_temperature_K = cli
+        .substrate_temperature_k
+        .unwrap_or(s.substrate_temperature_K);
+    s.alpha_c_W_m2K = cli.alpha_c.unwrap_or(s.alpha_c_W_m2K);
+    s.gas_temperature_K = cli.gas_temperature_k.unwrap_or(s.gas_temperature_K);
+    s.friction = cli.friction.unwrap_or(s.friction);
+    s.viscosity_A_mPa_s = cli.viscosity_a.unwrap_or(s.viscosity_A_mPa_s);
+    s.surface_tension_N_m = cli.surface_tension.unwrap_or(s.surface_tension_N_m);
+    if cli.mesh_size_over_d.is_some() {
+        s.mesh_size_over_d = cli.mesh_size_over_d;
+    }
+    if cli.max_steps.is_some() {
+        s.max_steps = cli.max_steps;
+    }
+    s.frames = cli.frames.unwrap_or(s.frames);
+    let origin = cli.scene.as_ref().map_or("arguments".to_string(), |p| {
+        format!("{} with arguments", p.display())
+    });
+    s.validate()
+        .unwrap_or_else(|e| fail(&format!("{origin}: {e}"), 2));
+    s
 }
 
 fn fail(msg: &str, code: i32) -> ! {
     eprintln!("impact: {msg}");
     std::process::exit(code)
-}
-
-fn check(field: &str, v: f64, lo: f64, hi: f64) {
-    if !(v.is_finite() && v >= lo && v <= hi) {
-        fail(
-            &format!(
-                "arguments: field `{field}` = {v}: accepted a finite number in [{lo:e}, {hi:e}]"
-            ),
-            2,
-        );
-    }
 }
 
 /// A particle to run: diameter, velocity, temperature as a function of distance from the centre.
@@ -103,9 +137,8 @@ impl Particle {
     }
 }
 
-fn particles(cli: &Cli) -> Vec<Particle> {
-    if let Some(t0) = cli.uniform_temperature_k {
-        check("uniform-temperature-K", t0, 300.0, 5000.0);
+fn particles(cli: &Settings) -> Vec<Particle> {
+    if let Some(t0) = cli.uniform_temperature_K {
         let d = cli.diameter_m.unwrap_or(20e-6);
         return vec![Particle {
             diameter: d,
@@ -185,30 +218,9 @@ fn frame_json(d: &impact::solver::Droplet) -> serde_json::Value {
 }
 
 fn main() {
-    let cli = Cli::parse();
-    check("viscosity-A", cli.viscosity_a, 1e-3, 1e3);
-    check("surface-tension-N-m", cli.surface_tension, 0.0, 10.0);
-    check("alpha-c-W-m2K", cli.alpha_c, 0.0, 1e9);
-    if let Some(d) = cli.diameter_m {
-        check("diameter-m", d, 1e-6, 1e-3);
-    }
-    if let Some(v) = cli.velocity_m_s {
-        check("velocity-m-s", v, 1.0, 2000.0);
-    }
-    let phys = Physics {
-        wall: cli.friction,
-        viscosity_A_mPa_s: cli.viscosity_a,
-        surface_tension_N_m: cli.surface_tension,
-        ..Physics::default()
-    };
-    let mut num = Numerics::default();
-    if let Some(h) = cli.mesh_size_over_d {
-        check("mesh-size-over-d", h, 1e-3, 0.25);
-        num.mesh_size_over_d = h;
-    }
-    if let Some(n) = cli.max_steps {
-        num.max_steps = n;
-    }
+    let cli = settings(&Cli::parse());
+    let phys = cli.physics();
+    let num = cli.numerics();
     let command: Vec<String> = std::env::args().collect();
     let mut code = 0;
     let stdout = std::io::stdout();
@@ -272,7 +284,8 @@ fn main() {
                     "initial_elements": elements,
                     "frames": if cli.frames > 0 { frames_json(&o) } else { serde_json::Value::Null },
                     "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source,
-                        "physics": phys, "numerics": num, "substrate_temperature_K": cli.substrate_temperature_k, "alpha_c_W_m2K": cli.alpha_c, "gas_temperature_K": cli.gas_temperature_k},
+                        "settings": &cli, "physics": phys, "numerics": num},
+                "reference": cli.reference,
                 })
             }
             Err(f) => {

@@ -1,0 +1,210 @@
+//! Settings of one impact run: the `impact` flags and the same keys in a scene file
+//! (`impact --scene FILE`, schema `splat.impact-scene/1`). Defaults are the paper's reference
+//! conditions (Tables I and II), except the wall: no-slip (see `model::Wall`).
+//!
+//! Precedence: defaults < scene file < flags given on the command line. Every value is checked
+//! (`Settings::validate`) and an error names the key, its flag, the value and the accepted range.
+
+use crate::model::{Physics, Wall};
+use crate::solver::Numerics;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+pub const SCENE_SCHEMA: &str = "splat.impact-scene/1";
+
+/// All settings of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Settings {
+    pub schema: String,
+    /// Free text (what the scene is).
+    pub description: Option<String>,
+    /// Uniform initial temperature (K); without it the run reads flight profiles.
+    pub uniform_temperature_K: Option<f64>,
+    pub diameter_m: Option<f64>,
+    pub velocity_m_s: Option<f64>,
+    /// Viscosity μ(T_0) everywhere.
+    pub isothermal: bool,
+    pub substrate_temperature_K: f64,
+    pub alpha_c_W_m2K: f64,
+    pub gas_temperature_K: f64,
+    /// `"no-slip"` or a Coulomb coefficient c_f.
+    #[serde(serialize_with = "ser_wall", deserialize_with = "de_wall")]
+    pub friction: Wall,
+    pub viscosity_A_mPa_s: f64,
+    pub surface_tension_N_m: f64,
+    pub mesh_size_over_d: Option<f64>,
+    pub max_steps: Option<usize>,
+    /// Snapshots added to the result line.
+    pub frames: usize,
+    /// Reference values (e.g. the paper's) passed through to the result line.
+    pub reference: Option<serde_json::Value>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            schema: SCENE_SCHEMA.into(),
+            description: None,
+            uniform_temperature_K: None,
+            diameter_m: None,
+            velocity_m_s: None,
+            isothermal: false,
+            substrate_temperature_K: 1200.0,
+            alpha_c_W_m2K: 1e6,
+            gas_temperature_K: 1800.0,
+            friction: Wall::NoSlip,
+            viscosity_A_mPa_s: 9.70,
+            surface_tension_N_m: 0.5,
+            mesh_size_over_d: None,
+            max_steps: None,
+            frames: 0,
+            reference: None,
+        }
+    }
+}
+
+fn ser_wall<S: Serializer>(w: &Wall, s: S) -> Result<S::Ok, S::Error> {
+    match w {
+        Wall::NoSlip => s.serialize_str("no-slip"),
+        Wall::Coulomb { friction } => s.serialize_f64(*friction),
+    }
+}
+
+fn de_wall<'de, D: Deserializer<'de>>(d: D) -> Result<Wall, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Repr {
+        Name(String),
+        Coefficient(f64),
+    }
+    match Repr::deserialize(d)? {
+        Repr::Name(s) => Wall::parse(&s),
+        Repr::Coefficient(c) => Wall::parse(&c.to_string()),
+    }
+    .map_err(serde::de::Error::custom)
+}
+
+/// `field` (`--flag`) = v: accepted range.
+fn check(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(format!(
+            "field `{field}` (--{}) = {v}: accepted a finite number in [{lo:e}, {hi:e}]",
+            flag(field)
+        ))
+    }
+}
+
+/// The command-line flag of a key: `diameter_m` → `diameter-m`.
+fn flag(field: &str) -> String {
+    field.replace('_', "-")
+}
+
+impl Settings {
+    /// Reads a scene file: JSON object with the keys of `Settings` (unknown keys refused),
+    /// `schema` required.
+    pub fn load(path: &std::path::Path) -> Result<Settings, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read ({e})", path.display()))?;
+        let value: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not JSON ({e})", path.display()))?;
+        match value.get("schema").and_then(|s| s.as_str()) {
+            Some(SCENE_SCHEMA) => {}
+            other => {
+                return Err(format!(
+                    "{}: field `schema` = {}: accepted \"{SCENE_SCHEMA}\"",
+                    path.display(),
+                    other.map_or("missing".into(), |s| format!("\"{s}\""))
+                ))
+            }
+        }
+        let s: Settings =
+            serde_json::from_value(value).map_err(|e| format!("{}: {e}", path.display()))?;
+        s.validate()
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(s)
+    }
+
+    /// Checks every value against its accepted range.
+    pub fn validate(&self) -> Result<(), String> {
+        if let Some(t) = self.uniform_temperature_K {
+            check("uniform_temperature_K", t, 300.0, 5000.0)?;
+        }
+        if let Some(d) = self.diameter_m {
+            check("diameter_m", d, 1e-6, 1e-3)?;
+        }
+        if let Some(v) = self.velocity_m_s {
+            check("velocity_m_s", v, 1.0, 2000.0)?;
+        }
+        check(
+            "substrate_temperature_K",
+            self.substrate_temperature_K,
+            200.0,
+            3000.0,
+        )?;
+        check("alpha_c_W_m2K", self.alpha_c_W_m2K, 0.0, 1e9)?;
+        check("gas_temperature_K", self.gas_temperature_K, 200.0, 20000.0)?;
+        check("viscosity_A_mPa_s", self.viscosity_A_mPa_s, 1e-3, 1e3)?;
+        check("surface_tension_N_m", self.surface_tension_N_m, 0.0, 10.0)?;
+        if let Some(h) = self.mesh_size_over_d {
+            check("mesh_size_over_d", h, 1e-3, 0.25)?;
+        }
+        if let Some(n) = self.max_steps {
+            check("max_steps", n as f64, 1.0, 1e9)?;
+        }
+        check("frames", self.frames as f64, 0.0, 1e4)?;
+        Ok(())
+    }
+
+    pub fn physics(&self) -> Physics {
+        Physics {
+            wall: self.friction,
+            viscosity_A_mPa_s: self.viscosity_A_mPa_s,
+            surface_tension_N_m: self.surface_tension_N_m,
+            ..Physics::default()
+        }
+    }
+
+    pub fn numerics(&self) -> Numerics {
+        let mut num = Numerics::default();
+        if let Some(h) = self.mesh_size_over_d {
+            num.mesh_size_over_d = h;
+        }
+        if let Some(n) = self.max_steps {
+            num.max_steps = n;
+        }
+        num
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn friction_reads_as_name_or_coefficient_and_round_trips() {
+        let s: Settings =
+            serde_json::from_str(r#"{"schema": "splat.impact-scene/1", "friction": 0.2}"#).unwrap();
+        assert_eq!(s.friction, Wall::Coulomb { friction: 0.2 });
+        let s: Settings = serde_json::from_str(r#"{"friction": "no-slip"}"#).unwrap();
+        assert_eq!(s.friction, Wall::NoSlip);
+        let back: Settings = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+        assert_eq!(back, s);
+        assert!(serde_json::from_str::<Settings>(r#"{"friction": "sticky"}"#).is_err());
+        assert!(serde_json::from_str::<Settings>(r#"{"frictoin": 0.2}"#).is_err());
+    }
+
+    #[test]
+    fn out_of_range_values_name_the_key_and_the_flag() {
+        let s = Settings {
+            diameter_m: Some(-2e-5),
+            ..Settings::default()
+        };
+        let e = s.validate().unwrap_err();
+        assert!(
+            e.contains("`diameter_m`") && e.contains("--diameter-m"),
+            "{e}"
+        );
+    }
+}

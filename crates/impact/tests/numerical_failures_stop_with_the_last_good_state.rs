@@ -1,0 +1,107 @@
+//! # Numerical failures cut the step, then stop with a diagnostic and the last good state
+//!
+//! Source: the failure contract of the issue (SPEC §8): an inverted element, a failed solve or a
+//! NaN must lead to a step cut, then to a clear error that keeps the last good state, never to a
+//! plausible ξ. Each case is provoked on the reference sphere (d = 20 µm, 180 m/s, d/12 mesh):
+//! - inverted element: one interior mid-side node given 10⁶ m/s along its (straight) edge, which
+//!   the mean-divergence penalty does not resist, with the Courant limit lifted so the step is
+//!   not sized from that speed: every step folds the element until τ < τ_min;
+//! - failed solve: a negative contact penalty makes the system indefinite at the node touching
+//!   the substrate, so the Cholesky factorisation fails at every step size;
+//! - NaN: one node's temperature is NaN (thermal viscosity), so its elements' viscosity is NaN.
+//! Goal: `run` returns `Err` naming the cause, after at least one step cut (the message quotes
+//! the last rejection), with a last good state whose elements are all valid.
+//! Tolerances: none (the outcome is categorical).
+
+use impact::model::Physics;
+use impact::solver::{initial_droplet, run, Droplet, Failure, Numerics};
+
+fn base() -> (Physics, Numerics) {
+    let num = Numerics {
+        mesh_size_over_d: 1.0 / 12.0,
+        dt_min_s: 1e-11,
+        max_steps: 400,
+        ..Numerics::default()
+    };
+    (Physics::default(), num)
+}
+
+fn sphere(num: &Numerics, temperature: &dyn Fn(f64, f64) -> f64) -> Droplet {
+    initial_droplet(20e-6, 180.0, temperature, 5550.0, num).unwrap()
+}
+
+fn assert_valid(last: &Droplet) {
+    for t in &last.mesh.tri {
+        assert!(
+            impact::flow::element_quadrature(&last.mesh.x, t).is_ok(),
+            "the last good state holds an inverted element"
+        );
+    }
+    assert!(last.v.iter().flatten().all(|v| v.is_finite()));
+}
+
+fn expect_failure(result: Result<impact::solver::Outcome, Failure>, cause: &str) -> Failure {
+    let f = match result {
+        Ok(o) => panic!("expected a failure, got ξ = {}", o.xi),
+        Err(f) => f,
+    };
+    eprintln!("{}", f.message);
+    assert!(
+        (f.message.contains("time step fell below") || f.message.contains("step cut"))
+            && f.message.contains("last rejection")
+            && f.message.contains(cause),
+        "message does not report the step cut and `{cause}`: {}",
+        f.message
+    );
+    f
+}
+
+#[test]
+fn inverted_element_cuts_the_step_then_stops() {
+    let (phys, mut num) = base();
+    num.courant = 1e6; // the step is not sized from the node's speed
+    num.dt_max_s = 1e-9;
+    let mut d = sphere(&num, &|_, _| 3400.0);
+    // an interior mid-side node of a straight edge, moved along the edge
+    let m = &d.mesh;
+    let boundary: std::collections::HashSet<usize> =
+        m.boundary.iter().flat_map(|(e, _)| *e).collect();
+    let (t, k) = m
+        .tri
+        .iter()
+        .find_map(|t| (3..6).find(|&k| !boundary.contains(&t[k])).map(|k| (*t, k)))
+        .unwrap();
+    let (a, b) = (t[k - 3], t[(k - 2) % 3]);
+    let e = [m.x[b][0] - m.x[a][0], m.x[b][1] - m.x[a][1]];
+    let l = e[0].hypot(e[1]);
+    d.v[t[k]] = [1e6 * e[0] / l, 1e6 * e[1] / l];
+    let f = expect_failure(run(d, 20e-6, &phys, &num, Some(3400.0), 0), "inverted");
+    assert_valid(&f.last_good);
+}
+
+#[test]
+fn failed_factorisation_cuts_the_step_then_stops() {
+    let (phys, mut num) = base();
+    num.contact_factor = -1e4;
+    let d = sphere(&num, &|_, _| 3400.0);
+    assert!(
+        d.in_contact.iter().any(|c| *c),
+        "the sphere touches the substrate"
+    );
+    let f = expect_failure(
+        run(d, 20e-6, &phys, &num, Some(3400.0), 0),
+        "not positive definite",
+    );
+    assert_eq!(f.last_good.t, 0.0);
+    assert_valid(&f.last_good);
+}
+
+#[test]
+fn nan_temperature_cuts_the_step_then_stops() {
+    let (phys, num) = base();
+    let mut d = sphere(&num, &|_, _| 3400.0);
+    let i = d.mesh.tri[0][0];
+    d.temperature[i] = f64::NAN;
+    let f = expect_failure(run(d, 20e-6, &phys, &num, None, 0), "not finite");
+    assert_valid(&f.last_good);
+}

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Isothermal runs of the Table III scenes (n = 1-6 and the low-viscosity n = 10) beside the
+paper's values, with the fit xi = M Re^0.2 over n = 1-6 (the paper: M = 0.925) and the
+least-squares exponent of xi against Re. Pure Python, calls the `impact` binary (two runs at a
+time). Re is the one simulated: rho V d / mu(T_0) with the scene's T_0 and A.
+
+Usage (from the repository root, after `cargo build --release`):
+  scripts/impact_table3_isothermal.py [OUT.csv]   # default data/studies/impact-table3-isothermal.csv
+"""
+import concurrent.futures, json, math, os, subprocess, sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.environ.get("IMPACT_BIN", os.path.join(ROOT, "target", "release", "impact"))
+CASES = [1, 2, 3, 4, 5, 6, 10]
+COLUMNS = ["n", "d_um", "V_m_s", "T0_K", "A_mPa_s", "Re", "status", "xi", "xi_paper", "xi_rel_diff",
+           "t_spread_us", "t_s_paper_us", "volume_rel_error", "energy_closure", "steps", "remeshes",
+           "wall_s", "note"]
+
+
+def run(n):
+    scene = os.path.join(ROOT, "data", "scenes", f"impact-table3-n{n}.json")
+    spec = json.load(open(scene))
+    p = subprocess.run([BIN, "--scene", scene, "--isothermal"], capture_output=True, text=True)
+    doc = json.loads(p.stdout.splitlines()[-1])
+    ref = spec.get("reference", {})
+    xi = doc.get("xi")
+    xi_paper = ref.get("xi")
+    sheet = doc.get("sheet")
+    note = doc.get("failed") or (f"sheet at t = {sheet['t_s']:.3g} s" if sheet else "")
+    return {
+        "n": n,
+        "d_um": spec["diameter_m"] * 1e6,
+        "V_m_s": spec["velocity_m_s"],
+        "T0_K": spec["uniform_temperature_K"],
+        "A_mPa_s": spec.get("viscosity_A_mPa_s", 9.70),
+        "Re": doc.get("reynolds"),
+        "status": doc.get("status", "failed"),
+        "xi": xi,
+        "xi_paper": xi_paper,
+        "xi_rel_diff": (xi / xi_paper - 1) if xi and xi_paper else None,
+        "t_spread_us": doc["t_spread_s"] * 1e6 if doc.get("t_spread_s") else None,
+        "t_s_paper_us": ref.get("t_s_us"),
+        "volume_rel_error": doc.get("volume_rel_error"),
+        "energy_closure": doc.get("energy_budget_closure_rel_error"),
+        "steps": doc.get("steps"),
+        "remeshes": doc.get("remeshes"),
+        "wall_s": doc.get("wall_s"),
+        "note": note.replace(",", ";"),
+    }
+
+
+def fmt(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return f"{v:.5g}"
+    return str(v)
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "data", "studies", "impact-table3-isothermal.csv")
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        rows = list(pool.map(run, CASES))
+    fit = [r for r in rows if r["n"] <= 6 and r["xi"] and r["Re"]]
+    lines = [",".join(COLUMNS)] + [",".join(fmt(r[c]) for c in COLUMNS) for r in rows]
+    if len(fit) >= 2:
+        m = sum(r["xi"] / r["Re"] ** 0.2 for r in fit) / len(fit)
+        x = [math.log(r["Re"]) for r in fit]
+        y = [math.log(r["xi"]) for r in fit]
+        xm, ym = sum(x) / len(x), sum(y) / len(y)
+        slope = sum((a - xm) * (b - ym) for a, b in zip(x, y)) / sum((a - xm) ** 2 for a in x)
+        lines.append(f"# fit over n = 1-6: xi = M Re^0.2 with M = {m:.4f} (paper 0.925); "
+                     f"least-squares exponent {slope:.3f}")
+    for line in lines:
+        print(line)
+    tmp = out + ".tmp"
+    with open(tmp, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(tmp, out)
+
+
+if __name__ == "__main__":
+    main()
