@@ -214,6 +214,8 @@ pub fn mass_with_density(
 pub struct Failure {
     pub message: String,
     pub last_good: Box<Droplet>,
+    /// The snapshots taken before the failure (when frames were asked for).
+    pub frames: Vec<Droplet>,
 }
 
 /// Result of a whole impact.
@@ -336,7 +338,7 @@ fn quad_form(m: &ElementMatrix, a: &[f64; 12], b: &[f64; 12]) -> f64 {
 }
 
 /// Element viscosities from the nodal temperatures (vertex mean), or μ(T_0) when isothermal.
-fn element_viscosity(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> Vec<f64> {
+pub fn element_viscosity(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> Vec<f64> {
     d.mesh
         .tri
         .iter()
@@ -855,18 +857,55 @@ pub fn spreading(d: &Droplet, diameter: f64) -> (f64, f64) {
     (2.0 * rmax / diameter, 2.0 * rc / diameter)
 }
 
-/// Runs the impact to the end of spreading.
+/// One snapshot as `impact --frames` prints it (and `pipeline vtk` reads it): nodes (m), P2
+/// triangles (corners, then the mid-edge nodes of edges 0-1, 1-2, 2-0), nodal velocity (m/s),
+/// temperature (K) and contact flags, the element viscosity the solver used (Pa s), and the
+/// melting range (K) from which readers derive the liquid fraction.
+pub fn frame_json(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> serde_json::Value {
+    serde_json::json!({
+        "t_s": d.t,
+        "nodes_m": d.mesh.x,
+        "triangles_p2": d.mesh.tri,
+        "velocity_m_s": d.v,
+        "temperature_K": d.temperature,
+        "in_contact": d.in_contact,
+        "viscosity_Pa_s": element_viscosity(d, phys, isothermal),
+        "solidus_K": phys.solidus_K,
+        "liquidus_K": phys.liquidus_K,
+    })
+}
+
+/// Runs the impact to the end of spreading. With `frames` > 0, about that many snapshots are
+/// kept over the time the droplet takes to travel two diameters (and the final state); a
+/// failure keeps those taken before it.
 pub fn run(
-    mut d: Droplet,
+    d: Droplet,
     diameter: f64,
     phys: &Physics,
     num: &Numerics,
     isothermal: Option<f64>,
     frames: usize,
 ) -> Result<Outcome, Failure> {
+    let mut out_frames = vec![];
+    run_recording(d, diameter, phys, num, isothermal, frames, &mut out_frames).map_err(|mut f| {
+        f.frames = out_frames;
+        f
+    })
+}
+
+fn run_recording(
+    mut d: Droplet,
+    diameter: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    frames: usize,
+    out_frames: &mut Vec<Droplet>,
+) -> Result<Outcome, Failure> {
     let fail = |m: String, d: &Droplet| Failure {
         message: m,
         last_good: Box::new(d.clone()),
+        frames: vec![],
     };
     let mut solver = CholeskySolver::default();
     let v0 = volume(&d.mesh);
@@ -883,7 +922,6 @@ pub fn run(
         f64::INFINITY
     };
     let mut next_frame = 0.0;
-    let mut out_frames = vec![];
     let (mut steps, mut rejected) = (0, 0);
     let mut remesh_log = RemeshLog::default();
     let mut first_tau: Option<f64> = None;
@@ -1047,7 +1085,7 @@ pub fn run(
         rejected_steps: rejected,
         remeshes: remesh_log.count,
         factorizations: solver.numeric_count,
-        frames: out_frames,
+        frames: std::mem::take(out_frames),
         droplet: d,
         sheet,
     })

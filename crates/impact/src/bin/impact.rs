@@ -9,7 +9,7 @@
 //! the initial temperature field, frozen (the output's `model` says so).
 
 use clap::Parser;
-use impact::model::Wall;
+use impact::model::{Physics, Wall};
 use impact::scene::Settings;
 use impact::solver::{initial_droplet, run, Outcome};
 use std::io::{BufRead, Write};
@@ -208,13 +208,8 @@ fn particles(cli: &Settings) -> Vec<Particle> {
     out
 }
 
-fn frames_json(o: &Outcome) -> serde_json::Value {
-    serde_json::Value::Array(o.frames.iter().map(frame_json).collect())
-}
-
-/// One snapshot: nodes, P2 triangles and nodal fields.
-fn frame_json(d: &impact::solver::Droplet) -> serde_json::Value {
-    serde_json::json!({"t_s": d.t, "nodes_m": d.mesh.x, "triangles_p2": d.mesh.tri, "velocity_m_s": d.v, "temperature_K": d.temperature, "in_contact": d.in_contact})
+fn frames_json(o: &Outcome, phys: &Physics, isothermal: Option<f64>) -> serde_json::Value {
+    serde_json::Value::Array(o.frames.iter().map(|d| impact::solver::frame_json(d, phys, isothermal)).collect())
 }
 
 fn main() {
@@ -282,7 +277,7 @@ fn main() {
                     "wall_s": start.elapsed().as_secs_f64(),
                     "elements": o.droplet.mesh.tri.len(),
                     "initial_elements": elements,
-                    "frames": if cli.frames > 0 { frames_json(&o) } else { serde_json::Value::Null },
+                    "frames": if cli.frames > 0 { frames_json(&o, &phys, isothermal) } else { serde_json::Value::Null },
                     "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source,
                         "settings": &cli, "physics": phys, "numerics": num},
                 "reference": cli.reference,
@@ -299,7 +294,12 @@ fn main() {
                     "failed": f.message,
                     "last_good_t_s": f.last_good.t,
                     "xi_at_failure": impact::solver::spreading(&f.last_good, p.diameter).0,
-                    "last_good_state": frame_json(&f.last_good),
+                    "last_good_state": impact::solver::frame_json(&f.last_good, &phys, isothermal),
+                    "frames": if cli.frames > 0 {
+                        serde_json::Value::Array(f.frames.iter().map(|d| impact::solver::frame_json(d, &phys, isothermal)).collect())
+                    } else {
+                        serde_json::Value::Null
+                    },
                     "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source},
                 })
             }
