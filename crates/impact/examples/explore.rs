@@ -27,6 +27,7 @@ fn main() {
     set("REMESH_ANGLE", &mut num.remesh_angle_deg);
     set("COURANT", &mut num.courant);
     set("GAP", &mut num.contact_gap_over_d);
+    set("POCKET", &mut num.pocket_height_over_d);
     set("ELEMENTS_ACROSS", &mut num.elements_across);
     set("MIN_SIZE", &mut num.min_size_over_d);
     set("GRAD_DIV", &mut num.grad_div_factor);

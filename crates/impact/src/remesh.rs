@@ -327,17 +327,191 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
     (xi, eta)
 }
 
-/// Regenerates `mesh` with target size `h` and boundary spacing `size`, enclosing `volume_m3`.
+/// What `regenerate` did besides meshing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Regenerated {
+    pub pockets_closed: usize,
+    /// Revolved volume of the sheet cut off (m³), 0 if none.
+    pub detached_m3: f64,
+}
+
+/// Regenerates `mesh` with target size `h` and boundary spacing `size`. With `detach` =
+/// (thickness, length) a free sheet is cut off first (`detach_sheet`); gas pockets under the
+/// splat lower than `pocket_height_m` are closed (`close_pockets`); the outline then encloses
+/// `volume_m3` less what was cut off.
 pub fn regenerate(
     mesh: &Mesh,
     is_corner: &dyn Fn(usize) -> bool,
     size: &dyn Fn(f64, f64) -> f64,
     h: f64,
     volume_m3: f64,
-) -> Result<Mesh, MeshError> {
+    pocket_height_m: f64,
+    detach: Option<(f64, f64)>,
+) -> Result<(Mesh, Regenerated), MeshError> {
     let mut outline = resample_outline(mesh, is_corner, size);
-    keep_volume(&mut outline, volume_m3);
-    Mesh::from_outline(&outline, h)
+    let mut done = Regenerated::default();
+    if let Some((thickness, length)) = detach {
+        let v_mesh = outline.revolved_volume();
+        let cut = detach_sheet(&mut outline, thickness, length);
+        // the cut's share of the target: the same fraction of it as of the current outline
+        done.detached_m3 = cut / v_mesh * volume_m3;
+    }
+    done.pockets_closed = close_pockets(&mut outline, pocket_height_m);
+    keep_volume(&mut outline, volume_m3 - done.detached_m3);
+    Ok((Mesh::from_outline(&outline, h)?, done))
+}
+
+/// Cuts a detached sheet off an outline: a free film, both faces free surface, thinner than
+/// `thickness_m` over more than `min_length_m` of outline (`solver::detect_sheet` with free
+/// faces only). The film's outline points are those with a point of the opposite face within
+/// `thickness_m` (farther than 4 `thickness_m` along the outline); the shortest stretch of
+/// outline holding all of them, if it touches neither the substrate nor the axis and its two
+/// ends face each other (closer than `thickness_m`), is the sheet: it is replaced by the straight
+/// segment between its ends. Returns the revolved volume removed (m³), 0 when nothing was cut.
+pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) -> f64 {
+    let n = outline.points.len();
+    if n < 8 {
+        return 0.0;
+    }
+    let extent = outline
+        .points
+        .iter()
+        .map(|p| p[0].abs().max(p[1].abs()))
+        .fold(0.0, f64::max);
+    let on_substrate = |p: [f64; 2]| p[1] <= 1e-9 * extent;
+    let free: Vec<bool> = (0..n)
+        .map(|i| {
+            outline.sides[i] == Side::Surface
+                && outline.sides[(i + n - 1) % n] == Side::Surface
+                && !on_substrate(outline.points[i])
+        })
+        .collect();
+    let mut arc = vec![0.0; n + 1];
+    for i in 0..n {
+        let (a, b) = (outline.points[i], outline.points[(i + 1) % n]);
+        arc[i + 1] = arc[i] + (b[0] - a[0]).hypot(b[1] - a[1]);
+    }
+    let perimeter = arc[n];
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    let thin: Vec<bool> = (0..n)
+        .map(|i| {
+            free[i]
+                && (0..n).any(|j| {
+                    let along = (arc[j] - arc[i]).abs();
+                    free[j]
+                        && along.min(perimeter - along) > 4.0 * thickness_m
+                        && dist(outline.points[i], outline.points[j]) < thickness_m
+                })
+        })
+        .collect();
+    let members: Vec<usize> = (0..n).filter(|&i| thin[i]).collect();
+    if members.len() < 4 {
+        return 0.0;
+    }
+    // the shortest cyclic stretch holding every film point: it starts after the largest gap
+    // between consecutive film points
+    let mut start = members[0];
+    let mut largest = 0.0;
+    for k in 0..members.len() {
+        let (a, b) = (members[k], members[(k + 1) % members.len()]);
+        let gap = (arc[b] - arc[a]).rem_euclid(perimeter);
+        if gap > largest {
+            largest = gap;
+            start = b;
+        }
+    }
+    let end = members[(members.iter().position(|&m| m == start).unwrap() + members.len() - 1) % members.len()];
+    let length = (arc[end] - arc[start]).rem_euclid(perimeter);
+    let stretch: Vec<usize> = {
+        let mut v = vec![start];
+        let mut i = start;
+        while i != end {
+            i = (i + 1) % n;
+            v.push(i);
+        }
+        v
+    };
+    let clear = stretch.iter().all(|&i| free[i]);
+    if length < min_length_m || !clear || dist(outline.points[start], outline.points[end]) >= thickness_m {
+        return 0.0;
+    }
+    let before = outline.revolved_volume();
+    let keep: Vec<bool> = (0..n)
+        .map(|i| i == start || i == end || !stretch.contains(&i))
+        .collect();
+    let mut cut = Outline {
+        points: vec![],
+        midpoints: vec![],
+        sides: vec![],
+    };
+    for i in 0..n {
+        if !keep[i] {
+            continue;
+        }
+        cut.points.push(outline.points[i]);
+        cut.sides.push(outline.sides[i]);
+        if i == start {
+            let (a, b) = (outline.points[start], outline.points[end]);
+            cut.midpoints.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]);
+        } else {
+            cut.midpoints.push(outline.midpoints[i]);
+        }
+    }
+    *outline = cut;
+    before - outline.revolved_volume()
+}
+
+/// Closes the thin gas pockets of an outline: a run of free-surface points between two points
+/// on the substrate z = 0, the later one farther out (an underside of the lamella that left the
+/// substrate and landed again ahead), none higher than `max_height_m`. Its points are replaced
+/// by as many points evenly spaced on z = 0 between the two substrate points, so that the
+/// substrate is joined (no gas film is modelled) whatever the shape of the run (it may fold).
+/// Returns the number of pockets closed. The volume the pocket held is restored afterwards by
+/// `keep_volume`.
+pub fn close_pockets(outline: &mut Outline, max_height_m: f64) -> usize {
+    let n = outline.points.len();
+    let extent = outline
+        .points
+        .iter()
+        .map(|p| p[0].abs().max(p[1].abs()))
+        .fold(0.0, f64::max);
+    let on_substrate = |p: [f64; 2]| p[1] <= 1e-9 * extent;
+    let mut closed = 0;
+    let mut i = 0;
+    while i < n {
+        // a substrate point followed by free-surface points
+        let a = i;
+        let next = (a + 1) % n;
+        if !on_substrate(outline.points[a]) || on_substrate(outline.points[next]) {
+            i += 1;
+            continue;
+        }
+        let mut b = next;
+        let mut steps = 0;
+        while !on_substrate(outline.points[b]) && steps < n {
+            b = (b + 1) % n;
+            steps += 1;
+        }
+        let run: Vec<usize> = (1..=steps).map(|k| (a + k) % n).collect();
+        let segments: Vec<usize> = (0..=steps).map(|k| (a + k) % n).collect();
+        let (pa, pb) = (outline.points[a], outline.points[b]);
+        let low = run.iter().all(|&j| outline.points[j][1] <= max_height_m)
+            && segments.iter().all(|&j| outline.midpoints[j][1] <= max_height_m);
+        let all_surface = segments.iter().all(|&j| outline.sides[j] == Side::Surface);
+        if steps < n && b != a && pb[0] > pa[0] && low && all_surface {
+            let m = steps + 1; // segments from a to b
+            for (k, &j) in segments.iter().enumerate() {
+                let (s0, s1) = (k as f64 / m as f64, (k as f64 + 0.5) / m as f64);
+                if k > 0 {
+                    outline.points[j] = [pa[0] + s0 * (pb[0] - pa[0]), 0.0];
+                }
+                outline.midpoints[j] = [pa[0] + s1 * (pb[0] - pa[0]), 0.0];
+            }
+            closed += 1;
+        }
+        i = if b > a { b } else { n };
+    }
+    closed
 }
 
 /// Restores the enclosed volume after resampling: the free-surface points (not those on the

@@ -36,6 +36,11 @@ pub struct Settings {
     pub max_steps: Option<usize>,
     /// Snapshots added to the result line.
     pub frames: usize,
+    /// What a lamella sheet (a film thinner than the rupture thickness, `solver::detect_sheet`)
+    /// does: `"detach"` (default) cuts a free sheet off as splashed mass, reports it and goes on
+    /// to the end of spreading; `"stop"` ends the run at the first sheet without ξ (status
+    /// `lamella-sheet`); `"continue"` reports it and follows the film.
+    pub sheet: String,
     /// Reference values (e.g. the paper's) passed through to the result line.
     pub reference: Option<serde_json::Value>,
 }
@@ -58,6 +63,7 @@ impl Default for Settings {
             mesh_size_over_d: None,
             max_steps: None,
             frames: 0,
+            sheet: "detach".into(),
             reference: None,
         }
     }
@@ -154,6 +160,8 @@ impl Settings {
             check("max_steps", n as f64, 1.0, 1e9)?;
         }
         check("frames", self.frames as f64, 0.0, 1e4)?;
+        crate::solver::SheetAction::parse(&self.sheet)
+            .map_err(|e| format!("field `sheet` (--sheet) = {e}"))?;
         Ok(())
     }
 
@@ -174,6 +182,7 @@ impl Settings {
         if let Some(n) = self.max_steps {
             num.max_steps = n;
         }
+        num.sheet = crate::solver::SheetAction::parse(&self.sheet).expect("validated");
         num
     }
 }

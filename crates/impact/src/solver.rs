@@ -15,7 +15,8 @@
 //! K the diagonal contact hypermatrix of eq. (23):
 //! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target = 0
 //!   on the substrate; a node joins when its new position would come within
-//!   `contact_gap_over_d`·d of z = 0 (no air film is modelled), keeps at most its approach
+//!   `contact_gap_over_d`·d of z = 0 (no air film is modelled; at remeshing, gas pockets under
+//!   the lamella lower than `pocket_height_over_d`·d are closed likewise), keeps at most its approach
 //!   speed (`landing_velocity`) and is placed on z = 0; k_n is `contact_factor` times the
 //!   node's diagonal of the rest of the matrix (tied to the local stiffness, NUMERICS.md);
 //! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
@@ -29,9 +30,10 @@
 //! then the run stops with the last good state. The mesh is regenerated (`remesh`) when its
 //! minimum angle falls below `remesh_angle_deg` or a vertex touches down; velocity and
 //! temperature are carried by L² projection, and the outline is offset to the initial volume.
-//! The run ends when the kinetic energy is below `kinetic_stop` of its initial value, or, when
-//! `stop_at_sheet`, as soon as a film thinner than the rupture thickness forms (`detect_sheet`):
-//! then spreading has not ended and no ξ is reported.
+//! The run ends when the kinetic energy is below `kinetic_stop` of its initial value. A film
+//! thinner than the rupture thickness (`detect_sheet`) is, by `SheetAction`, cut off as
+//! splashed mass when both its faces are free (default, `Detach`: reported, volume and energy
+//! booked), ends the run without ξ (`Stop`), or is followed (`Continue`).
 
 use crate::flow::{
     divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
@@ -63,6 +65,9 @@ pub struct Numerics {
     /// A node closer to the substrate than this (fraction of d) at the end of a step joins
     /// the contact set (no air film is modelled).
     pub contact_gap_over_d: f64,
+    /// Gas pockets under the splat (the lamella's underside between two contact regions)
+    /// lower than this (fraction of d) are closed at remeshing (no gas film is modelled).
+    pub pocket_height_over_d: f64,
     /// k_max relative to k_n.
     pub sticking_factor: f64,
     /// C of τ = C h_min / |v|_max.
@@ -86,8 +91,8 @@ pub struct Numerics {
     pub remesh_on_touchdown: bool,
     /// Carry fields by L² projection (true) or nodal interpolation (false) when remeshing.
     pub transfer_by_projection: bool,
-    /// End the run when a lamella sheet forms (`detect_sheet`) instead of following it.
-    pub stop_at_sheet: bool,
+    /// What a lamella sheet (`detect_sheet`) does to the run.
+    pub sheet: SheetAction,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -102,6 +107,7 @@ impl Default for Numerics {
             grad_div_factor: 100.0,
             contact_factor: 1e4,
             contact_gap_over_d: 2e-4,
+            pocket_height_over_d: 1.0 / 200.0,
             sticking_factor: 1.0,
             courant: 0.2,
             dt_max_s: 5e-9,
@@ -115,10 +121,46 @@ impl Default for Numerics {
             stall_steps: 200,
             remesh_on_touchdown: true,
             transfer_by_projection: true,
-            stop_at_sheet: true,
+            sheet: SheetAction::Detach,
             trace: false,
         }
     }
+}
+
+/// What the run does when a lamella sheet forms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SheetAction {
+    /// End the run at the first sheet (attached or free): spreading has not ended, no ξ.
+    Stop,
+    /// Cut every free sheet (both faces free surface) off at its root as splashed mass
+    /// (`remesh::detach_sheet`), report it, and go on to the end of spreading; a sheet lying
+    /// on the substrate (a slipping wall) ends the run as with `Stop`.
+    Detach,
+    /// Report the first sheet and follow it (until the numerics give up).
+    Continue,
+}
+
+impl SheetAction {
+    pub fn parse(s: &str) -> Result<SheetAction, String> {
+        match s {
+            "stop" => Ok(SheetAction::Stop),
+            "detach" => Ok(SheetAction::Detach),
+            "continue" => Ok(SheetAction::Continue),
+            _ => Err(format!("`{s}`: accepted stop, detach or continue")),
+        }
+    }
+}
+
+/// Sheets cut off over a run (`SheetAction::Detach`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Splash {
+    pub count: usize,
+    pub first_t_s: f64,
+    /// Volume cut off over the initial volume.
+    pub volume_fraction: f64,
+    /// Kinetic and surface energy the sheets carried away (J).
+    pub energy_J: f64,
 }
 
 /// Energy budget (J): where the initial kinetic and surface energy went.
@@ -137,6 +179,8 @@ pub struct EnergyBudget {
     pub numerical_J: f64,
     /// Kinetic energy lost (positive) or gained in the field transfers of remeshing.
     pub remesh_J: f64,
+    /// Kinetic and surface energy of the sheets cut off (`SheetAction::Detach`).
+    pub splashed_J: f64,
 }
 
 impl EnergyBudget {
@@ -149,7 +193,8 @@ impl EnergyBudget {
             + self.friction_J
             + self.contact_J
             + self.numerical_J
-            + self.remesh_J;
+            + self.remesh_J
+            + self.splashed_J;
         (start - end).abs() / self.initial_kinetic_J.max(f64::MIN_POSITIVE)
     }
 }
@@ -240,8 +285,13 @@ pub struct Outcome {
     pub remeshes: usize,
     pub factorizations: usize,
     pub frames: Vec<Droplet>,
-    /// The lamella sheet that stopped the run (`Numerics::stop_at_sheet`), or was first seen.
+    /// The lamella sheet that stopped the run (`SheetAction::Stop`), or the first seen.
     pub sheet: Option<Sheet>,
+    /// Sheets cut off (`SheetAction::Detach`).
+    pub splash: Option<Splash>,
+    /// The run ended at a sheet it could not cut off (`Stop`, or an attached film under
+    /// `Detach`): spreading has not ended.
+    pub stopped_by_sheet: bool,
 }
 
 /// Initial sphere of diameter `d` touching z = 0 at its lowest point, moving down at `speed`.
@@ -579,12 +629,16 @@ fn target_size(d: &Droplet, diameter: f64, num: &Numerics) -> f64 {
 }
 
 /// Regenerates the droplet's mesh and carries velocity, temperature and contact over.
+/// With `detach` = (thickness, length), a free sheet is cut off first (`remesh::detach_sheet`)
+/// and the droplet's volume target reduced by its volume. Returns the droplet, the relative
+/// volume change and what the regeneration did.
 pub fn remesh_droplet(
     d: &Droplet,
     diameter: f64,
     density: f64,
     num: &Numerics,
-) -> Result<(Droplet, f64), String> {
+    detach: Option<(f64, f64)>,
+) -> Result<(Droplet, f64, remesh::Regenerated), String> {
     let h = target_size(d, diameter, num);
     let contact = &d.in_contact;
     let mesh = &d.mesh;
@@ -598,11 +652,10 @@ pub fn remesh_droplet(
         if s != sn {
             corner[e[2]] = true;
         }
-        if s == Side::Surface
-            && contact[e[0]]
-            && contact[e[2]]
-            && !(contact[en[0]] && contact[en[2]])
-        {
+        // the contact line, and where a free stretch lands on the substrate again (the far
+        // end of a gas pocket)
+        let on = |e: [usize; 3]| contact[e[0]] && contact[e[2]];
+        if s == Side::Surface && sn == Side::Surface && on(e) != on(en) {
             corner[e[2]] = true;
         }
     }
@@ -647,8 +700,16 @@ pub fn remesh_droplet(
     // the new outline encloses the droplet's initial volume: what the steps let drift since the
     // last remesh (the penalty's compressibility, nodes placed on z = 0 from the capture gap)
     // is restored here and booked (`RemeshLog::volume_restored`)
-    let new_mesh = remesh::regenerate(mesh, &|i| corner[i], &size, h, d.volume_m3)
-        .map_err(|e| e.to_string())?;
+    let (new_mesh, done) = remesh::regenerate(
+        mesh,
+        &|i| corner[i],
+        &size,
+        h,
+        d.volume_m3,
+        num.pocket_height_over_d * diameter,
+        detach,
+    )
+    .map_err(|e| e.to_string())?;
     let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
     let fields = if !num.transfer_by_projection {
         remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])
@@ -692,10 +753,11 @@ pub fn remesh_droplet(
         mass,
         density_q,
         ref_dv,
-        volume_m3: d.volume_m3,
+        volume_m3: d.volume_m3 - done.detached_m3,
     };
-    let change = (volume(&new.mesh) - volume(&d.mesh)) / volume(&d.mesh);
-    Ok((new, change))
+    // the restoration only: the detached volume is not a change of the droplet's volume
+    let change = (volume(&new.mesh) + done.detached_m3 - volume(&d.mesh)) / volume(&d.mesh);
+    Ok((new, change, done))
 }
 
 /// What remeshing did over a run.
@@ -707,6 +769,8 @@ struct RemeshLog {
     volume_restored: f64,
     /// Kinetic energy before minus after, summed (J).
     kinetic_lost_J: f64,
+    splash: Option<Splash>,
+    splashed_volume_m3: f64,
 }
 
 /// Remeshes and books the count, the volume change and the kinetic energy the transfer
@@ -714,13 +778,33 @@ struct RemeshLog {
 fn remesh_accounted(
     d: &Droplet,
     diameter: f64,
-    density: f64,
+    phys: &Physics,
     num: &Numerics,
     log: &mut RemeshLog,
+    detach: bool,
 ) -> Result<(Droplet, f64), String> {
+    let density = phys.density_kg_m3;
     let ke_before = kinetic_energy(d);
-    let (new, dv) = remesh_droplet(d, diameter, density, num)?;
+    let cut = detach.then_some((phys.sheet_thickness_m, phys.sheet_aspect * phys.sheet_thickness_m));
+    let (new, dv, done) = remesh_droplet(d, diameter, density, num, cut)?;
     let ke_after = kinetic_energy(&new);
+    if done.detached_m3 > 0.0 {
+        // the sheet's kinetic and surface energy leave with it (booked whole: the transfer's
+        // own change in this remesh, ~1e-4 of the initial, is included)
+        let sigma = phys.surface_tension_N_m;
+        let energy = ke_before - ke_after + surface_energy(d, sigma) - surface_energy(&new, sigma);
+        let s = log.splash.get_or_insert(Splash {
+            first_t_s: d.t,
+            ..Default::default()
+        });
+        s.count += 1;
+        s.energy_J += energy;
+        log.splashed_volume_m3 += done.detached_m3;
+        log.count += 1;
+        log.max_volume_change = log.max_volume_change.max(dv.abs());
+        log.volume_restored += dv.abs();
+        return Ok((new, ke_after));
+    }
     if num.trace {
         let (mg, _) = mass_with_density(&d.mesh, &vec![[density; 7]; d.mesh.tri.len()])?;
         let ke_geom: f64 = d
@@ -764,7 +848,7 @@ pub struct Sheet {
 /// ahead or the other free face of a jet lifted off it); nodes below h form runs along the
 /// boundary, and the longest run is the sheet. A slipping (Coulomb) contact line produces such
 /// films; a no-slip splat ends in a rim microns thick.
-pub fn detect_sheet(d: &Droplet, diameter: f64, phys: &Physics) -> Option<Sheet> {
+pub fn detect_sheet(d: &Droplet, diameter: f64, phys: &Physics, free_faces_only: bool) -> Option<Sheet> {
     let h = phys.sheet_thickness_m;
     let x = &d.mesh.x;
     // boundary nodes in order (vertex, midpoint per edge), their arc length, free or not
@@ -795,7 +879,9 @@ pub fn detect_sheet(d: &Droplet, diameter: f64, phys: &Physics) -> Option<Sheet>
                 let along = (arc[j] - arc[k]).abs();
                 let along = along.min(perimeter - along);
                 let q = x[nodes[j]];
-                along > exclusion && (q[0] - p[0]).hypot(q[1] - p[1]) < h
+                along > exclusion
+                    && (q[0] - p[0]).hypot(q[1] - p[1]) < h
+                    && (!free_faces_only || free[j])
             })
         })
         .collect();
@@ -931,6 +1017,7 @@ fn run_recording(
     let mut ke = ke0;
     let mut remeshed_for_failure = false;
     let mut sheet: Option<Sheet> = None;
+    let mut attached_sheet: Option<Sheet> = None;
     let mut last_rejection: Option<String> = None;
     let mut consecutive_rejections = 0;
     let mut last_contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
@@ -973,7 +1060,7 @@ fn run_recording(
         }
         if tau < num.dt_min_s {
             if !remeshed_for_failure {
-                (d, ke) = remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
+                (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
                     .map_err(|m| fail(m, &d))?;
                 remeshed_for_failure = true;
                 tau_factor = 1.0;
@@ -1018,9 +1105,25 @@ fn run_recording(
                     ));
                 }
                 history.push([d.t, spreading(&d, diameter).0]);
-                if sheet.is_none() {
-                    sheet = detect_sheet(&d, diameter, phys);
-                    if sheet.is_some() && num.stop_at_sheet {
+                if num.sheet == SheetAction::Detach {
+                    if let Some(found) = detect_sheet(&d, diameter, phys, true) {
+                        sheet.get_or_insert(found);
+                        (d, ke) =
+                            remesh_accounted(&d, diameter, phys, num, &mut remesh_log, true)
+                                .map_err(|m| fail(m, &d))?;
+                        last_contact_vertices =
+                            (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
+                        continue;
+                    }
+                    // a film this thin lying on the substrate (a slipping wall) cannot be cut
+                    // off: the run ends there, as with `Stop`
+                    if let Some(found) = detect_sheet(&d, diameter, phys, false) {
+                        attached_sheet = Some(found);
+                        break;
+                    }
+                } else if sheet.is_none() {
+                    sheet = detect_sheet(&d, diameter, phys, false);
+                    if sheet.is_some() && num.sheet == SheetAction::Stop {
                         break;
                     }
                 }
@@ -1030,7 +1133,7 @@ fn run_recording(
                 last_contact_vertices = contact_vertices;
                 if touched_down || d.mesh.min_angle_deg() < num.remesh_angle_deg {
                     (d, ke) =
-                        remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
+                        remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
                             .map_err(|m| fail(m, &d))?;
                     last_contact_vertices =
                         (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
@@ -1051,7 +1154,7 @@ fn run_recording(
                     // a failing step usually means a degenerating element at the contact line:
                     // regenerate the mesh instead of cutting the step further
                     (d, ke) =
-                        remesh_accounted(&d, diameter, phys.density_kg_m3, num, &mut remesh_log)
+                        remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
                             .map_err(|m| {
                                 fail(
                                     format!(
@@ -1066,6 +1169,11 @@ fn run_recording(
         }
     }
     budget.remesh_J = remesh_log.kinetic_lost_J;
+    let splash = remesh_log.splash.map(|mut s| {
+        s.volume_fraction = remesh_log.splashed_volume_m3 / v0;
+        s
+    });
+    budget.splashed_J = splash.map_or(0.0, |s| s.energy_J);
     budget.kinetic_J = ke;
     budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
     let (xi, xi_contact) = spreading(&d, diameter);
@@ -1077,7 +1185,8 @@ fn run_recording(
         t_spread_s: d.t,
         xi_history: history,
         volume_initial_m3: v0,
-        volume_rel_error: (vol - v0) / v0,
+        // the droplet's volume plus what was cut off, against the initial
+        volume_rel_error: (vol + remesh_log.splashed_volume_m3 - v0) / v0,
         max_remesh_volume_change: remesh_log.max_volume_change,
         volume_restored_rel: remesh_log.volume_restored,
         budget,
@@ -1087,7 +1196,10 @@ fn run_recording(
         factorizations: solver.numeric_count,
         frames: std::mem::take(out_frames),
         droplet: d,
-        sheet,
+        sheet: attached_sheet.or(sheet),
+        stopped_by_sheet: attached_sheet.is_some()
+            || (num.sheet == SheetAction::Stop && sheet.is_some()),
+        splash,
     })
 }
 

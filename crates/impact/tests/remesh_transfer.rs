@@ -26,8 +26,11 @@ fn linear_field_survives_remeshing_and_volume_is_kept() {
         &|_, _| d / 30.0,
         d / 30.0,
         old.outline().revolved_volume(),
+        0.0,
+        None,
     )
-    .unwrap();
+    .unwrap()
+    .0;
     let out = transfer(&old, &new, &[(&values, 1)]);
     let worst = new
         .x

@@ -68,6 +68,11 @@ struct Cli {
     /// Snapshots (nodes, elements, fields) to add to the output line.
     #[arg(long)]
     frames: Option<usize>,
+    /// On a lamella sheet (film thinner than 100 nm running faster than capillarity can hold
+    /// it): `detach` [default] cuts a free sheet off as splashed mass (reported in `splash`) and
+    /// goes on; `stop` ends the run at the first sheet without ξ; `continue` follows it.
+    #[arg(long, value_parser = ["detach", "stop", "continue"])]
+    sheet: Option<String>,
 }
 
 /// Defaults, overlaid by the scene file, overlaid by the flags given.
@@ -101,6 +106,9 @@ fn settings(cli: &Cli) -> Settings {
         s.max_steps = cli.max_steps;
     }
     s.frames = cli.frames.unwrap_or(s.frames);
+    if let Some(v) = &cli.sheet {
+        s.sheet = v.clone();
+    }
     let origin = cli.scene.as_ref().map_or("arguments".to_string(), |p| {
         format!("{} with arguments", p.display())
     });
@@ -245,7 +253,7 @@ fn main() {
         let line = match run(drop, p.diameter, &phys, &num, isothermal, cli.frames) {
             Ok(o) => {
                 // a run stopped by the sheet criterion has not finished spreading: no ξ
-                let stopped_by_sheet = o.sheet.is_some() && num.stop_at_sheet;
+                let stopped_by_sheet = o.stopped_by_sheet;
                 let xi = |v: f64| {
                     if stopped_by_sheet {
                         serde_json::Value::Null
@@ -257,6 +265,7 @@ fn main() {
                     "schema": "splat.impact-result/1",
                     "status": if stopped_by_sheet { "lamella-sheet" } else { "spread" },
                     "sheet": o.sheet,
+                    "splash": o.splash,
                     "model": model,
                     "diameter_m": p.diameter,
                     "velocity_m_s": p.velocity,
