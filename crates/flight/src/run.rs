@@ -271,3 +271,155 @@ pub fn load_jet(j: &PathOr<Jet>, dir: &Path) -> Result<Jet> {
 pub fn load_history(path: &Path) -> Result<GasHistory> {
     GasHistory::from_csv(&read_text(path)?, &path.display().to_string())
 }
+
+/// The jet shipped as the default (13,000 K nozzle temperature).
+pub const DEFAULT_JET: &str = include_str!("../../../data/jets/ar-h2-13000K.json");
+
+/// Values given on the command line, each overriding the scene's (empty lists and `None`: the
+/// scene's value, or the default).
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    pub history: Option<PathBuf>,
+    pub jet: Option<PathBuf>,
+    pub offset_m: Vec<f64>,
+    pub material: Option<PathBuf>,
+    pub diameter_m: Vec<f64>,
+    pub initial_temperature_k: Option<f64>,
+    pub emissivity: Option<f64>,
+    pub ambient_temperature_k: Option<f64>,
+    /// `enthalpy` or `apparent-capacity`.
+    pub method: Option<String>,
+    pub cells: Option<usize>,
+    pub tolerance_k: Option<f64>,
+    pub theta: Option<f64>,
+}
+
+/// The particles of a scene (every diameter × every offset), with the flags' overrides, each
+/// validated, and the resolved inputs of each for provenance.
+pub fn build_cases(
+    scene_path: Option<&Path>,
+    o: &Overrides,
+) -> Result<(Vec<Case>, Vec<serde_json::Value>)> {
+    let (scene, dir) = match scene_path {
+        Some(p) => Scene::from_file(p)?,
+        None => (Scene::default(), PathBuf::new()),
+    };
+    let mut material = match (&o.material, &scene.material) {
+        (Some(p), _) => Material::from_json(&read_text(p)?, &p.display().to_string())?,
+        (None, Some(m)) => load_material(m, &dir)?,
+        (None, None) => Material::zirconia(),
+    };
+    if let Some(e) = o.emissivity.or(scene.emissivity) {
+        material.emissivity = e;
+        material.validate(if o.emissivity.is_some() {
+            "--emissivity"
+        } else {
+            "scene"
+        })?;
+    }
+    let mut case = Case::reference(Gas::History(GasHistory::constant(300.0, None, 1e-3)));
+    case.material = material;
+    if let Some(s) = scene.settings {
+        case.settings = s;
+    }
+    case.initial_temperature_K = o
+        .initial_temperature_k
+        .or(scene.initial_temperature_K)
+        .unwrap_or(case.initial_temperature_K);
+    case.ambient_temperature_K = o
+        .ambient_temperature_k
+        .or(scene.ambient_temperature_K)
+        .unwrap_or(case.ambient_temperature_K);
+    if let Some(m) = o.method.as_deref() {
+        case.method = if m == "enthalpy" {
+            Method::Enthalpy
+        } else {
+            Method::ApparentCapacity
+        };
+    } else if let Some(m) = scene.method {
+        case.method = m;
+    }
+    if let Some(n) = o.cells.or(scene.cells) {
+        case.settings.cells = n;
+    }
+    if let Some(t) = o.tolerance_k {
+        case.settings.tolerance_K = t;
+    }
+    if let Some(t) = o.theta {
+        case.settings.theta = t;
+    }
+    let diameters = if !o.diameter_m.is_empty() {
+        o.diameter_m.clone()
+    } else {
+        scene
+            .diameter_m
+            .as_ref()
+            .map(|d| d.values())
+            .unwrap_or(vec![case.diameter_m])
+    };
+    let history_path = o
+        .history
+        .clone()
+        .or(scene.history.as_ref().map(|h| dir.join(h)));
+    let gases: Vec<(Gas, serde_json::Value)> = if let Some(p) = history_path {
+        if !o.offset_m.is_empty() {
+            return Err(Error::field(
+                "--offset-m",
+                "offset_m",
+                "given",
+                "only with a jet (not with --history)",
+            ));
+        }
+        vec![(
+            Gas::History(load_history(&p)?),
+            serde_json::json!({ "history": p.display().to_string() }),
+        )]
+    } else {
+        let jet = match (&o.jet, &scene.jet) {
+            (Some(p), _) => Jet::from_json(&read_text(p)?, &p.display().to_string())?,
+            (None, Some(j)) => load_jet(j, &dir)?,
+            (None, None) => Jet::from_json(DEFAULT_JET, "data/jets/ar-h2-13000K.json")?,
+        };
+        let offsets = if !o.offset_m.is_empty() {
+            o.offset_m.clone()
+        } else {
+            scene
+                .offset_m
+                .as_ref()
+                .map(|o| o.values())
+                .unwrap_or(vec![0.0])
+        };
+        offsets
+            .into_iter()
+            .map(|o| {
+                (
+                    Gas::Jet { jet, offset_m: o },
+                    serde_json::json!({ "jet": jet, "offset_m": o }),
+                )
+            })
+            .collect()
+    };
+    let mut cases = vec![];
+    let mut inputs = vec![];
+    for d in &diameters {
+        for (g, gi) in &gases {
+            let mut c = case.clone();
+            c.diameter_m = *d;
+            c.gas = g.clone();
+            let source = scene_path.map_or("arguments".into(), |p| p.display().to_string());
+            c.validate(&source)?;
+            inputs.push(serde_json::json!({
+                "scene": scene_path.map(|p| p.display().to_string()),
+                "gas": gi,
+                "diameter_m": d,
+                "initial_temperature_K": c.initial_temperature_K,
+                "ambient_temperature_K": c.ambient_temperature_K,
+                "settings": c.settings,
+                "reference": scene.reference,
+            }));
+            cases.push(c);
+        }
+    }
+    Ok((cases, inputs))
+}
+

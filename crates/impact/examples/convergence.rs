@@ -8,31 +8,54 @@
 //!     γ/μ of the grad-div term (flow::divergence_fluctuation) at the default mesh and step
 //! cargo run --release -p impact --example convergence -- splat-resolution OUT.csv
 //!     elements across the splat × smallest element size d/M of the remesher
+//! cargo run --release -p impact --example convergence -- pocket OUT.csv
+//!     height (d/M) below which gas pockets under the lamella are closed, for n = 1 and n = 6
+//!     (d = 40 µm, the case whose lamella traps pockets)
+//! cargo run --release -p impact --example convergence -- sheet-thickness OUT.csv
+//!     rupture thickness of the sheet criterion (cut-off films), for n = 10 (A = 0.97)
 //! ```
 //!
 //! Each row: the varied settings, ξ, ξ_contact, t_s, volume error, energy-budget closure, the
-//! kinetic energy the remeshing transfers changed (fraction of the initial), steps, remeshes,
-//! wall time (s) and the status.
+//! kinetic energy the remeshing transfers changed (fraction of the initial), the volume fraction
+//! cut off as sheets, steps, remeshes, wall time (s) and the status. Two runs at a time.
 
 use impact::model::{Physics, Wall};
 use impact::solver::{initial_droplet, run, Numerics};
 use std::io::Write;
 
-const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,steps,remeshes,wall_s,status";
+const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,splashed_volume_fraction,steps,remeshes,wall_s,status";
 
-/// One run of the reference case with these numerics, as the CSV columns after the settings.
-fn row(num: &Numerics) -> String {
-    let phys = Physics {
-        wall: Wall::NoSlip,
-        ..Physics::default()
-    };
+/// A Table III case, isothermal: diameter (m), velocity (m/s), T_0 (K), physics.
+#[derive(Clone)]
+struct Case {
+    diameter_m: f64,
+    velocity_m_s: f64,
+    phys: Physics,
+}
+
+fn reference() -> Case {
+    Case {
+        diameter_m: 20e-6,
+        velocity_m_s: 180.0,
+        phys: Physics {
+            wall: Wall::NoSlip,
+            ..Physics::default()
+        },
+    }
+}
+
+/// One isothermal run (3400 K) of the case with these numerics, as the CSV columns after the
+/// settings.
+fn row(case: &Case, num: &Numerics) -> String {
+    let phys = case.phys;
     let t0 = std::time::Instant::now();
-    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, num).unwrap();
-    match run(d, 20e-6, &phys, num, Some(3400.0), 0) {
-        Ok(o) if o.sheet.is_some() => {
+    let dia = case.diameter_m;
+    let d = initial_droplet(dia, case.velocity_m_s, &|_, _| 3400.0, phys.density_kg_m3, num).unwrap();
+    match run(d, dia, &phys, num, Some(3400.0), 0) {
+        Ok(o) if o.stopped_by_sheet => {
             let sh = o.sheet.unwrap();
             format!(
-                ",,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3})",
+                ",,,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3})",
                 o.steps,
                 o.remeshes,
                 t0.elapsed().as_secs_f64(),
@@ -42,19 +65,20 @@ fn row(num: &Numerics) -> String {
             )
         }
         Ok(o) => format!(
-            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok",
+            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok",
             o.xi,
             o.xi_contact,
             o.t_spread_s,
             o.volume_rel_error,
             o.budget.closure_rel_error(),
             o.budget.remesh_J / o.budget.initial_kinetic_J,
+            o.splash.map_or(0.0, |s| s.volume_fraction),
             o.steps,
             o.remeshes,
             t0.elapsed().as_secs_f64()
         ),
         Err(f) => format!(
-            ",,,,,,,,{:.2},failed: {}",
+            ",,,,,,,,,{:.2},failed: {}",
             t0.elapsed().as_secs_f64(),
             f.message.replace(',', ";")
         ),
@@ -63,12 +87,13 @@ fn row(num: &Numerics) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|grad-div|splat-resolution) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
     let base = Numerics::default();
-    let mut runs: Vec<(String, Numerics)> = vec![];
+    let mut runs: Vec<(String, Case, Numerics)> = vec![];
+    let r = reference();
     let settings_header = match study {
         "mesh" => {
             let sizes: &[f64] = if quick {
@@ -81,6 +106,7 @@ fn main() {
                 for &c in courants {
                     runs.push((
                         format!("{n},{c}"),
+                        r.clone(),
                         Numerics {
                             mesh_size_over_d: 1.0 / n,
                             courant: c,
@@ -95,6 +121,7 @@ fn main() {
             for g in [0.0, 10.0, 30.0, 100.0, 300.0, 1000.0] {
                 runs.push((
                     format!("{g}"),
+                    r.clone(),
                     Numerics {
                         grad_div_factor: g,
                         ..base
@@ -108,6 +135,7 @@ fn main() {
                 for m in [200.0, 400.0, 800.0] {
                     runs.push((
                         format!("{across},{m}"),
+                        r.clone(),
                         Numerics {
                             elements_across: across,
                             min_size_over_d: 1.0 / m,
@@ -118,12 +146,52 @@ fn main() {
             }
             "elements_across,min_size_d_over"
         }
+        "pocket" => {
+            let n6 = Case {
+                diameter_m: 40e-6,
+                ..reference()
+            };
+            for (name, case) in [("n1", &r), ("n6", &n6)] {
+                for m in [800.0, 400.0, 200.0, 100.0] {
+                    runs.push((
+                        format!("{name},{m}"),
+                        case.clone(),
+                        Numerics {
+                            pocket_height_over_d: 1.0 / m,
+                            ..base
+                        },
+                    ));
+                }
+            }
+            "case,pocket_height_d_over"
+        }
+        "sheet-thickness" => {
+            for h in [50e-9, 100e-9, 200e-9] {
+                let mut case = reference();
+                case.phys.viscosity_A_mPa_s = 0.97;
+                case.phys.sheet_thickness_m = h;
+                runs.push((format!("{h:e}"), case, base));
+            }
+            "sheet_thickness_m"
+        }
         _ => panic!("{usage}"),
     };
     let mut csv = format!("{settings_header},{HEADER}\n");
-    for (settings, num) in &runs {
-        let line = format!("{settings},{}\n", row(num));
-        eprint!("{line}");
+    // two runs at a time, rows in the order of `runs`
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let rows = std::sync::Mutex::new(vec![String::new(); runs.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some((settings, case, num)) = runs.get(k) else { break };
+                let line = format!("{settings},{}\n", row(case, num));
+                eprint!("{line}");
+                rows.lock().unwrap()[k] = line;
+            });
+        }
+    });
+    for line in rows.into_inner().unwrap() {
         csv.push_str(&line);
     }
     let tmp = format!("{out}.tmp");

@@ -7,6 +7,7 @@ pub mod flow;
 pub mod linsys;
 pub mod mesh;
 pub mod model;
+pub mod particle;
 pub mod remesh;
 pub mod scene;
 pub mod solver;

@@ -107,7 +107,7 @@ impl Default for Numerics {
             grad_div_factor: 100.0,
             contact_factor: 1e4,
             contact_gap_over_d: 2e-4,
-            pocket_height_over_d: 1.0 / 200.0,
+            pocket_height_over_d: 1.0 / 100.0,
             sticking_factor: 1.0,
             courant: 0.2,
             dt_max_s: 5e-9,

@@ -1,5 +1,7 @@
 //! `pipeline`: runs the flight and impact stages on scenes and writes what a user looks at:
-//! VTK time series for ParaView/pyvista (`vtk`).
+//! VTK time series for ParaView/pyvista (`vtk`) and charts (`plot`).
 #![allow(non_snake_case)]
 
+pub mod plot;
+pub mod run;
 pub mod vtk;

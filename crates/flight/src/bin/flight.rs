@@ -11,17 +11,12 @@
 
 use clap::{Parser, Subcommand};
 use flight::error::Error;
-use flight::history::GasHistory;
-use flight::jet::Jet;
 use flight::plasma::PlasmaTable;
-use flight::run::{load_history, load_jet, load_material, run_case, Case, Gas, Scene};
-use flight::{Material, Method};
+use flight::run::{build_cases, run_case, Case, Gas, Overrides};
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The jet shipped as the default (13,000 K nozzle temperature).
-const DEFAULT_JET: &str = include_str!("../../../../data/jets/ar-h2-13000K.json");
 
 #[derive(Parser, Debug)]
 #[command(
@@ -108,7 +103,21 @@ fn real_main(cli: Cli) -> Result<(), Error> {
     }
     let command: Vec<String> = std::env::args().collect();
     let table = PlasmaTable::ar_h2();
-    let (cases, inputs) = build_cases(&cli)?;
+    let overrides = Overrides {
+        history: cli.history.clone(),
+        jet: cli.jet.clone(),
+        offset_m: cli.offset_m.clone(),
+        material: cli.material.clone(),
+        diameter_m: cli.diameter_m.clone(),
+        initial_temperature_k: cli.initial_temperature_k,
+        emissivity: cli.emissivity,
+        ambient_temperature_k: cli.ambient_temperature_k,
+        method: cli.method.clone(),
+        cells: cli.cells,
+        tolerance_k: cli.tolerance_k,
+        theta: cli.theta,
+    };
+    let (cases, inputs) = build_cases(cli.scene.as_deref(), &overrides)?;
     if let (Some(path), Some(case)) = (&cli.write_history, cases.first()) {
         if cases.len() != 1 {
             return Err(Error::field(
@@ -157,134 +166,6 @@ fn real_main(cli: Cli) -> Result<(), Error> {
 }
 
 /// Resolves scene and flags into one case per particle, with each case's inputs as JSON.
-fn build_cases(cli: &Cli) -> Result<(Vec<Case>, Vec<serde_json::Value>), Error> {
-    let (scene, dir) = match &cli.scene {
-        Some(p) => Scene::from_file(p)?,
-        None => (Scene::default(), PathBuf::new()),
-    };
-    let mut material = match (&cli.material, &scene.material) {
-        (Some(p), _) => Material::from_json(&flight::run::read_text(p)?, &p.display().to_string())?,
-        (None, Some(m)) => load_material(m, &dir)?,
-        (None, None) => Material::zirconia(),
-    };
-    if let Some(e) = cli.emissivity.or(scene.emissivity) {
-        material.emissivity = e;
-        material.validate(if cli.emissivity.is_some() {
-            "--emissivity"
-        } else {
-            "scene"
-        })?;
-    }
-    let mut case = Case::reference(Gas::History(GasHistory::constant(300.0, None, 1e-3)));
-    case.material = material;
-    if let Some(s) = scene.settings {
-        case.settings = s;
-    }
-    case.initial_temperature_K = cli
-        .initial_temperature_k
-        .or(scene.initial_temperature_K)
-        .unwrap_or(case.initial_temperature_K);
-    case.ambient_temperature_K = cli
-        .ambient_temperature_k
-        .or(scene.ambient_temperature_K)
-        .unwrap_or(case.ambient_temperature_K);
-    if let Some(m) = cli.method.as_deref() {
-        case.method = if m == "enthalpy" {
-            Method::Enthalpy
-        } else {
-            Method::ApparentCapacity
-        };
-    } else if let Some(m) = scene.method {
-        case.method = m;
-    }
-    if let Some(n) = cli.cells.or(scene.cells) {
-        case.settings.cells = n;
-    }
-    if let Some(t) = cli.tolerance_k {
-        case.settings.tolerance_K = t;
-    }
-    if let Some(t) = cli.theta {
-        case.settings.theta = t;
-    }
-    let diameters = if !cli.diameter_m.is_empty() {
-        cli.diameter_m.clone()
-    } else {
-        scene
-            .diameter_m
-            .as_ref()
-            .map(|d| d.values())
-            .unwrap_or(vec![case.diameter_m])
-    };
-    let history_path = cli
-        .history
-        .clone()
-        .or(scene.history.as_ref().map(|h| dir.join(h)));
-    let gases: Vec<(Gas, serde_json::Value)> = if let Some(p) = history_path {
-        if !cli.offset_m.is_empty() {
-            return Err(Error::field(
-                "--offset-m",
-                "offset_m",
-                "given",
-                "only with a jet (not with --history)",
-            ));
-        }
-        vec![(
-            Gas::History(load_history(&p)?),
-            serde_json::json!({ "history": p.display().to_string() }),
-        )]
-    } else {
-        let jet = match (&cli.jet, &scene.jet) {
-            (Some(p), _) => Jet::from_json(&flight::run::read_text(p)?, &p.display().to_string())?,
-            (None, Some(j)) => load_jet(j, &dir)?,
-            (None, None) => Jet::from_json(DEFAULT_JET, "data/jets/ar-h2-13000K.json")?,
-        };
-        let offsets = if !cli.offset_m.is_empty() {
-            cli.offset_m.clone()
-        } else {
-            scene
-                .offset_m
-                .as_ref()
-                .map(|o| o.values())
-                .unwrap_or(vec![0.0])
-        };
-        offsets
-            .into_iter()
-            .map(|o| {
-                (
-                    Gas::Jet { jet, offset_m: o },
-                    serde_json::json!({ "jet": jet, "offset_m": o }),
-                )
-            })
-            .collect()
-    };
-    let mut cases = vec![];
-    let mut inputs = vec![];
-    for d in &diameters {
-        for (g, gi) in &gases {
-            let mut c = case.clone();
-            c.diameter_m = *d;
-            c.gas = g.clone();
-            let source = if cli.scene.is_some() {
-                cli.scene.as_ref().unwrap().display().to_string()
-            } else {
-                "arguments".into()
-            };
-            c.validate(&source)?;
-            inputs.push(serde_json::json!({
-                "scene": cli.scene.as_ref().map(|p| p.display().to_string()),
-                "gas": gi,
-                "diameter_m": d,
-                "initial_temperature_K": c.initial_temperature_K,
-                "ambient_temperature_K": c.ambient_temperature_K,
-                "settings": c.settings,
-                "reference": scene.reference,
-            }));
-            cases.push(c);
-        }
-    }
-    Ok((cases, inputs))
-}
-
 /// Writes the gas history of a jet case atomically (temporary file, then rename).
 fn write_history(case: &Case, table: &PlasmaTable, path: &Path) -> Result<(), Error> {
     let history = match &case.gas {

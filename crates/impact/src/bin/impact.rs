@@ -9,9 +9,9 @@
 //! the initial temperature field, frozen (the output's `model` says so).
 
 use clap::Parser;
-use impact::model::{Physics, Wall};
+use impact::model::Wall;
+use impact::particle::Particle;
 use impact::scene::Settings;
-use impact::solver::{initial_droplet, run, Outcome};
 use std::io::{BufRead, Write};
 
 #[derive(Parser, Debug)]
@@ -122,39 +122,10 @@ fn fail(msg: &str, code: i32) -> ! {
     std::process::exit(code)
 }
 
-/// A particle to run: diameter, velocity, temperature as a function of distance from the centre.
-struct Particle {
-    diameter: f64,
-    velocity: f64,
-    radius_m: Vec<f64>,
-    temperature_k: Vec<f64>,
-    source: serde_json::Value,
-}
-
-impl Particle {
-    fn temperature_at(&self, rho: f64) -> f64 {
-        let r = &self.radius_m;
-        let t = &self.temperature_k;
-        if r.len() == 1 {
-            return t[0];
-        }
-        let x = rho.clamp(r[0], *r.last().unwrap());
-        let i = r.partition_point(|v| *v <= x).clamp(1, r.len() - 1);
-        let w = (x - r[i - 1]) / (r[i] - r[i - 1]);
-        t[i - 1] + w * (t[i] - t[i - 1])
-    }
-}
-
 fn particles(cli: &Settings) -> Vec<Particle> {
     if let Some(t0) = cli.uniform_temperature_K {
         let d = cli.diameter_m.unwrap_or(20e-6);
-        return vec![Particle {
-            diameter: d,
-            velocity: cli.velocity_m_s.unwrap_or(180.0),
-            radius_m: vec![0.0],
-            temperature_k: vec![t0],
-            source: serde_json::json!({"uniform_temperature_K": t0}),
-        }];
+        return vec![Particle::uniform(d, cli.velocity_m_s.unwrap_or(180.0), t0)];
     }
     let stdin = std::io::stdin();
     let mut out = vec![];
@@ -163,49 +134,13 @@ fn particles(cli: &Settings) -> Vec<Particle> {
         if line.trim().is_empty() {
             continue;
         }
-        let p: flight::profile::Profile = serde_json::from_str(&line).unwrap_or_else(|e| {
-            fail(
-                &format!("stdin line {}: not a flight profile ({e})", k + 1),
-                2,
-            )
-        });
-        if p.schema != flight::profile::PROFILE_SCHEMA {
-            fail(
-                &format!(
-                    "stdin line {}: field `schema` = {}: accepted \"{}\"",
-                    k + 1,
-                    p.schema,
-                    flight::profile::PROFILE_SCHEMA
-                ),
-                2,
-            );
-        }
-        let outer = p.radius_m.last().copied().unwrap_or(0.0);
-        if (outer - 0.5 * p.diameter_m).abs() > 1e-9 * p.diameter_m
-            || p.radius_m.len() != p.temperature_K.len()
-        {
-            fail(&format!("stdin line {}: field `radius_m` must run to diameter_m/2 with one temperature per node", k + 1), 2);
-        }
-        let velocity = cli
-            .velocity_m_s
-            .or(p.impact_velocity_m_s)
-            .unwrap_or_else(|| {
-                fail(
-                    &format!(
-                        "stdin line {}: no `impact_velocity_m_s`; give --velocity-m-s",
-                        k + 1
-                    ),
-                    2,
-                )
-            });
-        let scale = cli.diameter_m.map(|d| d / p.diameter_m).unwrap_or(1.0);
-        out.push(Particle {
-            diameter: p.diameter_m * scale,
-            velocity,
-            radius_m: p.radius_m.iter().map(|r| r * scale).collect(),
-            temperature_k: p.temperature_K.clone(),
-            source: serde_json::json!({"profile_line": k + 1, "melted_fraction": p.melted_fraction}),
-        });
+        let what = format!("stdin line {}", k + 1);
+        let p: flight::profile::Profile = serde_json::from_str(&line)
+            .unwrap_or_else(|e| fail(&format!("{what}: not a flight profile ({e})"), 2));
+        out.push(
+            Particle::from_profile(&p, cli.velocity_m_s, cli.diameter_m, &what)
+                .unwrap_or_else(|e| fail(&e, 2)),
+        );
     }
     if out.is_empty() {
         fail(
@@ -216,103 +151,17 @@ fn particles(cli: &Settings) -> Vec<Particle> {
     out
 }
 
-fn frames_json(o: &Outcome, phys: &Physics, isothermal: Option<f64>) -> serde_json::Value {
-    serde_json::Value::Array(o.frames.iter().map(|d| impact::solver::frame_json(d, phys, isothermal)).collect())
-}
-
 fn main() {
     let cli = settings(&Cli::parse());
-    let phys = cli.physics();
-    let num = cli.numerics();
     let command: Vec<String> = std::env::args().collect();
     let mut code = 0;
     let stdout = std::io::stdout();
     for p in particles(&cli) {
-        let start = std::time::Instant::now();
-        let t0 = p.temperature_at(0.0);
-        let drop = initial_droplet(
-            p.diameter,
-            p.velocity,
-            &|r, z| p.temperature_at(r.hypot(z)),
-            phys.density_kg_m3,
-            &num,
-        )
-        .unwrap_or_else(|e| fail(&e, 3));
-        let isothermal = if cli.isothermal {
-            Some(p.temperature_at(0.5 * p.diameter))
-        } else {
-            None
-        };
-        let model = if cli.isothermal {
-            "fem-isothermal"
-        } else {
-            "fem-frozen-temperature (no heat conduction yet)"
-        };
-        let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
-        let elements = drop.mesh.tri.len();
-        let line = match run(drop, p.diameter, &phys, &num, isothermal, cli.frames) {
-            Ok(o) => {
-                // a run stopped by the sheet criterion has not finished spreading: no ξ
-                let stopped_by_sheet = o.stopped_by_sheet;
-                let xi = |v: f64| {
-                    if stopped_by_sheet {
-                        serde_json::Value::Null
-                    } else {
-                        v.into()
-                    }
-                };
-                serde_json::json!({
-                    "schema": "splat.impact-result/1",
-                    "status": if stopped_by_sheet { "lamella-sheet" } else { "spread" },
-                    "sheet": o.sheet,
-                    "splash": o.splash,
-                    "model": model,
-                    "diameter_m": p.diameter,
-                    "velocity_m_s": p.velocity,
-                    "reynolds": impact::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
-                    "xi": xi(o.xi),
-                    "xi_contact": xi(o.xi_contact),
-                    "t_spread_s": xi(o.t_spread_s),
-                    "xi_history": o.xi_history.iter().step_by((o.xi_history.len() / 200).max(1)).collect::<Vec<_>>(),
-                    "volume_rel_error": o.volume_rel_error,
-                    "volume_restored_rel": o.volume_restored_rel,
-                    "max_remesh_volume_change": o.max_remesh_volume_change,
-                    "energy_budget": o.budget,
-                    "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
-                    "steps": o.steps,
-                    "rejected_steps": o.rejected_steps,
-                    "remeshes": o.remeshes,
-                    "factorizations": o.factorizations,
-                    "wall_s": start.elapsed().as_secs_f64(),
-                    "elements": o.droplet.mesh.tri.len(),
-                    "initial_elements": elements,
-                    "frames": if cli.frames > 0 { frames_json(&o, &phys, isothermal) } else { serde_json::Value::Null },
-                    "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source,
-                        "settings": &cli, "physics": phys, "numerics": num},
-                "reference": cli.reference,
-                })
-            }
-            Err(f) => {
-                eprintln!(
-                    "impact: numerical failure: {} (last good state at t = {:.4e} s)",
-                    f.message, f.last_good.t
-                );
-                code = 3;
-                serde_json::json!({
-                    "schema": "splat.impact-result/1",
-                    "failed": f.message,
-                    "last_good_t_s": f.last_good.t,
-                    "xi_at_failure": impact::solver::spreading(&f.last_good, p.diameter).0,
-                    "last_good_state": impact::solver::frame_json(&f.last_good, &phys, isothermal),
-                    "frames": if cli.frames > 0 {
-                        serde_json::Value::Array(f.frames.iter().map(|d| impact::solver::frame_json(d, &phys, isothermal)).collect())
-                    } else {
-                        serde_json::Value::Null
-                    },
-                    "provenance": {"program": "impact", "version": env!("CARGO_PKG_VERSION"), "command": command, "input": p.source},
-                })
-            }
-        };
+        let (line, failed) = impact::particle::simulate(&p, &cli, &command);
+        if let Some(why) = failed {
+            eprintln!("impact: {why}");
+            code = 3;
+        }
         let mut out = stdout.lock();
         if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
             std::process::exit(0); // reader closed the pipe

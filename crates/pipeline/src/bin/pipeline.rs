@@ -1,11 +1,13 @@
 //! `pipeline`: the user's entry point to the two stages.
 //!
 //! ```sh
+//! pipeline                                   # default study on embedded defaults -> ./splat-out/
+//! pipeline run data/scenes/pipeline-table4-offset-7mm.json --out DIR
 //! impact --uniform-temperature-K 3400 --isothermal --frames 40 | pipeline vtk --out DIR
 //! ```
 //!
-//! Exit codes: 0 success; 2 bad input (nothing written); 3 an input line was a failed impact run
-//! (its frames up to the failure and its last good state are written, and stderr says so).
+//! Exit codes: 0 success; 2 bad input (nothing written); 3 a solver failed (its frames up to the
+//! failure and its last good state are written, `summary.json` says so, stderr too).
 
 use clap::{Parser, Subcommand};
 use std::io::BufRead;
@@ -15,11 +17,27 @@ use std::path::PathBuf;
 #[command(name = "pipeline", version, about = "Scenes, VTK output and plots for flight and impact")]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    /// Output directory of the default study (no subcommand).
+    #[arg(long, default_value = "splat-out")]
+    out: PathBuf,
+    /// Initial impact mesh size as a fraction of d for the default study [impact's default].
+    #[arg(long = "mesh-size-over-d")]
+    mesh_size_over_d: Option<f64>,
+    /// No progress on stderr (it is also off when stderr is not a terminal).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
 enum Command {
+    /// Runs one scene (schema splat.scene/1) through flight and impact and writes
+    /// summary.json, the VTK series and the charts into DIR.
+    Run {
+        scene: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Converts `impact --frames N` result lines on stdin into VTK time series in DIR: per line,
     /// NAME-section-XXXX.vtu (r-z section, quadratic triangles at y = 0), NAME-revolved-XXXX.vtu
     /// (3D view revolved about the z axis) and a .pvd collection of each with the times.
@@ -41,9 +59,92 @@ fn fail(message: &str, code: i32) -> ! {
     std::process::exit(code);
 }
 
+/// Progress on stderr when it is a terminal and not `--quiet`.
+fn reporter(quiet: bool) -> impl Fn(&str, &str) + Sync {
+    use std::io::IsTerminal;
+    let on = !quiet && std::io::stderr().is_terminal();
+    let start = std::time::Instant::now();
+    move |scene: &str, stage: &str| {
+        if on {
+            eprintln!("[{:7.1} s] {scene}: {stage}", start.elapsed().as_secs_f64());
+        }
+    }
+}
+
+fn cell(v: &serde_json::Value, digits: usize) -> String {
+    v.as_f64().map_or("-".into(), |x| format!("{x:.digits$}"))
+}
+
 fn main() {
-    match Cli::parse().command {
-        Command::Vtk { out, name, segments } => {
+    let cli = Cli::parse();
+    let progress = reporter(cli.quiet);
+    match cli.command {
+        None => {
+            if let Some(h) = cli.mesh_size_over_d {
+                if !(1e-3..=0.25).contains(&h) {
+                    fail(&format!("--mesh-size-over-d {h}: accepted 0.001 to 0.25"), 2);
+                }
+            }
+            let scenes = pipeline::run::default_study(cli.mesh_size_over_d).unwrap_or_else(|e| fail(&e.message, e.code));
+            // the four scenes on both cores, results in scene order
+            let next = std::sync::atomic::AtomicUsize::new(0);
+            let results = std::sync::Mutex::new(vec![None; scenes.len()]);
+            std::thread::scope(|s| {
+                for _ in 0..2 {
+                    s.spawn(|| loop {
+                        let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                        let Some(scene) = scenes.get(k) else { break };
+                        let r = pipeline::run::execute(scene, &cli.out.join(&scene.name), &|stage| progress(&scene.name, stage));
+                        progress(&scene.name, "done");
+                        results.lock().unwrap()[k] = Some(r);
+                    });
+                }
+            });
+            let mut code = 0;
+            println!("{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {}", "scene", "melted", "paper", "xi", "paper", "t_s (us)", "status / model");
+            for (scene, r) in scenes.iter().zip(results.into_inner().unwrap()) {
+                match r.expect("every scene ran") {
+                    Ok(o) => {
+                        let s = &o.summary;
+                        let melted = &s["flight"]["melted_fraction"];
+                        let t_s = s["impact"]["t_spread_s"].as_f64().map(|t| t * 1e6);
+                        println!(
+                            "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {} / {}",
+                            scene.name,
+                            if melted.is_null() { "1 (uniform)".to_string() } else { cell(melted, 3) },
+                            cell(&s["reference"]["melted_fraction"], 2),
+                            cell(&s["impact"]["xi"], 3),
+                            cell(&s["reference"]["xi"], 2),
+                            t_s.map_or("-".into(), |t| format!("{t:.3}")),
+                            s["status"].as_str().unwrap_or("?"),
+                            s["model"]["impact"].as_str().unwrap_or("?"),
+                        );
+                        if o.failed.is_some() {
+                            code = 3;
+                        }
+                    }
+                    Err(e) => {
+                        println!("{:<22} failed: {}", scene.name, e.message);
+                        code = code.max(e.code);
+                    }
+                }
+            }
+            println!("written to {}/", cli.out.display());
+            std::process::exit(code);
+        }
+        Some(Command::Run { scene, out }) => {
+            let s = pipeline::run::Scene::load(&scene).unwrap_or_else(|e| fail(&e.message, e.code));
+            match pipeline::run::execute(&s, &out, &|stage| progress(&s.name, stage)) {
+                Ok(o) => {
+                    println!("{}", serde_json::to_string(&o.summary).expect("JSON"));
+                    if let Some(why) = o.failed {
+                        fail(&format!("{}: {why}; frames up to the failure written to {}", s.name, out.display()), 3);
+                    }
+                }
+                Err(e) => fail(&e.message, e.code),
+            }
+        }
+        Some(Command::Vtk { out, name, segments }) => {
             if !(3..=720).contains(&segments) {
                 fail(&format!("--segments {segments} is out of range: accepted 3 to 720"), 2);
             }

@@ -1,0 +1,193 @@
+//! One particle through the impact stage: its initial state (uniform, or a `flight` profile
+//! line) and the result line (schema `splat.impact-result/1`) the `impact` binary prints and
+//! the pipeline keeps.
+
+use crate::scene::Settings;
+use crate::solver::{frame_json, initial_droplet, run, spreading};
+use flight::profile::{Profile, PROFILE_SCHEMA};
+
+/// Schema of a result line.
+pub const RESULT_SCHEMA: &str = "splat.impact-result/1";
+
+/// A particle to run: diameter, velocity, temperature as a function of distance from the centre.
+#[derive(Debug, Clone)]
+pub struct Particle {
+    pub diameter: f64,
+    pub velocity: f64,
+    pub radius_m: Vec<f64>,
+    pub temperature_k: Vec<f64>,
+    /// Where it came from (recorded in the provenance).
+    pub source: serde_json::Value,
+}
+
+impl Particle {
+    pub fn uniform(diameter_m: f64, velocity_m_s: f64, temperature_K: f64) -> Particle {
+        Particle {
+            diameter: diameter_m,
+            velocity: velocity_m_s,
+            radius_m: vec![0.0],
+            temperature_k: vec![temperature_K],
+            source: serde_json::json!({"uniform_temperature_K": temperature_K}),
+        }
+    }
+
+    /// From a flight profile; `velocity_m_s` and `diameter_m` override the profile's (the
+    /// radii are scaled with the diameter). `what` names the input in errors.
+    pub fn from_profile(
+        p: &Profile,
+        velocity_m_s: Option<f64>,
+        diameter_m: Option<f64>,
+        what: &str,
+    ) -> Result<Particle, String> {
+        if p.schema != PROFILE_SCHEMA {
+            return Err(format!(
+                "{what}: field `schema` = {}: accepted \"{PROFILE_SCHEMA}\"",
+                p.schema
+            ));
+        }
+        let outer = p.radius_m.last().copied().unwrap_or(0.0);
+        if (outer - 0.5 * p.diameter_m).abs() > 1e-9 * p.diameter_m
+            || p.radius_m.len() != p.temperature_K.len()
+        {
+            return Err(format!(
+                "{what}: field `radius_m` must run to diameter_m/2 with one temperature per node"
+            ));
+        }
+        let velocity = velocity_m_s
+            .or(p.impact_velocity_m_s)
+            .ok_or_else(|| format!("{what}: no `impact_velocity_m_s`; give --velocity-m-s"))?;
+        let scale = diameter_m.map(|d| d / p.diameter_m).unwrap_or(1.0);
+        Ok(Particle {
+            diameter: p.diameter_m * scale,
+            velocity,
+            radius_m: p.radius_m.iter().map(|r| r * scale).collect(),
+            temperature_k: p.temperature_K.clone(),
+            source: serde_json::json!({"profile": what, "melted_fraction": p.melted_fraction}),
+        })
+    }
+
+    /// Temperature (K) at distance `rho` (m) from the centre, linear between profile nodes.
+    pub fn temperature_at(&self, rho: f64) -> f64 {
+        let r = &self.radius_m;
+        let t = &self.temperature_k;
+        if r.len() == 1 {
+            return t[0];
+        }
+        let x = rho.clamp(r[0], *r.last().unwrap());
+        let i = r.partition_point(|v| *v <= x).clamp(1, r.len() - 1);
+        let w = (x - r[i - 1]) / (r[i] - r[i - 1]);
+        t[i - 1] + w * (t[i] - t[i - 1])
+    }
+}
+
+/// Runs one particle with these settings; returns its result line and, for a numerical
+/// failure, the diagnostic (the line then holds the failure, the last good state and the
+/// frames before it).
+pub fn simulate(
+    p: &Particle,
+    settings: &Settings,
+    command: &[String],
+) -> (serde_json::Value, Option<String>) {
+    let phys = settings.physics();
+    let num = settings.numerics();
+    let start = std::time::Instant::now();
+    let provenance = |extra: serde_json::Value| {
+        let mut v = serde_json::json!({"program": "impact", "version": env!("CARGO_PKG_VERSION"),
+            "command": command, "input": p.source});
+        if let (Some(o), serde_json::Value::Object(e)) = (v.as_object_mut(), extra) {
+            o.extend(e);
+        }
+        v
+    };
+    let drop = match initial_droplet(
+        p.diameter,
+        p.velocity,
+        &|r, z| p.temperature_at(r.hypot(z)),
+        phys.density_kg_m3,
+        &num,
+    ) {
+        Ok(d) => d,
+        Err(e) => {
+            let why = format!("initial mesh failed: {e}");
+            let line = serde_json::json!({"schema": RESULT_SCHEMA, "failed": why, "provenance": provenance(serde_json::json!({}))});
+            return (line, Some(why));
+        }
+    };
+    let isothermal = settings
+        .isothermal
+        .then(|| p.temperature_at(0.5 * p.diameter));
+    let model = if settings.isothermal {
+        "fem-isothermal"
+    } else {
+        "fem-frozen-temperature (no heat conduction yet)"
+    };
+    let t0 = p.temperature_at(0.0);
+    let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
+    let elements = drop.mesh.tri.len();
+    let frames_json = |frames: &[crate::solver::Droplet]| {
+        if settings.frames > 0 {
+            serde_json::Value::Array(frames.iter().map(|d| frame_json(d, &phys, isothermal)).collect())
+        } else {
+            serde_json::Value::Null
+        }
+    };
+    match run(drop, p.diameter, &phys, &num, isothermal, settings.frames) {
+        Ok(o) => {
+            // a run stopped by the sheet criterion has not finished spreading: no ξ
+            let xi = |v: f64| {
+                if o.stopped_by_sheet {
+                    serde_json::Value::Null
+                } else {
+                    v.into()
+                }
+            };
+            let line = serde_json::json!({
+                "schema": RESULT_SCHEMA,
+                "status": if o.stopped_by_sheet { "lamella-sheet" } else { "spread" },
+                "sheet": o.sheet,
+                "splash": o.splash,
+                "model": model,
+                "diameter_m": p.diameter,
+                "velocity_m_s": p.velocity,
+                "reynolds": crate::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
+                "xi": xi(o.xi),
+                "xi_contact": xi(o.xi_contact),
+                "t_spread_s": xi(o.t_spread_s),
+                "xi_history": o.xi_history.iter().step_by((o.xi_history.len() / 200).max(1)).collect::<Vec<_>>(),
+                "volume_rel_error": o.volume_rel_error,
+                "volume_restored_rel": o.volume_restored_rel,
+                "max_remesh_volume_change": o.max_remesh_volume_change,
+                "energy_budget": o.budget,
+                "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
+                "steps": o.steps,
+                "rejected_steps": o.rejected_steps,
+                "remeshes": o.remeshes,
+                "factorizations": o.factorizations,
+                "wall_s": start.elapsed().as_secs_f64(),
+                "elements": o.droplet.mesh.tri.len(),
+                "initial_elements": elements,
+                "frames": frames_json(&o.frames),
+                "provenance": provenance(serde_json::json!({"settings": settings, "physics": phys, "numerics": num})),
+                "reference": settings.reference,
+            });
+            (line, None)
+        }
+        Err(f) => {
+            let why = format!(
+                "numerical failure: {} (last good state at t = {:.4e} s)",
+                f.message, f.last_good.t
+            );
+            let line = serde_json::json!({
+                "schema": RESULT_SCHEMA,
+                "failed": f.message,
+                "last_good_t_s": f.last_good.t,
+                "xi_at_failure": spreading(&f.last_good, p.diameter).0,
+                "last_good_state": frame_json(&f.last_good, &phys, isothermal),
+                "frames": frames_json(&f.frames),
+                "provenance": provenance(serde_json::json!({})),
+                "reference": settings.reference,
+            });
+            (line, Some(why))
+        }
+    }
+}

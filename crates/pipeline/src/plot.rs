@@ -1,0 +1,240 @@
+//! Charts as PNG and SVG, pure Rust (plotters with the embedded DejaVu Sans font: no system
+//! fonts needed): line and point series on linear or logarithmic axes, and mesh snapshots of
+//! the r-z section.
+
+use crate::vtk::Frame;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+const FONT: &str = "sans-serif";
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font is valid"));
+    });
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Style {
+    Line,
+    Dashed,
+    Points,
+}
+
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: Style,
+}
+
+/// A chart: title, axis labels (with units), log axes or not, its series.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+}
+
+fn color(k: usize) -> RGBColor {
+    const C: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(140, 86, 75),
+        RGBColor(23, 190, 207),
+        RGBColor(127, 127, 127),
+    ];
+    C[k % C.len()]
+}
+
+fn bounds(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (if log { 0.1 } else { 0.0 }, 1.0);
+    }
+    if log {
+        (lo / 1.3, hi * 1.3)
+    } else {
+        let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1e-300));
+        (lo - pad, hi + pad)
+    }
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let xs = bounds(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), c.log_x);
+    let ys = bounds(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), c.log_y);
+    let mut builder = ChartBuilder::on(&root);
+    builder
+        .caption(&c.title, (FONT, 22))
+        .margin(12)
+        .x_label_area_size(48)
+        .y_label_area_size(64);
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc(c.x_label.as_str())
+                .y_desc(c.y_label.as_str())
+                .label_style((FONT, 15))
+                .axis_desc_style((FONT, 17))
+                .draw()
+                .map_err(e)?;
+            for (k, s) in c.series.iter().enumerate() {
+                let col = color(k);
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                    .collect();
+                let anno = match s.style {
+                    Style::Line => chart
+                        .draw_series(LineSeries::new(pts, col.stroke_width(2)))
+                        .map_err(e)?,
+                    Style::Dashed => chart
+                        .draw_series(DashedLineSeries::new(pts, 8, 5, col.stroke_width(2)))
+                        .map_err(e)?,
+                    Style::Points => chart
+                        .draw_series(pts.into_iter().map(|p| Circle::new(p, 5, col.filled())))
+                        .map_err(e)?,
+                };
+                anno.label(s.name.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3))
+                });
+            }
+            chart
+                .configure_series_labels()
+                .label_font((FONT, 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(e)?;
+        }};
+    }
+    match (c.log_x, c.log_y) {
+        (false, false) => body!(builder.build_cartesian_2d(xs.0..xs.1, ys.0..ys.1).map_err(e)?),
+        (true, false) => body!(builder.build_cartesian_2d((xs.0..xs.1).log_scale(), ys.0..ys.1).map_err(e)?),
+        (false, true) => body!(builder.build_cartesian_2d(xs.0..xs.1, (ys.0..ys.1).log_scale()).map_err(e)?),
+        (true, true) => body!(builder
+            .build_cartesian_2d((xs.0..xs.1).log_scale(), (ys.0..ys.1).log_scale())
+            .map_err(e)?),
+    }
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// Writes `base.png` and `base.svg` (each through a temporary file and a rename).
+pub fn write_chart(c: &Chart, base: &Path) -> Result<(), String> {
+    register_font();
+    let size = (900, 600);
+    let (png, svg) = (base.with_extension("png"), base.with_extension("svg"));
+    // the bitmap encoder picks the format from the extension: temporary names end in .png
+    let (png_tmp, svg_tmp) = (base.with_extension("tmp.png"), base.with_extension("tmp.svg"));
+    draw(BitMapBackend::new(&png_tmp, size).into_drawing_area(), c)
+        .map_err(|m| format!("{}: {m}", png.display()))?;
+    draw(SVGBackend::new(&svg_tmp, size).into_drawing_area(), c)
+        .map_err(|m| format!("{}: {m}", svg.display()))?;
+    for (t, f) in [(png_tmp, &png), (svg_tmp, &svg)] {
+        std::fs::rename(&t, f).map_err(|m| format!("{}: {m}", f.display()))?;
+    }
+    Ok(())
+}
+
+fn draw_mesh<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, f: &Frame, title: &str) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let um = 1e6;
+    let rmax = f.nodes_m.iter().map(|p| p[0]).fold(0.0, f64::max) * um;
+    let zmax = f.nodes_m.iter().map(|p| p[1]).fold(0.0, f64::max) * um;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, (FONT, 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(56)
+        .build_cartesian_2d(0.0..rmax * 1.03, 0.0..zmax * 1.08)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("r (µm)")
+        .y_desc("z (µm)")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(e)?;
+    let p = |i: usize| (f.nodes_m[i][0] * um, f.nodes_m[i][1] * um);
+    // each element's three curved edges (corner, mid-edge node, corner)
+    chart
+        .draw_series(f.triangles_p2.iter().flat_map(|t| {
+            [(t[0], t[3], t[1]), (t[1], t[4], t[2]), (t[2], t[5], t[0])]
+                .map(|(a, m, b)| PathElement::new(vec![p(a), p(m), p(b)], BLACK.stroke_width(1)))
+        }))
+        .map_err(e)?;
+    chart
+        .draw_series(
+            (0..f.nodes_m.len())
+                .filter(|&i| f.in_contact[i])
+                .map(|i| Circle::new(p(i), 2, RED.filled())),
+        )
+        .map_err(e)?
+        .label("in contact")
+        .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// The r-z section of a frame (P2 edges drawn curved, contact nodes red) as `base.png` and
+/// `base.svg`. The vertical scale is stretched to the splat's height: the title says by how much.
+pub fn write_mesh(f: &Frame, base: &Path, title: &str) -> Result<(), String> {
+    register_font();
+    let rmax = f.nodes_m.iter().map(|p| p[0]).fold(0.0, f64::max);
+    let zmax = f.nodes_m.iter().map(|p| p[1]).fold(0.0, f64::max);
+    let (w, h) = (1000u32, 500u32);
+    let stretch = (rmax / zmax) * (h as f64 / w as f64);
+    let title = if stretch > 1.2 {
+        format!("{title} (z stretched ×{stretch:.1})")
+    } else {
+        title.to_string()
+    };
+    // the bitmap encoder picks the format from the extension: temporary names end in .png
+    let (png_tmp, svg_tmp) = (base.with_extension("tmp.png"), base.with_extension("tmp.svg"));
+    draw_mesh(BitMapBackend::new(&png_tmp, (w, h)).into_drawing_area(), f, &title)?;
+    draw_mesh(SVGBackend::new(&svg_tmp, (w, h)).into_drawing_area(), f, &title)?;
+    for (t, ext) in [(png_tmp, "png"), (svg_tmp, "svg")] {
+        let to = base.with_extension(ext);
+        std::fs::rename(&t, &to).map_err(|m| format!("{}: {m}", to.display()))?;
+    }
+    Ok(())
+}

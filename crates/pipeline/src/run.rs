@@ -1,0 +1,356 @@
+//! One scene through both stages, in-process: `flight` (or a uniform particle), then `impact`,
+//! and what a user looks at, written into one directory: `summary.json`, the VTK series
+//! (`vtk`) and the charts (`plot`).
+//!
+//! Scene file (schema `splat.scene/1`; paths relative to the scene file):
+//! ```json
+//! {"schema": "splat.scene/1", "name": "offset-3.5mm",
+//!  "flight": "flight-offset-3.5mm.json",            // optional: a flight scene (one particle)
+//!  "impact": {"friction": "no-slip"},               // impact settings (splat.impact-scene/1
+//!                                                   // keys), inline or a path; optional
+//!  "frames": 40, "reference": {"xi": 3.5}}
+//! ```
+//! Without `flight`, `impact.uniform_temperature_K` is required. Everything is read and checked
+//! before anything is run or written.
+
+use crate::plot::{write_chart, write_mesh, Chart, Series, Style};
+use crate::vtk::{write_series, Run};
+use flight::plasma::PlasmaTable;
+use flight::run::{build_cases, run_case, Case, Gas, Overrides};
+use impact::particle::{simulate, Particle};
+use impact::scene::Settings;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+pub const SCENE_SCHEMA: &str = "splat.scene/1";
+pub const SUMMARY_SCHEMA: &str = "splat.summary/1";
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    schema: String,
+    name: Option<String>,
+    description: Option<String>,
+    flight: Option<String>,
+    impact: Option<serde_json::Value>,
+    frames: Option<usize>,
+    reference: Option<serde_json::Value>,
+}
+
+/// A scene read and checked, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub name: String,
+    pub description: Option<String>,
+    /// The flight particle and its resolved inputs, or none for a uniform particle.
+    pub flight: Option<(Case, serde_json::Value)>,
+    pub impact: Settings,
+    pub reference: Option<serde_json::Value>,
+}
+
+/// Error of a bad scene (exit code 2) or of a failed run (exit code 3).
+#[derive(Debug, Clone)]
+pub struct Failure {
+    pub message: String,
+    pub code: i32,
+}
+
+fn bad(message: String) -> Failure {
+    Failure { message, code: 2 }
+}
+
+impl Scene {
+    /// Reads and checks a scene file: unknown keys, a wrong schema, a missing or out-of-range
+    /// value are errors naming the file and the key.
+    pub fn load(path: &Path) -> Result<Scene, Failure> {
+        let where_ = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
+        let f: SceneFile = serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: {e}")))?;
+        if f.schema != SCENE_SCHEMA {
+            return Err(bad(format!(
+                "{where_}: field `schema` = \"{}\": accepted \"{SCENE_SCHEMA}\"",
+                f.schema
+            )));
+        }
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let flight = match &f.flight {
+            Some(p) => {
+                let fp = dir.join(p);
+                let (mut cases, mut inputs) = build_cases(Some(&fp), &Overrides::default())
+                    .map_err(|e| bad(format!("{where_}: field `flight`: {e}")))?;
+                if cases.len() != 1 {
+                    return Err(bad(format!(
+                        "{where_}: field `flight` = {p}: {} particles; accepted a flight scene of exactly one (one diameter, one offset)",
+                        cases.len()
+                    )));
+                }
+                Some((cases.remove(0), inputs.remove(0)))
+            }
+            None => None,
+        };
+        let mut impact = match &f.impact {
+            None => Settings::default(),
+            Some(serde_json::Value::String(p)) => {
+                Settings::load(&dir.join(p)).map_err(|e| bad(format!("{where_}: field `impact`: {e}")))?
+            }
+            Some(serde_json::Value::Object(m)) => {
+                let mut m = m.clone();
+                m.entry("schema")
+                    .or_insert_with(|| impact::scene::SCENE_SCHEMA.into());
+                let s: Settings = serde_json::from_value(serde_json::Value::Object(m))
+                    .map_err(|e| bad(format!("{where_}: field `impact`: {e}")))?;
+                s.validate().map_err(|e| bad(format!("{where_}: field `impact`: {e}")))?;
+                s
+            }
+            Some(other) => {
+                return Err(bad(format!(
+                    "{where_}: field `impact` = {other}: accepted an object of impact settings or a path to an impact scene"
+                )))
+            }
+        };
+        if flight.is_none() && impact.uniform_temperature_K.is_none() {
+            return Err(bad(format!(
+                "{where_}: no `flight` and no `impact.uniform_temperature_K`: give one (accepted 300-5000 K for the latter)"
+            )));
+        }
+        if let Some(n) = f.frames {
+            if !(1..=2000).contains(&n) {
+                return Err(bad(format!("{where_}: field `frames` = {n}: accepted 1 to 2000")));
+            }
+            impact.frames = n;
+        } else if impact.frames == 0 {
+            impact.frames = 40;
+        }
+        let name = f.name.unwrap_or_else(|| {
+            path.file_stem()
+                .map_or("scene".into(), |s| s.to_string_lossy().into_owned())
+        });
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
+            return Err(bad(format!(
+                "{where_}: field `name` = \"{name}\": accepted letters, digits, '-', '_' and '.'"
+            )));
+        }
+        Ok(Scene {
+            name,
+            description: f.description,
+            flight,
+            impact,
+            reference: f.reference.or(impact_reference(&f.impact, &dir)),
+        })
+    }
+}
+
+/// The reference values of an impact scene given by path (the Table III scenes carry them).
+fn impact_reference(spec: &Option<serde_json::Value>, dir: &Path) -> Option<serde_json::Value> {
+    match spec {
+        Some(serde_json::Value::String(p)) => Settings::load(&dir.join(p)).ok()?.reference,
+        _ => None,
+    }
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub summary: serde_json::Value,
+    pub files: Vec<PathBuf>,
+    /// The impact failure, if any (the frames before it are written).
+    pub failed: Option<String>,
+}
+
+fn write_json(v: &serde_json::Value, path: &Path) -> Result<(), String> {
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, serde_json::to_string_pretty(v).expect("JSON"))
+        .map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Runs the scene and writes into `dir`: `summary.json`, `<name>-section/revolved-*.vtu` and
+/// `.pvd`, `xi.png|svg` (ξ(t)), `mesh-final.png|svg`, and for a flight particle
+/// `temperature-at-impact.png|svg` and `gas-history.png|svg`. `progress` is told each stage.
+pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Outcome, Failure> {
+    let command: Vec<String> = std::env::args().collect();
+    let fail = |m: String| Failure { message: m, code: 3 };
+    let (particle, profile) = match &scene.flight {
+        Some((case, inputs)) => {
+            progress("flight");
+            let table = PlasmaTable::ar_h2();
+            let profile = run_case(case, &table, &command, inputs.clone())
+                .map_err(|e| Failure { message: format!("flight: {e}"), code: e.exit_code() })?;
+            let p = Particle::from_profile(
+                &profile,
+                scene.impact.velocity_m_s,
+                scene.impact.diameter_m,
+                &format!("flight of scene {}", scene.name),
+            )
+            .map_err(fail)?;
+            (p, Some(profile))
+        }
+        None => {
+            let s = &scene.impact;
+            (
+                Particle::uniform(
+                    s.diameter_m.unwrap_or(20e-6),
+                    s.velocity_m_s.unwrap_or(180.0),
+                    s.uniform_temperature_K.expect("checked by Scene::load"),
+                ),
+                None,
+            )
+        }
+    };
+    progress("impact");
+    let (line, failed) = simulate(&particle, &scene.impact, &command);
+    progress("writing");
+    std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
+    let mut files = vec![];
+    let run = Run::from_result_line(&line.to_string()).map_err(|e| fail(format!("impact frames: {e}")))?;
+    files.extend(write_series(&run.frames, 24, dir, &scene.name).map_err(fail)?);
+    // charts
+    let xi_points: Vec<(f64, f64)> = line["xi_history"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|p| Some((p[0].as_f64()? * 1e6, p[1].as_f64()?)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut series = vec![Series {
+        name: format!("{} (simulation)", scene.name),
+        points: xi_points.clone(),
+        style: Style::Line,
+    }];
+    if let Some(x) = scene.reference.as_ref().and_then(|r| r.get("xi")).and_then(|x| x.as_f64()) {
+        let t_end = xi_points.last().map_or(1.0, |p| p.0);
+        series.push(Series {
+            name: format!("paper: ξ = {x}"),
+            points: vec![(0.0, x), (t_end, x)],
+            style: Style::Dashed,
+        });
+    }
+    let xi_chart = Chart {
+        title: format!("Spreading of {}", scene.name),
+        x_label: "t (µs)".into(),
+        y_label: "ξ = 2 r_max / d".into(),
+        log_x: false,
+        log_y: false,
+        series,
+    };
+    write_chart(&xi_chart, &dir.join("xi")).map_err(fail)?;
+    files.extend([dir.join("xi.png"), dir.join("xi.svg")]);
+    let last = run.frames.last().expect("a run has frames");
+    write_mesh(last, &dir.join("mesh-final"), &format!("{} at t = {:.3} µs", scene.name, last.t_s * 1e6))
+        .map_err(fail)?;
+    files.extend([dir.join("mesh-final.png"), dir.join("mesh-final.svg")]);
+    if let (Some(p), Some((case, _))) = (&profile, &scene.flight) {
+        let r: Vec<(f64, f64)> = p.radius_m.iter().zip(&p.temperature_K).map(|(r, t)| (r * 1e6, *t)).collect();
+        let rmax = p.diameter_m * 0.5e6;
+        let chart = Chart {
+            title: format!("Temperature at impact, {} (melted {:.0} %)", scene.name, 100.0 * p.melted_fraction),
+            x_label: "r (µm)".into(),
+            y_label: "T (K)".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series { name: "T(r)".into(), points: r, style: Style::Line },
+                Series {
+                    name: format!("solidus {} K", case.material.solidus_K),
+                    points: vec![(0.0, case.material.solidus_K), (rmax, case.material.solidus_K)],
+                    style: Style::Dashed,
+                },
+                Series {
+                    name: format!("liquidus {} K", case.material.liquidus_K),
+                    points: vec![(0.0, case.material.liquidus_K), (rmax, case.material.liquidus_K)],
+                    style: Style::Dashed,
+                },
+            ],
+        };
+        write_chart(&chart, &dir.join("temperature-at-impact")).map_err(fail)?;
+        files.extend([dir.join("temperature-at-impact.png"), dir.join("temperature-at-impact.svg")]);
+        if let Gas::Jet { jet, offset_m } = &case.gas {
+            let table = PlasmaTable::ar_h2();
+            let tr = jet
+                .trajectory(&table, case.diameter_m, case.material.density_kg_m3, case.material.solidus_K, *offset_m)
+                .map_err(|e| fail(format!("flight: {e}")))?;
+            let h = &tr.history;
+            let chart = Chart {
+                title: format!("Gas temperature seen in flight, {}", scene.name),
+                x_label: "t (ms)".into(),
+                y_label: "T_gas (K)".into(),
+                log_x: false,
+                log_y: false,
+                series: vec![Series {
+                    name: "T_gas(t)".into(),
+                    points: h.t_s.iter().zip(&h.t_gas_k).map(|(t, g)| (t * 1e3, *g)).collect(),
+                    style: Style::Line,
+                }],
+            };
+            write_chart(&chart, &dir.join("gas-history")).map_err(fail)?;
+            files.extend([dir.join("gas-history.png"), dir.join("gas-history.svg")]);
+        }
+    }
+    let mut impact_result = line.clone();
+    if let Some(o) = impact_result.as_object_mut() {
+        o.remove("frames");
+        o.remove("last_good_state");
+    }
+    let summary = serde_json::json!({
+        "schema": SUMMARY_SCHEMA,
+        "name": scene.name,
+        "description": scene.description,
+        "status": if failed.is_some() { "failed" } else { line["status"].as_str().unwrap_or("spread") },
+        "failed": failed,
+        "model": {"flight": profile.as_ref().map(|p| p.model.clone()), "impact": line["model"]},
+        "inputs": {"flight": scene.flight.as_ref().map(|f| &f.1), "impact": &scene.impact},
+        "flight": profile,
+        "impact": impact_result,
+        "reference": scene.reference,
+        "frames_written": run.frames.len(),
+        "files": files.iter().map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned())).collect::<Vec<_>>(),
+    });
+    write_json(&summary, &dir.join("summary.json")).map_err(fail)?;
+    files.push(dir.join("summary.json"));
+    Ok(Outcome { summary, files, failed })
+}
+
+/// The default study on embedded defaults: the three particles of Table IV through both stages
+/// (40 µm zirconia in the 13,000 K jet on the axis, 3.5 mm and 7 mm off it) and the reference
+/// impact n = 1 of Table III (uniform 3400 K, 20 µm, 180 m/s). `mesh_size_over_d` overrides the
+/// impact's initial mesh size (tests use a coarse one).
+pub fn default_study(mesh_size_over_d: Option<f64>) -> Result<Vec<Scene>, Failure> {
+    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "embedded 13,000 K jet")
+        .map_err(|e| bad(e.to_string()))?;
+    let impact = Settings {
+        mesh_size_over_d,
+        frames: 40,
+        ..Settings::default()
+    };
+    let mut scenes = vec![];
+    // Table IV of the paper: melted fraction and ξ of its simulation
+    for (name, offset_m, melted, xi) in [
+        ("table4-axis", 0.0, 1.0, 3.7),
+        ("table4-offset-3.5mm", 0.0035, 0.83, 3.5),
+        ("table4-offset-7mm", 0.007, 0.36, 2.7),
+    ] {
+        let case = Case::reference(Gas::Jet { jet: jet.clone(), offset_m });
+        let inputs = serde_json::json!({"jet": "embedded ar-h2-13000K", "offset_m": offset_m, "diameter_m": case.diameter_m});
+        scenes.push(Scene {
+            name: name.into(),
+            description: Some(format!("40 µm zirconia {offset_m} m off the axis of the 13,000 K jet (Table IV)")),
+            flight: Some((case, inputs)),
+            impact: impact.clone(),
+            reference: Some(serde_json::json!({"source": "Bertagnolli et al. 1997, Table IV", "melted_fraction": melted, "xi": xi})),
+        });
+    }
+    scenes.push(Scene {
+        name: "table3-n1".into(),
+        description: Some("reference impact, Table III n = 1: 20 µm, 180 m/s, uniform 3400 K".into()),
+        flight: None,
+        impact: Settings {
+            uniform_temperature_K: Some(3400.0),
+            diameter_m: Some(20e-6),
+            velocity_m_s: Some(180.0),
+            ..impact
+        },
+        reference: Some(serde_json::json!({"source": "Bertagnolli et al. 1997, Table III, n = 1", "xi": 3.24, "t_s_us": 0.49})),
+    });
+    Ok(scenes)
+}

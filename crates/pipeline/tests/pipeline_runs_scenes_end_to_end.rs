@@ -1,0 +1,131 @@
+//! # The pipeline runs scenes end to end and refuses bad ones before writing anything
+//!
+//! Source: the pipeline's contract (README, SPEC §2 and §8):
+//! - `pipeline` with no arguments runs the default study (the three Table IV particles through
+//!   flight and impact, and Table III n = 1) and writes, per scene, `summary.json`, the VTK
+//!   series and the charts; here at a coarse impact mesh (d/8) to keep the test short, which
+//!   changes ξ by a few per cent but none of the files;
+//! - `pipeline run SCENE --out DIR` does the same for one scene file;
+//! - a bad scene (unknown key, wrong schema, out-of-range value, missing particle) exits with
+//!   code 2, names the key and the accepted range, and creates nothing in DIR.
+//! Tolerances: none on ξ (the default study's values are recorded in the README from a run at
+//! the default resolution); the summary is checked for its fields and consistency with the
+//! files written, and each PNG for its signature.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn pipeline(args: &[&str], dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pipeline"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn is_png(path: &Path) -> bool {
+    std::fs::read(path).is_ok_and(|b| b.len() > 1000 && b.starts_with(b"\x89PNG\r\n\x1a\n"))
+}
+
+fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["schema"], "splat.summary/1");
+    assert_eq!(summary["name"], name);
+    assert!(summary["failed"].is_null(), "{}", summary["failed"]);
+    assert!(summary["impact"]["frames"].is_null(), "frames belong in the VTK files, not the summary");
+    assert!(summary["model"]["impact"].as_str().unwrap().starts_with("fem-"));
+    for f in summary["files"].as_array().unwrap() {
+        assert!(dir.join(f.as_str().unwrap()).exists(), "{f} listed but missing");
+    }
+    let mut charts = vec!["xi", "mesh-final"];
+    if flight {
+        charts.extend(["temperature-at-impact", "gas-history"]);
+        assert!(summary["flight"]["melted_fraction"].as_f64().is_some());
+        assert_eq!(summary["model"]["flight"], "conduction-1d");
+    }
+    for c in charts {
+        assert!(is_png(&dir.join(format!("{c}.png"))), "{c}.png is not a PNG");
+        let svg = std::fs::read_to_string(dir.join(format!("{c}.svg"))).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("</svg>"), "{c}.svg");
+    }
+    let pvd = std::fs::read_to_string(dir.join(format!("{name}-revolved.pvd"))).unwrap();
+    assert_eq!(
+        pvd.matches("<DataSet").count() as u64,
+        summary["frames_written"].as_u64().unwrap()
+    );
+    summary
+}
+
+#[test]
+fn default_study_writes_summaries_vtk_and_charts_for_four_scenes() {
+    let dir = scratch("default-study");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = pipeline(&["--mesh-size-over-d", "0.125", "--quiet"], &dir);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "stderr not quiet: {}", String::from_utf8_lossy(&out.stderr));
+    for (name, flight) in [
+        ("table4-axis", true),
+        ("table4-offset-3.5mm", true),
+        ("table4-offset-7mm", true),
+        ("table3-n1", false),
+    ] {
+        assert!(stdout.contains(name), "table lacks {name}:\n{stdout}");
+        let s = check_scene_dir(&dir.join("splat-out").join(name), name, flight);
+        if name == "table3-n1" {
+            let xi = s["impact"]["xi"].as_f64().unwrap();
+            // the reference impact at d/8 still spreads to ξ > 3 (3.27 at the default mesh)
+            assert!(xi > 3.0 && xi < 3.6, "ξ = {xi}");
+        }
+    }
+}
+
+#[test]
+fn run_writes_one_scene() {
+    let dir = scratch("run-one");
+    let scene = dir.join("scene.json");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        &scene,
+        r#"{"schema": "splat.scene/1", "name": "viscous", "frames": 5,
+            "impact": {"uniform_temperature_K": 3400, "viscosity_A_mPa_s": 97, "mesh_size_over_d": 0.125}}"#,
+    )
+    .unwrap();
+    let out = pipeline(&["run", scene.to_str().unwrap(), "--out", "result"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(line["name"], "viscous");
+    check_scene_dir(&dir.join("result"), "viscous", false);
+}
+
+#[test]
+fn bad_scenes_exit_2_naming_the_key_and_write_nothing() {
+    let dir = scratch("bad-scenes");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}, "frame": 3}"#, "frame"),
+        (r#"{"schema": "splat.scene/9", "impact": {"uniform_temperature_K": 3400}}"#, "schema"),
+        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400, "diameter_m": -1}}"#, "diameter_m"),
+        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400, "frictoin": 0.2}}"#, "frictoin"),
+        (r#"{"schema": "splat.scene/1", "impact": {}}"#, "uniform_temperature_K"),
+        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}, "frames": 0}"#, "frames"),
+        (r#"{"schema": "splat.scene/1", "flight": "missing.json"}"#, "flight"),
+    ];
+    for (k, (text, key)) in cases.iter().enumerate() {
+        let scene = dir.join(format!("bad{k}.json"));
+        std::fs::write(&scene, text).unwrap();
+        let out_dir = dir.join(format!("out{k}"));
+        let out = pipeline(&["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap()], &dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(key), "{text}: message does not name `{key}`: {err}");
+        assert!(!out_dir.exists(), "{text}: {} was created", out_dir.display());
+    }
+}
