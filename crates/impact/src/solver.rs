@@ -135,7 +135,7 @@ pub enum SheetAction {
     Stop,
     /// Cut every free sheet (both faces free surface) off at its root as splashed mass
     /// (`remesh::detach_sheet`), report it, and go on to the end of spreading; a sheet lying
-    /// on the substrate (a slipping wall) ends the run as with `Stop`.
+    /// on a slipping (Coulomb) wall ends the run as with `Stop`.
     Detach,
     /// Report the first sheet and follow it (until the numerics give up).
     Continue,
@@ -1115,11 +1115,14 @@ fn run_recording(
                             (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
                         continue;
                     }
-                    // a film this thin lying on the substrate (a slipping wall) cannot be cut
-                    // off: the run ends there, as with `Stop`
-                    if let Some(found) = detect_sheet(&d, diameter, phys, false) {
-                        attached_sheet = Some(found);
-                        break;
+                    // a film this thin lying on a slipping (Coulomb) wall cannot be cut off:
+                    // the run ends there, as with `Stop`. On a no-slip wall a thin film on the
+                    // substrate is the lamella itself, resolved by the remesher's size field
+                    if matches!(phys.wall, Wall::Coulomb { .. }) {
+                        if let Some(found) = detect_sheet(&d, diameter, phys, false) {
+                            attached_sheet = Some(found);
+                            break;
+                        }
                     }
                 } else if sheet.is_none() {
                     sheet = detect_sheet(&d, diameter, phys, false);
