@@ -4,4 +4,5 @@
 
 pub mod plot;
 pub mod run;
+pub mod sweep;
 pub mod vtk;

@@ -74,72 +74,84 @@ fn bounds(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
+/// Three significant digits, without trailing zeros.
+fn sig3(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let xs = bounds(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), c.log_x);
-    let ys = bounds(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), c.log_y);
-    let mut builder = ChartBuilder::on(&root);
-    builder
+    // logarithmic axes: the chart is drawn in log10 of the values on linear axes whose labels
+    // show the values (plotters' own log axes drop every label within one decade)
+    let tx = |v: f64| if c.log_x { v.log10() } else { v };
+    let ty = |v: f64| if c.log_y { v.log10() } else { v };
+    let keep = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!c.log_x || p.0 > 0.0) && (!c.log_y || p.1 > 0.0);
+    let series: Vec<Vec<(f64, f64)>> = c
+        .series
+        .iter()
+        .map(|s| s.points.iter().filter(|p| keep(p)).map(|p| (tx(p.0), ty(p.1))).collect())
+        .collect();
+    let xs = bounds(series.iter().flatten().map(|p| p.0), false);
+    let ys = bounds(series.iter().flatten().map(|p| p.1), false);
+    let fx = |v: &f64| if c.log_x { sig3(10f64.powf(*v)) } else { sig3(*v) };
+    let fy = |v: &f64| if c.log_y { sig3(10f64.powf(*v)) } else { sig3(*v) };
+    let x_desc = if c.log_x { format!("{} (log scale)", c.x_label) } else { c.x_label.clone() };
+    let y_desc = if c.log_y { format!("{} (log scale)", c.y_label) } else { c.y_label.clone() };
+    let mut chart = ChartBuilder::on(&root)
         .caption(&c.title, (FONT, 22))
         .margin(12)
         .x_label_area_size(48)
-        .y_label_area_size(64);
-    macro_rules! body {
-        ($chart:expr) => {{
-            let mut chart = $chart;
-            chart
-                .configure_mesh()
-                .x_desc(c.x_label.as_str())
-                .y_desc(c.y_label.as_str())
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 17))
-                .draw()
-                .map_err(e)?;
-            for (k, s) in c.series.iter().enumerate() {
-                let col = color(k);
-                let pts: Vec<(f64, f64)> = s
-                    .points
-                    .iter()
-                    .copied()
-                    .filter(|p| p.0.is_finite() && p.1.is_finite())
-                    .collect();
-                let anno = match s.style {
-                    Style::Line => chart
-                        .draw_series(LineSeries::new(pts, col.stroke_width(2)))
-                        .map_err(e)?,
-                    Style::Dashed => chart
-                        .draw_series(DashedLineSeries::new(pts, 8, 5, col.stroke_width(2)))
-                        .map_err(e)?,
-                    Style::Points => chart
-                        .draw_series(pts.into_iter().map(|p| Circle::new(p, 5, col.filled())))
-                        .map_err(e)?,
-                };
-                anno.label(s.name.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3))
-                });
-            }
-            chart
-                .configure_series_labels()
-                .label_font((FONT, 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(e)?;
-        }};
+        .y_label_area_size(64)
+        .build_cartesian_2d(xs.0..xs.1, ys.0..ys.1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc.as_str())
+        .y_desc(y_desc.as_str())
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .draw()
+        .map_err(e)?;
+    for (k, (s, pts)) in c.series.iter().zip(series).enumerate() {
+        let col = color(k);
+        let anno = match s.style {
+            Style::Line => chart
+                .draw_series(LineSeries::new(pts, col.stroke_width(2)))
+                .map_err(e)?,
+            Style::Dashed => chart
+                .draw_series(DashedLineSeries::new(pts, 8, 5, col.stroke_width(2)))
+                .map_err(e)?,
+            Style::Points => chart
+                .draw_series(pts.into_iter().map(|p| Circle::new(p, 5, col.filled())))
+                .map_err(e)?,
+        };
+        anno.label(s.name.as_str()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3))
+        });
     }
-    match (c.log_x, c.log_y) {
-        (false, false) => body!(builder.build_cartesian_2d(xs.0..xs.1, ys.0..ys.1).map_err(e)?),
-        (true, false) => body!(builder.build_cartesian_2d((xs.0..xs.1).log_scale(), ys.0..ys.1).map_err(e)?),
-        (false, true) => body!(builder.build_cartesian_2d(xs.0..xs.1, (ys.0..ys.1).log_scale()).map_err(e)?),
-        (true, true) => body!(builder
-            .build_cartesian_2d((xs.0..xs.1).log_scale(), (ys.0..ys.1).log_scale())
-            .map_err(e)?),
-    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
 }

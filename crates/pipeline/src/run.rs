@@ -7,7 +7,8 @@
 //! {"schema": "splat.scene/1", "name": "offset-3.5mm",
 //!  "flight": "flight-offset-3.5mm.json",            // optional: a flight scene (one particle)
 //!  "impact": {"friction": "no-slip"},               // impact settings (splat.impact-scene/1
-//!                                                   // keys), inline or a path; optional
+//!                                                   // keys), inline or a path; optional;
+//!                                                   // inline, "scene": PATH starts from a file
 //!  "frames": 40, "reference": {"xi": 3.5}}
 //! ```
 //! Without `flight`, `impact.uniform_temperature_K` is required. Everything is read and checked
@@ -65,14 +66,30 @@ impl Scene {
     pub fn load(path: &Path) -> Result<Scene, Failure> {
         let where_ = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
-        let f: SceneFile = serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: {e}")))?;
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: not JSON ({e})")))?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let default_name = path
+            .file_stem()
+            .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+        Scene::from_value(value, &dir, &where_, &default_name)
+    }
+
+    /// A scene from its JSON value; paths in it are relative to `dir`; `where_` names it in
+    /// errors; `default_name` is used when it has no `name`.
+    pub fn from_value(
+        value: serde_json::Value,
+        dir: &Path,
+        where_: &str,
+        default_name: &str,
+    ) -> Result<Scene, Failure> {
+        let f: SceneFile = serde_json::from_value(value).map_err(|e| bad(format!("{where_}: {e}")))?;
         if f.schema != SCENE_SCHEMA {
             return Err(bad(format!(
                 "{where_}: field `schema` = \"{}\": accepted \"{SCENE_SCHEMA}\"",
                 f.schema
             )));
         }
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let flight = match &f.flight {
             Some(p) => {
                 let fp = dir.join(p);
@@ -95,6 +112,17 @@ impl Scene {
             }
             Some(serde_json::Value::Object(m)) => {
                 let mut m = m.clone();
+                // `"scene": PATH` starts from that impact scene; the other keys override it
+                if let Some(serde_json::Value::String(p)) = m.remove("scene") {
+                    let base = Settings::load(&dir.join(&p))
+                        .map_err(|e| bad(format!("{where_}: field `impact.scene`: {e}")))?;
+                    let mut full = match serde_json::to_value(base).expect("settings serialise") {
+                        serde_json::Value::Object(b) => b,
+                        _ => unreachable!("settings are an object"),
+                    };
+                    full.extend(m);
+                    m = full;
+                }
                 m.entry("schema")
                     .or_insert_with(|| impact::scene::SCENE_SCHEMA.into());
                 let s: Settings = serde_json::from_value(serde_json::Value::Object(m))
@@ -121,10 +149,7 @@ impl Scene {
         } else if impact.frames == 0 {
             impact.frames = 40;
         }
-        let name = f.name.unwrap_or_else(|| {
-            path.file_stem()
-                .map_or("scene".into(), |s| s.to_string_lossy().into_owned())
-        });
+        let name = f.name.unwrap_or_else(|| default_name.to_string());
         if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
             return Err(bad(format!(
                 "{where_}: field `name` = \"{name}\": accepted letters, digits, '-', '_' and '.'"
@@ -134,17 +159,9 @@ impl Scene {
             name,
             description: f.description,
             flight,
+            reference: f.reference.or_else(|| impact.reference.clone()),
             impact,
-            reference: f.reference.or(impact_reference(&f.impact, &dir)),
         })
-    }
-}
-
-/// The reference values of an impact scene given by path (the Table III scenes carry them).
-fn impact_reference(spec: &Option<serde_json::Value>, dir: &Path) -> Option<serde_json::Value> {
-    match spec {
-        Some(serde_json::Value::String(p)) => Settings::load(&dir.join(p)).ok()?.reference,
-        _ => None,
     }
 }
 

@@ -129,3 +129,80 @@ fn bad_scenes_exit_2_naming_the_key_and_write_nothing() {
         assert!(!out_dir.exists(), "{text}: {} was created", out_dir.display());
     }
 }
+
+fn lines(out: &std::process::Output) -> Vec<serde_json::Value> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn sweep_over_a_grid_is_shardable_resumable_and_goes_past_a_failure() {
+    let dir = scratch("sweep");
+    std::fs::create_dir_all(&dir).unwrap();
+    // 2 × 2 grid of quick viscous impacts (A ×10, d/8), plus one scene that cannot finish
+    std::fs::write(
+        dir.join("sweep.json"),
+        r#"{"schema": "splat.sweep/1",
+            "scenes": [{"schema": "splat.scene/1", "name": "starved", "frames": 2,
+                        "impact": {"uniform_temperature_K": 3400, "max_steps": 3, "mesh_size_over_d": 0.125}}],
+            "base": {"schema": "splat.scene/1", "name": "g", "frames": 3,
+                     "impact": {"uniform_temperature_K": 3400, "viscosity_A_mPa_s": 97, "mesh_size_over_d": 0.125}},
+            "grid": {"impact.velocity_m_s": [120, 180], "impact.diameter_m": [20e-6, 30e-6]}}"#,
+    )
+    .unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec!["sweep", "sweep.json", "--out", "out", "--jobs", "2"];
+        args.extend_from_slice(extra);
+        pipeline(&args, &dir)
+    };
+    // shard 1/2 runs scenes 1 and 3 (g-0000, g-0002), shard 0/2 scenes 0, 2, 4
+    let b = sweep(&["--shard", "1/2"]);
+    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    let mut names: Vec<String> = lines(&b).iter().map(|l| l["name"].as_str().unwrap().to_string()).collect();
+    names.sort();
+    assert_eq!(names, ["g-0000", "g-0002"]);
+    let a = sweep(&["--shard", "0/2"]);
+    assert_eq!(a.status.code(), Some(3), "the starved scene fails the sweep's exit code");
+    let la = lines(&a);
+    assert_eq!(la.len(), 3, "the sweep goes on past the failure");
+    let starved = la.iter().find(|l| l["name"] == "starved").unwrap();
+    assert_eq!(starved["status"], "failed");
+    assert!(starved["failed"].as_str().unwrap().contains("did not end within 3 steps"));
+    assert!(la.iter().filter(|l| l["name"] != "starved").all(|l| l["xi"].as_f64().unwrap() > 1.2));
+    // the grid point is recorded; keys in alphabetical order, the last (velocity) fastest
+    let g3 = la.iter().find(|l| l["name"] == "g-0003").unwrap();
+    assert_eq!(g3["grid_point"]["impact.velocity_m_s"], 180);
+    assert_eq!(g3["grid_point"]["impact.diameter_m"], 30e-6);
+    // resumed: everything exists, nothing runs again
+    let again = sweep(&[]);
+    let l = lines(&again);
+    assert_eq!(l.len(), 5);
+    assert!(l.iter().all(|x| x["skipped"] == true), "{l:?}");
+    assert!(is_png(&dir.join("out/xi-re.png")));
+}
+
+#[test]
+fn bad_sweeps_exit_2_before_running_anything() {
+    let dir = scratch("bad-sweeps");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (r#"{"schema": "splat.sweep/1"}"#, "nothing to run"),
+        (r#"{"schema": "splat.sweep/1", "grid": {"impact.velocity_m_s": [1]}}"#, "base"),
+        (r#"{"schema": "splat.sweep/1", "base": {"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}}, "grid": {"impact.velocity_m_s": [100, 5000]}}"#, "velocity_m_s"),
+        (r#"{"schema": "splat.sweep/1", "scenes": [{"schema": "splat.scene/1", "name": "a", "impact": {"uniform_temperature_K": 3400}}, {"schema": "splat.scene/1", "name": "a", "impact": {"uniform_temperature_K": 3400}}]}"#, "twice"),
+    ];
+    for (k, (text, key)) in cases.iter().enumerate() {
+        let f = dir.join(format!("s{k}.json"));
+        std::fs::write(&f, text).unwrap();
+        let out = pipeline(&["sweep", f.to_str().unwrap(), "--out", "out"], &dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+        assert!(!dir.join("out").exists());
+    }
+    let out = pipeline(&["sweep", "s0.json", "--out", "out", "--shard", "2/2"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("0 <= i < N"));
+}

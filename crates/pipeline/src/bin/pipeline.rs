@@ -38,6 +38,20 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Runs the scenes of a sweep file (schema splat.sweep/1: a list and/or a grid) on all
+    /// cores, each into OUT/NAME/, one JSON line per scene on stdout; skips scenes whose
+    /// summary.json exists (resumable); `--shard i/N` runs every N-th scene from the i-th.
+    Sweep {
+        file: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// This machine's share: scenes k with k mod N = i.
+        #[arg(long, value_parser = pipeline::sweep::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Scenes run at once [the number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Converts `impact --frames N` result lines on stdin into VTK time series in DIR: per line,
     /// NAME-section-XXXX.vtu (r-z section, quadratic triangles at y = 0), NAME-revolved-XXXX.vtu
     /// (3D view revolved about the z axis) and a .pvd collection of each with the times.
@@ -142,6 +156,28 @@ fn main() {
                     }
                 }
                 Err(e) => fail(&e.message, e.code),
+            }
+        }
+        Some(Command::Sweep { file, out, shard, jobs }) => {
+            let scenes = pipeline::sweep::load(&file).unwrap_or_else(|e| fail(&e.message, e.code));
+            let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if !(1..=1024).contains(&jobs) {
+                fail(&format!("--jobs {jobs}: accepted 1 to 1024"), 2);
+            }
+            let stdout = std::sync::Mutex::new(std::io::stdout());
+            let emit = |line: serde_json::Value| {
+                use std::io::Write;
+                let mut out = stdout.lock().unwrap();
+                if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
+                    std::process::exit(0); // reader closed the pipe
+                }
+            };
+            let failed = pipeline::sweep::run(&scenes, &out, shard.unwrap_or((0, 1)), jobs, &emit, &progress);
+            if let Err(e) = pipeline::sweep::write_xi_re(&out) {
+                eprintln!("pipeline: ξ-Re chart not written: {e}");
+            }
+            if failed > 0 {
+                fail(&format!("{failed} scene(s) failed; the others finished (see their lines)"), 3);
             }
         }
         Some(Command::Vtk { out, name, segments }) => {
