@@ -422,4 +422,3 @@ pub fn build_cases(
     }
     Ok((cases, inputs))
 }
-

@@ -50,7 +50,14 @@ fn row(case: &Case, num: &Numerics) -> String {
     let phys = case.phys;
     let t0 = std::time::Instant::now();
     let dia = case.diameter_m;
-    let d = initial_droplet(dia, case.velocity_m_s, &|_, _| 3400.0, phys.density_kg_m3, num).unwrap();
+    let d = initial_droplet(
+        dia,
+        case.velocity_m_s,
+        &|_, _| 3400.0,
+        phys.density_kg_m3,
+        num,
+    )
+    .unwrap();
     match run(d, dia, &phys, num, Some(3400.0), 0) {
         Ok(o) if o.stopped_by_sheet => {
             let sh = o.sheet.unwrap();
@@ -184,7 +191,9 @@ fn main() {
         for _ in 0..2 {
             s.spawn(|| loop {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                let Some((settings, case, num)) = runs.get(k) else { break };
+                let Some((settings, case, num)) = runs.get(k) else {
+                    break;
+                };
                 let line = format!("{settings},{}\n", row(case, num));
                 eprint!("{line}");
                 rows.lock().unwrap()[k] = line;

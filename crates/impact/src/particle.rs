@@ -126,7 +126,12 @@ pub fn simulate(
     let elements = drop.mesh.tri.len();
     let frames_json = |frames: &[crate::solver::Droplet]| {
         if settings.frames > 0 {
-            serde_json::Value::Array(frames.iter().map(|d| frame_json(d, &phys, isothermal)).collect())
+            serde_json::Value::Array(
+                frames
+                    .iter()
+                    .map(|d| frame_json(d, &phys, isothermal))
+                    .collect(),
+            )
         } else {
             serde_json::Value::Null
         }

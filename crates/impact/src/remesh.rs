@@ -420,7 +420,8 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
             start = b;
         }
     }
-    let end = members[(members.iter().position(|&m| m == start).unwrap() + members.len() - 1) % members.len()];
+    let end = members
+        [(members.iter().position(|&m| m == start).unwrap() + members.len() - 1) % members.len()];
     let length = (arc[end] - arc[start]).rem_euclid(perimeter);
     let stretch: Vec<usize> = {
         let mut v = vec![start];
@@ -432,7 +433,10 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
         v
     };
     let clear = stretch.iter().all(|&i| free[i]);
-    if length < min_length_m || !clear || dist(outline.points[start], outline.points[end]) >= thickness_m {
+    if length < min_length_m
+        || !clear
+        || dist(outline.points[start], outline.points[end]) >= thickness_m
+    {
         return 0.0;
     }
     let before = outline.revolved_volume();
@@ -452,7 +456,8 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
         cut.sides.push(outline.sides[i]);
         if i == start {
             let (a, b) = (outline.points[start], outline.points[end]);
-            cut.midpoints.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]);
+            cut.midpoints
+                .push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]);
         } else {
             cut.midpoints.push(outline.midpoints[i]);
         }
@@ -496,7 +501,9 @@ pub fn close_pockets(outline: &mut Outline, max_height_m: f64) -> usize {
         let segments: Vec<usize> = (0..=steps).map(|k| (a + k) % n).collect();
         let (pa, pb) = (outline.points[a], outline.points[b]);
         let low = run.iter().all(|&j| outline.points[j][1] <= max_height_m)
-            && segments.iter().all(|&j| outline.midpoints[j][1] <= max_height_m);
+            && segments
+                .iter()
+                .all(|&j| outline.midpoints[j][1] <= max_height_m);
         let all_surface = segments.iter().all(|&j| outline.sides[j] == Side::Surface);
         if steps < n && b != a && pb[0] > pa[0] && low && all_surface {
             let m = steps + 1; // segments from a to b

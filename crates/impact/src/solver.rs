@@ -785,7 +785,10 @@ fn remesh_accounted(
 ) -> Result<(Droplet, f64), String> {
     let density = phys.density_kg_m3;
     let ke_before = kinetic_energy(d);
-    let cut = detach.then_some((phys.sheet_thickness_m, phys.sheet_aspect * phys.sheet_thickness_m));
+    let cut = detach.then_some((
+        phys.sheet_thickness_m,
+        phys.sheet_aspect * phys.sheet_thickness_m,
+    ));
     let (new, dv, done) = remesh_droplet(d, diameter, density, num, cut)?;
     let ke_after = kinetic_energy(&new);
     if done.detached_m3 > 0.0 {
@@ -848,7 +851,12 @@ pub struct Sheet {
 /// ahead or the other free face of a jet lifted off it); nodes below h form runs along the
 /// boundary, and the longest run is the sheet. A slipping (Coulomb) contact line produces such
 /// films; a no-slip splat ends in a rim microns thick.
-pub fn detect_sheet(d: &Droplet, diameter: f64, phys: &Physics, free_faces_only: bool) -> Option<Sheet> {
+pub fn detect_sheet(
+    d: &Droplet,
+    diameter: f64,
+    phys: &Physics,
+    free_faces_only: bool,
+) -> Option<Sheet> {
     let h = phys.sheet_thickness_m;
     let x = &d.mesh.x;
     // boundary nodes in order (vertex, midpoint per edge), their arc length, free or not
@@ -1108,9 +1116,8 @@ fn run_recording(
                 if num.sheet == SheetAction::Detach {
                     if let Some(found) = detect_sheet(&d, diameter, phys, true) {
                         sheet.get_or_insert(found);
-                        (d, ke) =
-                            remesh_accounted(&d, diameter, phys, num, &mut remesh_log, true)
-                                .map_err(|m| fail(m, &d))?;
+                        (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, true)
+                            .map_err(|m| fail(m, &d))?;
                         last_contact_vertices =
                             (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
                         continue;
@@ -1135,9 +1142,8 @@ fn run_recording(
                     contact_vertices > last_contact_vertices && num.remesh_on_touchdown;
                 last_contact_vertices = contact_vertices;
                 if touched_down || d.mesh.min_angle_deg() < num.remesh_angle_deg {
-                    (d, ke) =
-                        remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
-                            .map_err(|m| fail(m, &d))?;
+                    (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
+                        .map_err(|m| fail(m, &d))?;
                     last_contact_vertices =
                         (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
                 }

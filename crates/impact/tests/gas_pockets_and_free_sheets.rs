@@ -58,7 +58,11 @@ fn disc_with_pocket() -> Outline {
 fn pocket_lower_than_the_pocket_height_is_closed_onto_the_substrate() {
     let mut o = disc_with_pocket();
     assert_eq!(close_pockets(&mut o, 0.1 * UM), 1);
-    assert!(o.points.iter().take(9).all(|p| p[1] == 0.0), "{:?}", o.points);
+    assert!(
+        o.points.iter().take(9).all(|p| p[1] == 0.0),
+        "{:?}",
+        o.points
+    );
     // a closed pocket leaves the disc: volume π 8² · 1
     let v = std::f64::consts::PI * 64.0 * UM.powi(3);
     assert!(((o.revolved_volume() - v) / v).abs() < 1e-12);

@@ -98,18 +98,46 @@ where
     // show the values (plotters' own log axes drop every label within one decade)
     let tx = |v: f64| if c.log_x { v.log10() } else { v };
     let ty = |v: f64| if c.log_y { v.log10() } else { v };
-    let keep = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!c.log_x || p.0 > 0.0) && (!c.log_y || p.1 > 0.0);
+    let keep = |p: &(f64, f64)| {
+        p.0.is_finite() && p.1.is_finite() && (!c.log_x || p.0 > 0.0) && (!c.log_y || p.1 > 0.0)
+    };
     let series: Vec<Vec<(f64, f64)>> = c
         .series
         .iter()
-        .map(|s| s.points.iter().filter(|p| keep(p)).map(|p| (tx(p.0), ty(p.1))).collect())
+        .map(|s| {
+            s.points
+                .iter()
+                .filter(|p| keep(p))
+                .map(|p| (tx(p.0), ty(p.1)))
+                .collect()
+        })
         .collect();
     let xs = bounds(series.iter().flatten().map(|p| p.0), false);
     let ys = bounds(series.iter().flatten().map(|p| p.1), false);
-    let fx = |v: &f64| if c.log_x { sig3(10f64.powf(*v)) } else { sig3(*v) };
-    let fy = |v: &f64| if c.log_y { sig3(10f64.powf(*v)) } else { sig3(*v) };
-    let x_desc = if c.log_x { format!("{} (log scale)", c.x_label) } else { c.x_label.clone() };
-    let y_desc = if c.log_y { format!("{} (log scale)", c.y_label) } else { c.y_label.clone() };
+    let fx = |v: &f64| {
+        if c.log_x {
+            sig3(10f64.powf(*v))
+        } else {
+            sig3(*v)
+        }
+    };
+    let fy = |v: &f64| {
+        if c.log_y {
+            sig3(10f64.powf(*v))
+        } else {
+            sig3(*v)
+        }
+    };
+    let x_desc = if c.log_x {
+        format!("{} (log scale)", c.x_label)
+    } else {
+        c.x_label.clone()
+    };
+    let y_desc = if c.log_y {
+        format!("{} (log scale)", c.y_label)
+    } else {
+        c.y_label.clone()
+    };
     let mut chart = ChartBuilder::on(&root)
         .caption(&c.title, (FONT, 22))
         .margin(12)
@@ -140,9 +168,8 @@ where
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 5, col.filled())))
                 .map_err(e)?,
         };
-        anno.label(s.name.as_str()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3))
-        });
+        anno.label(s.name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
     }
     chart
         .configure_series_labels()
@@ -162,7 +189,10 @@ pub fn write_chart(c: &Chart, base: &Path) -> Result<(), String> {
     let size = (900, 600);
     let (png, svg) = (base.with_extension("png"), base.with_extension("svg"));
     // the bitmap encoder picks the format from the extension: temporary names end in .png
-    let (png_tmp, svg_tmp) = (base.with_extension("tmp.png"), base.with_extension("tmp.svg"));
+    let (png_tmp, svg_tmp) = (
+        base.with_extension("tmp.png"),
+        base.with_extension("tmp.svg"),
+    );
     draw(BitMapBackend::new(&png_tmp, size).into_drawing_area(), c)
         .map_err(|m| format!("{}: {m}", png.display()))?;
     draw(SVGBackend::new(&svg_tmp, size).into_drawing_area(), c)
@@ -173,7 +203,11 @@ pub fn write_chart(c: &Chart, base: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn draw_mesh<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, f: &Frame, title: &str) -> Result<(), String>
+fn draw_mesh<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    f: &Frame,
+    title: &str,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -241,9 +275,20 @@ pub fn write_mesh(f: &Frame, base: &Path, title: &str) -> Result<(), String> {
         title.to_string()
     };
     // the bitmap encoder picks the format from the extension: temporary names end in .png
-    let (png_tmp, svg_tmp) = (base.with_extension("tmp.png"), base.with_extension("tmp.svg"));
-    draw_mesh(BitMapBackend::new(&png_tmp, (w, h)).into_drawing_area(), f, &title)?;
-    draw_mesh(SVGBackend::new(&svg_tmp, (w, h)).into_drawing_area(), f, &title)?;
+    let (png_tmp, svg_tmp) = (
+        base.with_extension("tmp.png"),
+        base.with_extension("tmp.svg"),
+    );
+    draw_mesh(
+        BitMapBackend::new(&png_tmp, (w, h)).into_drawing_area(),
+        f,
+        &title,
+    )?;
+    draw_mesh(
+        SVGBackend::new(&svg_tmp, (w, h)).into_drawing_area(),
+        f,
+        &title,
+    )?;
     for (t, ext) in [(png_tmp, "png"), (svg_tmp, "svg")] {
         let to = base.with_extension(ext);
         std::fs::rename(&t, &to).map_err(|m| format!("{}: {m}", to.display()))?;

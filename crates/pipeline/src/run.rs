@@ -65,7 +65,8 @@ impl Scene {
     /// value are errors naming the file and the key.
     pub fn load(path: &Path) -> Result<Scene, Failure> {
         let where_ = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
         let value: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: not JSON ({e})")))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -83,7 +84,8 @@ impl Scene {
         where_: &str,
         default_name: &str,
     ) -> Result<Scene, Failure> {
-        let f: SceneFile = serde_json::from_value(value).map_err(|e| bad(format!("{where_}: {e}")))?;
+        let f: SceneFile =
+            serde_json::from_value(value).map_err(|e| bad(format!("{where_}: {e}")))?;
         if f.schema != SCENE_SCHEMA {
             return Err(bad(format!(
                 "{where_}: field `schema` = \"{}\": accepted \"{SCENE_SCHEMA}\"",
@@ -143,14 +145,20 @@ impl Scene {
         }
         if let Some(n) = f.frames {
             if !(1..=2000).contains(&n) {
-                return Err(bad(format!("{where_}: field `frames` = {n}: accepted 1 to 2000")));
+                return Err(bad(format!(
+                    "{where_}: field `frames` = {n}: accepted 1 to 2000"
+                )));
             }
             impact.frames = n;
         } else if impact.frames == 0 {
             impact.frames = 40;
         }
         let name = f.name.unwrap_or_else(|| default_name.to_string());
-        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        {
             return Err(bad(format!(
                 "{where_}: field `name` = \"{name}\": accepted letters, digits, '-', '_' and '.'"
             )));
@@ -186,13 +194,19 @@ fn write_json(v: &serde_json::Value, path: &Path) -> Result<(), String> {
 /// `temperature-at-impact.png|svg` and `gas-history.png|svg`. `progress` is told each stage.
 pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Outcome, Failure> {
     let command: Vec<String> = std::env::args().collect();
-    let fail = |m: String| Failure { message: m, code: 3 };
+    let fail = |m: String| Failure {
+        message: m,
+        code: 3,
+    };
     let (particle, profile) = match &scene.flight {
         Some((case, inputs)) => {
             progress("flight");
             let table = PlasmaTable::ar_h2();
-            let profile = run_case(case, &table, &command, inputs.clone())
-                .map_err(|e| Failure { message: format!("flight: {e}"), code: e.exit_code() })?;
+            let profile =
+                run_case(case, &table, &command, inputs.clone()).map_err(|e| Failure {
+                    message: format!("flight: {e}"),
+                    code: e.exit_code(),
+                })?;
             let p = Particle::from_profile(
                 &profile,
                 scene.impact.velocity_m_s,
@@ -219,7 +233,8 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     progress("writing");
     std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
     let mut files = vec![];
-    let run = Run::from_result_line(&line.to_string()).map_err(|e| fail(format!("impact frames: {e}")))?;
+    let run = Run::from_result_line(&line.to_string())
+        .map_err(|e| fail(format!("impact frames: {e}")))?;
     files.extend(write_series(&run.frames, 24, dir, &scene.name).map_err(fail)?);
     // charts
     let xi_points: Vec<(f64, f64)> = line["xi_history"]
@@ -235,7 +250,12 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
         points: xi_points.clone(),
         style: Style::Line,
     }];
-    if let Some(x) = scene.reference.as_ref().and_then(|r| r.get("xi")).and_then(|x| x.as_f64()) {
+    if let Some(x) = scene
+        .reference
+        .as_ref()
+        .and_then(|r| r.get("xi"))
+        .and_then(|x| x.as_f64())
+    {
         let t_end = xi_points.last().map_or(1.0, |p| p.0);
         series.push(Series {
             name: format!("paper: ξ = {x}"),
@@ -254,38 +274,70 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     write_chart(&xi_chart, &dir.join("xi")).map_err(fail)?;
     files.extend([dir.join("xi.png"), dir.join("xi.svg")]);
     let last = run.frames.last().expect("a run has frames");
-    write_mesh(last, &dir.join("mesh-final"), &format!("{} at t = {:.3} µs", scene.name, last.t_s * 1e6))
-        .map_err(fail)?;
+    write_mesh(
+        last,
+        &dir.join("mesh-final"),
+        &format!("{} at t = {:.3} µs", scene.name, last.t_s * 1e6),
+    )
+    .map_err(fail)?;
     files.extend([dir.join("mesh-final.png"), dir.join("mesh-final.svg")]);
     if let (Some(p), Some((case, _))) = (&profile, &scene.flight) {
-        let r: Vec<(f64, f64)> = p.radius_m.iter().zip(&p.temperature_K).map(|(r, t)| (r * 1e6, *t)).collect();
+        let r: Vec<(f64, f64)> = p
+            .radius_m
+            .iter()
+            .zip(&p.temperature_K)
+            .map(|(r, t)| (r * 1e6, *t))
+            .collect();
         let rmax = p.diameter_m * 0.5e6;
         let chart = Chart {
-            title: format!("Temperature at impact, {} (melted {:.0} %)", scene.name, 100.0 * p.melted_fraction),
+            title: format!(
+                "Temperature at impact, {} (melted {:.0} %)",
+                scene.name,
+                100.0 * p.melted_fraction
+            ),
             x_label: "r (µm)".into(),
             y_label: "T (K)".into(),
             log_x: false,
             log_y: false,
             series: vec![
-                Series { name: "T(r)".into(), points: r, style: Style::Line },
+                Series {
+                    name: "T(r)".into(),
+                    points: r,
+                    style: Style::Line,
+                },
                 Series {
                     name: format!("solidus {} K", case.material.solidus_K),
-                    points: vec![(0.0, case.material.solidus_K), (rmax, case.material.solidus_K)],
+                    points: vec![
+                        (0.0, case.material.solidus_K),
+                        (rmax, case.material.solidus_K),
+                    ],
                     style: Style::Dashed,
                 },
                 Series {
                     name: format!("liquidus {} K", case.material.liquidus_K),
-                    points: vec![(0.0, case.material.liquidus_K), (rmax, case.material.liquidus_K)],
+                    points: vec![
+                        (0.0, case.material.liquidus_K),
+                        (rmax, case.material.liquidus_K),
+                    ],
                     style: Style::Dashed,
                 },
             ],
         };
         write_chart(&chart, &dir.join("temperature-at-impact")).map_err(fail)?;
-        files.extend([dir.join("temperature-at-impact.png"), dir.join("temperature-at-impact.svg")]);
+        files.extend([
+            dir.join("temperature-at-impact.png"),
+            dir.join("temperature-at-impact.svg"),
+        ]);
         if let Gas::Jet { jet, offset_m } = &case.gas {
             let table = PlasmaTable::ar_h2();
             let tr = jet
-                .trajectory(&table, case.diameter_m, case.material.density_kg_m3, case.material.solidus_K, *offset_m)
+                .trajectory(
+                    &table,
+                    case.diameter_m,
+                    case.material.density_kg_m3,
+                    case.material.solidus_K,
+                    *offset_m,
+                )
                 .map_err(|e| fail(format!("flight: {e}")))?;
             let h = &tr.history;
             let chart = Chart {
@@ -296,7 +348,12 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
                 log_y: false,
                 series: vec![Series {
                     name: "T_gas(t)".into(),
-                    points: h.t_s.iter().zip(&h.t_gas_k).map(|(t, g)| (t * 1e3, *g)).collect(),
+                    points: h
+                        .t_s
+                        .iter()
+                        .zip(&h.t_gas_k)
+                        .map(|(t, g)| (t * 1e3, *g))
+                        .collect(),
                     style: Style::Line,
                 }],
             };
@@ -325,7 +382,11 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     });
     write_json(&summary, &dir.join("summary.json")).map_err(fail)?;
     files.push(dir.join("summary.json"));
-    Ok(Outcome { summary, files, failed })
+    Ok(Outcome {
+        summary,
+        files,
+        failed,
+    })
 }
 
 /// The default study on embedded defaults: the three particles of Table IV through both stages
@@ -347,7 +408,10 @@ pub fn default_study(mesh_size_over_d: Option<f64>) -> Result<Vec<Scene>, Failur
         ("table4-offset-3.5mm", 0.0035, 0.83, 3.5),
         ("table4-offset-7mm", 0.007, 0.36, 2.7),
     ] {
-        let case = Case::reference(Gas::Jet { jet: jet.clone(), offset_m });
+        let case = Case::reference(Gas::Jet {
+            jet: jet.clone(),
+            offset_m,
+        });
         let inputs = serde_json::json!({"jet": "embedded ar-h2-13000K", "offset_m": offset_m, "diameter_m": case.diameter_m});
         scenes.push(Scene {
             name: name.into(),

@@ -51,14 +51,19 @@ fn set_path(v: &mut serde_json::Value, path: &str, x: serde_json::Value) -> Resu
     let mut cur = v;
     let keys: Vec<&str> = path.split('.').collect();
     for (i, k) in keys.iter().enumerate() {
-        let obj = cur
-            .as_object_mut()
-            .ok_or_else(|| format!("grid key `{path}`: `{}` is not an object", keys[..i].join(".")))?;
+        let obj = cur.as_object_mut().ok_or_else(|| {
+            format!(
+                "grid key `{path}`: `{}` is not an object",
+                keys[..i].join(".")
+            )
+        })?;
         if i + 1 == keys.len() {
             obj.insert(k.to_string(), x);
             return Ok(());
         }
-        cur = obj.entry(k.to_string()).or_insert_with(|| serde_json::json!({}));
+        cur = obj
+            .entry(k.to_string())
+            .or_insert_with(|| serde_json::json!({}));
     }
     Ok(())
 }
@@ -66,7 +71,8 @@ fn set_path(v: &mut serde_json::Value, path: &str, x: serde_json::Value) -> Resu
 /// Reads a sweep file into its scenes, in order, each checked.
 pub fn load(path: &Path) -> Result<Vec<(Scene, serde_json::Value)>, Failure> {
     let where_ = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
     let f: SweepFile = serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: {e}")))?;
     if f.schema != SWEEP_SCHEMA {
         return Err(bad(format!(
@@ -79,7 +85,12 @@ pub fn load(path: &Path) -> Result<Vec<(Scene, serde_json::Value)>, Failure> {
     for (k, s) in f.scenes.iter().enumerate() {
         let scene = match s {
             serde_json::Value::String(p) => Scene::load(&dir.join(p)),
-            v => Scene::from_value(v.clone(), &dir, &format!("{where_}: scenes[{k}]"), &format!("scene-{k}")),
+            v => Scene::from_value(
+                v.clone(),
+                &dir,
+                &format!("{where_}: scenes[{k}]"),
+                &format!("scene-{k}"),
+            ),
         }?;
         out.push((scene, serde_json::Value::Null));
     }
@@ -92,12 +103,18 @@ pub fn load(path: &Path) -> Result<Vec<(Scene, serde_json::Value)>, Failure> {
                     v.as_array()
                         .filter(|a| !a.is_empty())
                         .map(|a| (k, a))
-                        .ok_or_else(|| bad(format!("{where_}: field `grid.{k}`: accepted a non-empty list of values")))
+                        .ok_or_else(|| {
+                            bad(format!(
+                                "{where_}: field `grid.{k}`: accepted a non-empty list of values"
+                            ))
+                        })
                 })
                 .collect::<Result<_, _>>()?;
             let total: usize = axes.iter().map(|(_, a)| a.len()).product();
             if total > 100_000 {
-                return Err(bad(format!("{where_}: field `grid`: {total} points; accepted at most 100000")));
+                return Err(bad(format!(
+                    "{where_}: field `grid`: {total} points; accepted at most 100000"
+                )));
             }
             let base_name = base
                 .get("name")
@@ -116,17 +133,25 @@ pub fn load(path: &Path) -> Result<Vec<(Scene, serde_json::Value)>, Failure> {
                     point.insert(key.to_string(), x);
                 }
                 let name = format!("{base_name}-{k:04}");
-                set_path(&mut v, "name", name.clone().into()).map_err(|e| bad(format!("{where_}: {e}")))?;
-                let scene = Scene::from_value(v, &dir, &format!("{where_}: grid point {k}"), &name)?;
+                set_path(&mut v, "name", name.clone().into())
+                    .map_err(|e| bad(format!("{where_}: {e}")))?;
+                let scene =
+                    Scene::from_value(v, &dir, &format!("{where_}: grid point {k}"), &name)?;
                 out.push((scene, serde_json::Value::Object(point)));
             }
         }
         (None, false) => return Err(bad(format!("{where_}: field `grid` needs a `base` scene"))),
-        (Some(_), true) => return Err(bad(format!("{where_}: field `base` needs a non-empty `grid`"))),
+        (Some(_), true) => {
+            return Err(bad(format!(
+                "{where_}: field `base` needs a non-empty `grid`"
+            )))
+        }
         (None, true) => {}
     }
     if out.is_empty() {
-        return Err(bad(format!("{where_}: no `scenes` and no `grid`: nothing to run")));
+        return Err(bad(format!(
+            "{where_}: no `scenes` and no `grid`: nothing to run"
+        )));
     }
     let mut names = std::collections::HashSet::new();
     for (s, _) in &out {
@@ -149,7 +174,13 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 }
 
 /// The short line a sweep prints for a scene.
-fn line(name: &str, point: &serde_json::Value, summary: &serde_json::Value, skipped: bool, dir: &Path) -> serde_json::Value {
+fn line(
+    name: &str,
+    point: &serde_json::Value,
+    summary: &serde_json::Value,
+    skipped: bool,
+    dir: &Path,
+) -> serde_json::Value {
     serde_json::json!({
         "schema": "splat.sweep-line/1",
         "name": name,
@@ -225,9 +256,15 @@ pub fn write_xi_re(out: &Path) -> Result<Option<PathBuf>, String> {
     let mut sims = vec![];
     if let Ok(entries) = std::fs::read_dir(out) {
         for e in entries.flatten() {
-            let Ok(t) = std::fs::read_to_string(e.path().join("summary.json")) else { continue };
-            let Ok(s) = serde_json::from_str::<serde_json::Value>(&t) else { continue };
-            if let (Some(re), Some(xi)) = (s["impact"]["reynolds"].as_f64(), s["impact"]["xi"].as_f64()) {
+            let Ok(t) = std::fs::read_to_string(e.path().join("summary.json")) else {
+                continue;
+            };
+            let Ok(s) = serde_json::from_str::<serde_json::Value>(&t) else {
+                continue;
+            };
+            if let (Some(re), Some(xi)) =
+                (s["impact"]["reynolds"].as_f64(), s["impact"]["xi"].as_f64())
+            {
                 sims.push((re, xi));
             }
         }
@@ -247,7 +284,9 @@ pub fn write_xi_re(out: &Path) -> Result<Option<PathBuf>, String> {
     let (lo, hi) = sims
         .iter()
         .chain(&paper)
-        .fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
+        .fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
     let line = |m: f64| -> Vec<(f64, f64)> {
         (0..=40)
             .map(|k| {
@@ -263,10 +302,26 @@ pub fn write_xi_re(out: &Path) -> Result<Option<PathBuf>, String> {
         log_x: true,
         log_y: true,
         series: vec![
-            Series { name: "simulations (this sweep)".into(), points: sims, style: Style::Points },
-            Series { name: "paper, Table III".into(), points: paper, style: Style::Points },
-            Series { name: "Madejski 1.2941 Re^0.2".into(), points: line(1.2941), style: Style::Dashed },
-            Series { name: "paper's fit 0.925 Re^0.2".into(), points: line(0.925), style: Style::Line },
+            Series {
+                name: "simulations (this sweep)".into(),
+                points: sims,
+                style: Style::Points,
+            },
+            Series {
+                name: "paper, Table III".into(),
+                points: paper,
+                style: Style::Points,
+            },
+            Series {
+                name: "Madejski 1.2941 Re^0.2".into(),
+                points: line(1.2941),
+                style: Style::Dashed,
+            },
+            Series {
+                name: "paper's fit 0.925 Re^0.2".into(),
+                points: line(0.925),
+                style: Style::Line,
+            },
         ],
     };
     let base = out.join("xi-re");

@@ -71,7 +71,10 @@ impl Run {
                 frames.push(parse(v, &format!("frames[{k}]"))?);
             }
         }
-        let failed = doc.get("failed").and_then(|f| f.as_str()).map(str::to_string);
+        let failed = doc
+            .get("failed")
+            .and_then(|f| f.as_str())
+            .map(str::to_string);
         if failed.is_some() {
             if let Some(last) = doc.get("last_good_state") {
                 frames.push(parse(last, "last_good_state")?);
@@ -91,7 +94,10 @@ impl Frame {
     /// Checks sizes and indices, so that a malformed frame is an error, not a corrupt file.
     pub fn validate(&self) -> Result<(), String> {
         let n = self.nodes_m.len();
-        if self.velocity_m_s.len() != n || self.temperature_k.len() != n || self.in_contact.len() != n {
+        if self.velocity_m_s.len() != n
+            || self.temperature_k.len() != n
+            || self.in_contact.len() != n
+        {
             return Err(format!(
                 "frame at t = {:e} s: {n} nodes but {} velocities, {} temperatures, {} contact flags",
                 self.t_s,
@@ -121,7 +127,10 @@ impl Frame {
             ));
         }
         if !self.nodes_m.iter().flatten().all(|v| v.is_finite()) {
-            return Err(format!("frame at t = {:e} s: non-finite node position", self.t_s));
+            return Err(format!(
+                "frame at t = {:e} s: non-finite node position",
+                self.t_s
+            ));
         }
         Ok(())
     }
@@ -144,7 +153,8 @@ impl Frame {
                         let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
                         let u = [b[0] - a[0], b[1] - a[1]];
                         let v = [c[0] - a[0], c[1] - a[1]];
-                        let cos = (u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * v[0].hypot(v[1]));
+                        let cos =
+                            (u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * v[0].hypot(v[1]));
                         cos.clamp(-1.0, 1.0).acos().to_degrees()
                     })
                     .fold(180.0, f64::min)
@@ -161,7 +171,13 @@ fn vector(name: &str, values: Vec<f64>) -> Attribute {
     Attribute::generic(name, 3).with_data(values)
 }
 
-fn grid(points: Vec<f64>, connectivity: Vec<u64>, offsets: Vec<u64>, types: Vec<CellType>, data: Attributes) -> Vtk {
+fn grid(
+    points: Vec<f64>,
+    connectivity: Vec<u64>,
+    offsets: Vec<u64>,
+    types: Vec<CellType>,
+    data: Attributes,
+) -> Vtk {
     Vtk {
         version: Version::new_xml(1, 0),
         title: String::new(),
@@ -196,11 +212,20 @@ pub fn section(f: &Frame) -> Vtk {
     let data = Attributes {
         point: vec![
             scalar("temperature_K", f.temperature_k.clone()),
-            vector("velocity_m_s", f.velocity_m_s.iter().flat_map(|v| [v[0], 0.0, v[1]]).collect()),
+            vector(
+                "velocity_m_s",
+                f.velocity_m_s
+                    .iter()
+                    .flat_map(|v| [v[0], 0.0, v[1]])
+                    .collect(),
+            ),
             scalar("liquid_fraction", f.liquid_fraction()),
             scalar(
                 "unmelted",
-                f.temperature_k.iter().map(|t| flag(&(*t < f.solidus_K))).collect(),
+                f.temperature_k
+                    .iter()
+                    .map(|t| flag(&(*t < f.solidus_K)))
+                    .collect(),
             ),
             scalar("in_contact", f.in_contact.iter().map(flag).collect()),
         ],
@@ -216,7 +241,11 @@ pub fn section(f: &Frame) -> Vtk {
 pub fn revolved(f: &Frame, segments: usize) -> Vtk {
     let segments = segments.max(3);
     let n = f.nodes_m.len();
-    let axis_tol = 1e-9 * f.nodes_m.iter().map(|p| p[0].abs().max(p[1].abs())).fold(0.0, f64::max);
+    let axis_tol = 1e-9
+        * f.nodes_m
+            .iter()
+            .map(|p| p[0].abs().max(p[1].abs()))
+            .fold(0.0, f64::max);
     let on_axis: Vec<bool> = f.nodes_m.iter().map(|p| p[0] <= axis_tol).collect();
     // point index of node i at segment k (axis nodes once)
     let mut points = vec![];
@@ -243,7 +272,8 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
     for (e, t) in f.triangles_p2.iter().enumerate() {
         let mut c = [t[0], t[1], t[2]];
         // counter-clockwise in (r, z)
-        let area = (f.nodes_m[c[1]][0] - f.nodes_m[c[0]][0]) * (f.nodes_m[c[2]][1] - f.nodes_m[c[0]][1])
+        let area = (f.nodes_m[c[1]][0] - f.nodes_m[c[0]][0])
+            * (f.nodes_m[c[2]][1] - f.nodes_m[c[0]][1])
             - (f.nodes_m[c[2]][0] - f.nodes_m[c[0]][0]) * (f.nodes_m[c[1]][1] - f.nodes_m[c[0]][1]);
         if area < 0.0 {
             c.swap(1, 2);
@@ -262,7 +292,13 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
                     // pyramid: quad of the two off-axis vertices at θ_k, θ_k+1, apex on the axis
                     let j = (0..3).find(|&j| on_axis[c[j]]).unwrap();
                     let (a, b) = (c[(j + 1) % 3], c[(j + 2) % 3]);
-                    connectivity.extend([at(a, k), at(b, k), at(b, k + 1), at(a, k + 1), at(c[j], 0)]);
+                    connectivity.extend([
+                        at(a, k),
+                        at(b, k),
+                        at(b, k + 1),
+                        at(a, k + 1),
+                        at(c[j], 0),
+                    ]);
                     types.push(CellType::Pyramid);
                 }
                 2 => {
@@ -278,7 +314,13 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
         }
     }
     // orient every cell to a positive volume (checked by the pyvista test)
-    let point = |q: u64| [points[3 * q as usize], points[3 * q as usize + 1], points[3 * q as usize + 2]];
+    let point = |q: u64| {
+        [
+            points[3 * q as usize],
+            points[3 * q as usize + 1],
+            points[3 * q as usize + 2],
+        ]
+    };
     let mut start = 0usize;
     for (c, &end) in offsets.iter().enumerate() {
         let cell = &mut connectivity[start..end as usize];
@@ -300,7 +342,10 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let data = Attributes {
         point: vec![
-            scalar("temperature_K", source.iter().map(|(i, _)| f.temperature_k[*i]).collect()),
+            scalar(
+                "temperature_K",
+                source.iter().map(|(i, _)| f.temperature_k[*i]).collect(),
+            ),
             vector(
                 "velocity_m_s",
                 source
@@ -311,16 +356,31 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
                     })
                     .collect(),
             ),
-            scalar("liquid_fraction", source.iter().map(|(i, _)| lf[*i]).collect()),
+            scalar(
+                "liquid_fraction",
+                source.iter().map(|(i, _)| lf[*i]).collect(),
+            ),
             scalar(
                 "unmelted",
-                source.iter().map(|(i, _)| flag(f.temperature_k[*i] < f.solidus_K)).collect(),
+                source
+                    .iter()
+                    .map(|(i, _)| flag(f.temperature_k[*i] < f.solidus_K))
+                    .collect(),
             ),
-            scalar("in_contact", source.iter().map(|(i, _)| flag(f.in_contact[*i])).collect()),
+            scalar(
+                "in_contact",
+                source.iter().map(|(i, _)| flag(f.in_contact[*i])).collect(),
+            ),
         ],
         cell: vec![
-            scalar("viscosity_Pa_s", cell_tri.iter().map(|&e| f.viscosity_Pa_s[e]).collect()),
-            scalar("min_angle_deg", cell_tri.iter().map(|&e| angles[e]).collect()),
+            scalar(
+                "viscosity_Pa_s",
+                cell_tri.iter().map(|&e| f.viscosity_Pa_s[e]).collect(),
+            ),
+            scalar(
+                "min_angle_deg",
+                cell_tri.iter().map(|&e| angles[e]).collect(),
+            ),
         ],
     };
     grid(points, connectivity, offsets, types, data)
@@ -332,11 +392,17 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 
 fn tet(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
     let (u, v, w) = (sub(b, a), sub(c, a), sub(d, a));
-    (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0
+    (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
+        + u[2] * (v[0] * w[1] - v[1] * w[0]))
+        / 6.0
 }
 
 fn cross(u: [f64; 3], v: [f64; 3]) -> [f64; 3] {
-    [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ]
 }
 
 fn dot(u: [f64; 3], v: [f64; 3]) -> f64 {
@@ -345,7 +411,9 @@ fn dot(u: [f64; 3], v: [f64; 3]) -> f64 {
 
 fn centroid(q: &[[f64; 3]]) -> [f64; 3] {
     let n = q.len() as f64;
-    let s = q.iter().fold([0.0; 3], |a, p| [a[0] + p[0], a[1] + p[1], a[2] + p[2]]);
+    let s = q
+        .iter()
+        .fold([0.0; 3], |a, p| [a[0] + p[0], a[1] + p[1], a[2] + p[2]]);
     [s[0] / n, s[1] / n, s[2] / n]
 }
 

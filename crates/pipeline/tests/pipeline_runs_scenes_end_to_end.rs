@@ -39,10 +39,19 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
     assert_eq!(summary["schema"], "splat.summary/1");
     assert_eq!(summary["name"], name);
     assert!(summary["failed"].is_null(), "{}", summary["failed"]);
-    assert!(summary["impact"]["frames"].is_null(), "frames belong in the VTK files, not the summary");
-    assert!(summary["model"]["impact"].as_str().unwrap().starts_with("fem-"));
+    assert!(
+        summary["impact"]["frames"].is_null(),
+        "frames belong in the VTK files, not the summary"
+    );
+    assert!(summary["model"]["impact"]
+        .as_str()
+        .unwrap()
+        .starts_with("fem-"));
     for f in summary["files"].as_array().unwrap() {
-        assert!(dir.join(f.as_str().unwrap()).exists(), "{f} listed but missing");
+        assert!(
+            dir.join(f.as_str().unwrap()).exists(),
+            "{f} listed but missing"
+        );
     }
     let mut charts = vec!["xi", "mesh-final"];
     if flight {
@@ -51,7 +60,10 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
         assert_eq!(summary["model"]["flight"], "conduction-1d");
     }
     for c in charts {
-        assert!(is_png(&dir.join(format!("{c}.png"))), "{c}.png is not a PNG");
+        assert!(
+            is_png(&dir.join(format!("{c}.png"))),
+            "{c}.png is not a PNG"
+        );
         let svg = std::fs::read_to_string(dir.join(format!("{c}.svg"))).unwrap();
         assert!(svg.contains("<svg") && svg.contains("</svg>"), "{c}.svg");
     }
@@ -69,8 +81,16 @@ fn default_study_writes_summaries_vtk_and_charts_for_four_scenes() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = pipeline(&["--mesh-size-over-d", "0.125", "--quiet"], &dir);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(out.stderr.is_empty(), "stderr not quiet: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "stderr not quiet: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for (name, flight) in [
         ("table4-axis", true),
         ("table4-offset-3.5mm", true),
@@ -99,7 +119,11 @@ fn run_writes_one_scene() {
     )
     .unwrap();
     let out = pipeline(&["run", scene.to_str().unwrap(), "--out", "result"], &dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(line["name"], "viscous");
     check_scene_dir(&dir.join("result"), "viscous", false);
@@ -110,23 +134,59 @@ fn bad_scenes_exit_2_naming_the_key_and_write_nothing() {
     let dir = scratch("bad-scenes");
     std::fs::create_dir_all(&dir).unwrap();
     let cases = [
-        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}, "frame": 3}"#, "frame"),
-        (r#"{"schema": "splat.scene/9", "impact": {"uniform_temperature_K": 3400}}"#, "schema"),
-        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400, "diameter_m": -1}}"#, "diameter_m"),
-        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400, "frictoin": 0.2}}"#, "frictoin"),
-        (r#"{"schema": "splat.scene/1", "impact": {}}"#, "uniform_temperature_K"),
-        (r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}, "frames": 0}"#, "frames"),
-        (r#"{"schema": "splat.scene/1", "flight": "missing.json"}"#, "flight"),
+        (
+            r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}, "frame": 3}"#,
+            "frame",
+        ),
+        (
+            r#"{"schema": "splat.scene/9", "impact": {"uniform_temperature_K": 3400}}"#,
+            "schema",
+        ),
+        (
+            r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400, "diameter_m": -1}}"#,
+            "diameter_m",
+        ),
+        (
+            r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400, "frictoin": 0.2}}"#,
+            "frictoin",
+        ),
+        (
+            r#"{"schema": "splat.scene/1", "impact": {}}"#,
+            "uniform_temperature_K",
+        ),
+        (
+            r#"{"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}, "frames": 0}"#,
+            "frames",
+        ),
+        (
+            r#"{"schema": "splat.scene/1", "flight": "missing.json"}"#,
+            "flight",
+        ),
     ];
     for (k, (text, key)) in cases.iter().enumerate() {
         let scene = dir.join(format!("bad{k}.json"));
         std::fs::write(&scene, text).unwrap();
         let out_dir = dir.join(format!("out{k}"));
-        let out = pipeline(&["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap()], &dir);
+        let out = pipeline(
+            &[
+                "run",
+                scene.to_str().unwrap(),
+                "--out",
+                out_dir.to_str().unwrap(),
+            ],
+            &dir,
+        );
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{text}: {err}");
-        assert!(err.contains(key), "{text}: message does not name `{key}`: {err}");
-        assert!(!out_dir.exists(), "{text}: {} was created", out_dir.display());
+        assert!(
+            err.contains(key),
+            "{text}: message does not name `{key}`: {err}"
+        );
+        assert!(
+            !out_dir.exists(),
+            "{text}: {} was created",
+            out_dir.display()
+        );
     }
 }
 
@@ -160,17 +220,30 @@ fn sweep_over_a_grid_is_shardable_resumable_and_goes_past_a_failure() {
     // shard 1/2 runs scenes 1 and 3 (g-0000, g-0002), shard 0/2 scenes 0, 2, 4
     let b = sweep(&["--shard", "1/2"]);
     assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
-    let mut names: Vec<String> = lines(&b).iter().map(|l| l["name"].as_str().unwrap().to_string()).collect();
+    let mut names: Vec<String> = lines(&b)
+        .iter()
+        .map(|l| l["name"].as_str().unwrap().to_string())
+        .collect();
     names.sort();
     assert_eq!(names, ["g-0000", "g-0002"]);
     let a = sweep(&["--shard", "0/2"]);
-    assert_eq!(a.status.code(), Some(3), "the starved scene fails the sweep's exit code");
+    assert_eq!(
+        a.status.code(),
+        Some(3),
+        "the starved scene fails the sweep's exit code"
+    );
     let la = lines(&a);
     assert_eq!(la.len(), 3, "the sweep goes on past the failure");
     let starved = la.iter().find(|l| l["name"] == "starved").unwrap();
     assert_eq!(starved["status"], "failed");
-    assert!(starved["failed"].as_str().unwrap().contains("did not end within 3 steps"));
-    assert!(la.iter().filter(|l| l["name"] != "starved").all(|l| l["xi"].as_f64().unwrap() > 1.2));
+    assert!(starved["failed"]
+        .as_str()
+        .unwrap()
+        .contains("did not end within 3 steps"));
+    assert!(la
+        .iter()
+        .filter(|l| l["name"] != "starved")
+        .all(|l| l["xi"].as_f64().unwrap() > 1.2));
     // the grid point is recorded; keys in alphabetical order, the last (velocity) fastest
     let g3 = la.iter().find(|l| l["name"] == "g-0003").unwrap();
     assert_eq!(g3["grid_point"]["impact.velocity_m_s"], 180);
@@ -189,9 +262,18 @@ fn bad_sweeps_exit_2_before_running_anything() {
     std::fs::create_dir_all(&dir).unwrap();
     let cases = [
         (r#"{"schema": "splat.sweep/1"}"#, "nothing to run"),
-        (r#"{"schema": "splat.sweep/1", "grid": {"impact.velocity_m_s": [1]}}"#, "base"),
-        (r#"{"schema": "splat.sweep/1", "base": {"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}}, "grid": {"impact.velocity_m_s": [100, 5000]}}"#, "velocity_m_s"),
-        (r#"{"schema": "splat.sweep/1", "scenes": [{"schema": "splat.scene/1", "name": "a", "impact": {"uniform_temperature_K": 3400}}, {"schema": "splat.scene/1", "name": "a", "impact": {"uniform_temperature_K": 3400}}]}"#, "twice"),
+        (
+            r#"{"schema": "splat.sweep/1", "grid": {"impact.velocity_m_s": [1]}}"#,
+            "base",
+        ),
+        (
+            r#"{"schema": "splat.sweep/1", "base": {"schema": "splat.scene/1", "impact": {"uniform_temperature_K": 3400}}, "grid": {"impact.velocity_m_s": [100, 5000]}}"#,
+            "velocity_m_s",
+        ),
+        (
+            r#"{"schema": "splat.sweep/1", "scenes": [{"schema": "splat.scene/1", "name": "a", "impact": {"uniform_temperature_K": 3400}}, {"schema": "splat.scene/1", "name": "a", "impact": {"uniform_temperature_K": 3400}}]}"#,
+            "twice",
+        ),
     ];
     for (k, (text, key)) in cases.iter().enumerate() {
         let f = dir.join(format!("s{k}.json"));
@@ -202,7 +284,10 @@ fn bad_sweeps_exit_2_before_running_anything() {
         assert!(err.contains(key), "{text}: {err}");
         assert!(!dir.join("out").exists());
     }
-    let out = pipeline(&["sweep", "s0.json", "--out", "out", "--shard", "2/2"], &dir);
+    let out = pipeline(
+        &["sweep", "s0.json", "--out", "out", "--shard", "2/2"],
+        &dir,
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("0 <= i < N"));
 }

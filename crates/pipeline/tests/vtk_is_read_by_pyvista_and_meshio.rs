@@ -27,7 +27,9 @@ const SEGMENTS: usize = 24;
 fn python() -> PathBuf {
     let p = std::env::var_os("SPLAT_TEST_PYTHON")
         .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/test-venv/bin/python"));
+        .unwrap_or_else(|| {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/test-venv/bin/python")
+        });
     assert!(
         p.exists(),
         "no Python with pyvista and meshio at {}: run the tests with `tests/run` (it creates target/test-venv)",
@@ -53,23 +55,43 @@ fn impact_line() -> (String, Vec<Frame>) {
         ..Numerics::default()
     };
     let drop = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    let o = run(drop, 20e-6, &phys, &num, Some(3400.0), 4).unwrap_or_else(|f| panic!("{}", f.message));
-    let frames: Vec<serde_json::Value> = o.frames.iter().map(|d| frame_json(d, &phys, Some(3400.0))).collect();
-    let parsed = frames.iter().map(|f| serde_json::from_value(f.clone()).unwrap()).collect();
+    let o =
+        run(drop, 20e-6, &phys, &num, Some(3400.0), 4).unwrap_or_else(|f| panic!("{}", f.message));
+    let frames: Vec<serde_json::Value> = o
+        .frames
+        .iter()
+        .map(|d| frame_json(d, &phys, Some(3400.0)))
+        .collect();
+    let parsed = frames
+        .iter()
+        .map(|f| serde_json::from_value(f.clone()).unwrap())
+        .collect();
     let line = serde_json::json!({"schema": "splat.impact-result/1", "frames": frames}).to_string();
     (line, parsed)
 }
 
 fn pipeline_vtk(stdin: &str, out: &Path) -> std::process::Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_pipeline"))
-        .args(["vtk", "--segments", &SEGMENTS.to_string(), "--name", "drop", "--out"])
+        .args([
+            "vtk",
+            "--segments",
+            &SEGMENTS.to_string(),
+            "--name",
+            "drop",
+            "--out",
+        ])
         .arg(out)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
     child.wait_with_output().unwrap()
 }
 
@@ -79,7 +101,8 @@ fn corners(f: &Frame, e: usize) -> [[f64; 2]; 3] {
 }
 
 fn area(p: [[f64; 2]; 3]) -> f64 {
-    0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1])).abs()
+    0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]))
+        .abs()
 }
 
 fn expectations(frames: &[Frame], dir: &Path) -> serde_json::Value {
@@ -87,7 +110,11 @@ fn expectations(frames: &[Frame], dir: &Path) -> serde_json::Value {
     let list: Vec<serde_json::Value> = frames
         .iter()
         .map(|f| {
-            let scale = f.nodes_m.iter().map(|p| p[0].abs().max(p[1].abs())).fold(0.0, f64::max);
+            let scale = f
+                .nodes_m
+                .iter()
+                .map(|p| p[0].abs().max(p[1].abs()))
+                .fold(0.0, f64::max);
             let axis = f.nodes_m.iter().filter(|p| p[0] <= 1e-9 * scale).count();
             let (mut a, mut v) = (0.0, 0.0);
             for e in 0..f.triangles_p2.len() {
@@ -121,19 +148,34 @@ fn check_with_python(expect: &serde_json::Value, dir: &Path) {
     let path = dir.join("expect.json");
     std::fs::write(&path, expect.to_string()).unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/vtk_read_check.py");
-    let out = Command::new(python()).arg(script).arg(&path).output().unwrap();
+    let out = Command::new(python())
+        .arg(script)
+        .arg(&path)
+        .output()
+        .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     eprintln!("{text}{}", String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "pyvista/meshio checks failed:\n{text}");
+    assert!(
+        out.status.success(),
+        "pyvista/meshio checks failed:\n{text}"
+    );
 }
 
 #[test]
 fn impact_series_is_read_by_pyvista_and_meshio_with_positive_revolved_volumes() {
     let (line, frames) = impact_line();
-    assert!(frames.len() >= 3, "expected several frames, got {}", frames.len());
+    assert!(
+        frames.len() >= 3,
+        "expected several frames, got {}",
+        frames.len()
+    );
     let dir = scratch("vtk-series");
     let out = pipeline_vtk(&line, &dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     check_with_python(&expectations(&frames, &dir), &dir);
 }
 
@@ -148,9 +190,18 @@ fn failed_run_writes_its_frames_and_last_good_state_and_exits_3() {
     doc["last_good_state"] = last;
     let dir = scratch("vtk-failed");
     let out = pipeline_vtk(&doc.to_string(), &dir);
-    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stderr).contains("provoked by the test"));
-    let kept = [frames[0].clone(), frames[1].clone(), frames[frames.len() - 1].clone()];
+    let kept = [
+        frames[0].clone(),
+        frames[1].clone(),
+        frames[frames.len() - 1].clone(),
+    ];
     check_with_python(&expectations(&kept, &dir), &dir);
 }
 
@@ -160,11 +211,20 @@ fn malformed_frame_is_refused_with_exit_2_and_nothing_written() {
     let mut doc: serde_json::Value = serde_json::from_str(&line).unwrap();
     // a second, good line first: nothing of it may be written either
     let good = doc.to_string();
-    doc["frames"][1]["temperature_K"].as_array_mut().unwrap().pop();
+    doc["frames"][1]["temperature_K"]
+        .as_array_mut()
+        .unwrap()
+        .pop();
     let dir = scratch("vtk-malformed");
     let out = pipeline_vtk(&format!("{good}\n{doc}\n"), &dir);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("line 2") && err.contains("temperatures"), "{err}");
-    assert!(!dir.exists() || std::fs::read_dir(&dir).unwrap().next().is_none(), "files were written");
+    assert!(
+        err.contains("line 2") && err.contains("temperatures"),
+        "{err}"
+    );
+    assert!(
+        !dir.exists() || std::fs::read_dir(&dir).unwrap().next().is_none(),
+        "files were written"
+    );
 }

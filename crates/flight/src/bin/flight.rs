@@ -17,7 +17,6 @@ use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-
 #[derive(Parser, Debug)]
 #[command(
     name = "flight",

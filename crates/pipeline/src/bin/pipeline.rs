@@ -14,7 +14,11 @@ use std::io::BufRead;
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "pipeline", version, about = "Scenes, VTK output and plots for flight and impact")]
+#[command(
+    name = "pipeline",
+    version,
+    about = "Scenes, VTK output and plots for flight and impact"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -96,10 +100,14 @@ fn main() {
         None => {
             if let Some(h) = cli.mesh_size_over_d {
                 if !(1e-3..=0.25).contains(&h) {
-                    fail(&format!("--mesh-size-over-d {h}: accepted 0.001 to 0.25"), 2);
+                    fail(
+                        &format!("--mesh-size-over-d {h}: accepted 0.001 to 0.25"),
+                        2,
+                    );
                 }
             }
-            let scenes = pipeline::run::default_study(cli.mesh_size_over_d).unwrap_or_else(|e| fail(&e.message, e.code));
+            let scenes = pipeline::run::default_study(cli.mesh_size_over_d)
+                .unwrap_or_else(|e| fail(&e.message, e.code));
             // the four scenes on both cores, results in scene order
             let next = std::sync::atomic::AtomicUsize::new(0);
             let results = std::sync::Mutex::new(vec![None; scenes.len()]);
@@ -108,14 +116,20 @@ fn main() {
                     s.spawn(|| loop {
                         let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                         let Some(scene) = scenes.get(k) else { break };
-                        let r = pipeline::run::execute(scene, &cli.out.join(&scene.name), &|stage| progress(&scene.name, stage));
+                        let r =
+                            pipeline::run::execute(scene, &cli.out.join(&scene.name), &|stage| {
+                                progress(&scene.name, stage)
+                            });
                         progress(&scene.name, "done");
                         results.lock().unwrap()[k] = Some(r);
                     });
                 }
             });
             let mut code = 0;
-            println!("{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {}", "scene", "melted", "paper", "xi", "paper", "t_s (us)", "status / model");
+            println!(
+                "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {}",
+                "scene", "melted", "paper", "xi", "paper", "t_s (us)", "status / model"
+            );
             for (scene, r) in scenes.iter().zip(results.into_inner().unwrap()) {
                 match r.expect("every scene ran") {
                     Ok(o) => {
@@ -125,7 +139,11 @@ fn main() {
                         println!(
                             "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {} / {}",
                             scene.name,
-                            if melted.is_null() { "1 (uniform)".to_string() } else { cell(melted, 3) },
+                            if melted.is_null() {
+                                "1 (uniform)".to_string()
+                            } else {
+                                cell(melted, 3)
+                            },
                             cell(&s["reference"]["melted_fraction"], 2),
                             cell(&s["impact"]["xi"], 3),
                             cell(&s["reference"]["xi"], 2),
@@ -152,15 +170,28 @@ fn main() {
                 Ok(o) => {
                     println!("{}", serde_json::to_string(&o.summary).expect("JSON"));
                     if let Some(why) = o.failed {
-                        fail(&format!("{}: {why}; frames up to the failure written to {}", s.name, out.display()), 3);
+                        fail(
+                            &format!(
+                                "{}: {why}; frames up to the failure written to {}",
+                                s.name,
+                                out.display()
+                            ),
+                            3,
+                        );
                     }
                 }
                 Err(e) => fail(&e.message, e.code),
             }
         }
-        Some(Command::Sweep { file, out, shard, jobs }) => {
+        Some(Command::Sweep {
+            file,
+            out,
+            shard,
+            jobs,
+        }) => {
             let scenes = pipeline::sweep::load(&file).unwrap_or_else(|e| fail(&e.message, e.code));
-            let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if !(1..=1024).contains(&jobs) {
                 fail(&format!("--jobs {jobs}: accepted 1 to 1024"), 2);
             }
@@ -172,17 +203,34 @@ fn main() {
                     std::process::exit(0); // reader closed the pipe
                 }
             };
-            let failed = pipeline::sweep::run(&scenes, &out, shard.unwrap_or((0, 1)), jobs, &emit, &progress);
+            let failed = pipeline::sweep::run(
+                &scenes,
+                &out,
+                shard.unwrap_or((0, 1)),
+                jobs,
+                &emit,
+                &progress,
+            );
             if let Err(e) = pipeline::sweep::write_xi_re(&out) {
                 eprintln!("pipeline: ξ-Re chart not written: {e}");
             }
             if failed > 0 {
-                fail(&format!("{failed} scene(s) failed; the others finished (see their lines)"), 3);
+                fail(
+                    &format!("{failed} scene(s) failed; the others finished (see their lines)"),
+                    3,
+                );
             }
         }
-        Some(Command::Vtk { out, name, segments }) => {
+        Some(Command::Vtk {
+            out,
+            name,
+            segments,
+        }) => {
             if !(3..=720).contains(&segments) {
-                fail(&format!("--segments {segments} is out of range: accepted 3 to 720"), 2);
+                fail(
+                    &format!("--segments {segments} is out of range: accepted 3 to 720"),
+                    2,
+                );
             }
             let mut runs = vec![];
             for (k, line) in std::io::stdin().lock().lines().enumerate() {
@@ -195,12 +243,19 @@ fn main() {
                 runs.push(run);
             }
             if runs.is_empty() {
-                fail("no impact result lines on stdin (pipe `impact --frames N` into it)", 2);
+                fail(
+                    "no impact result lines on stdin (pipe `impact --frames N` into it)",
+                    2,
+                );
             }
             let several = runs.len() > 1;
             let mut code = 0;
             for (k, run) in runs.iter().enumerate() {
-                let series = if several { format!("{name}-{k}") } else { name.clone() };
+                let series = if several {
+                    format!("{name}-{k}")
+                } else {
+                    name.clone()
+                };
                 let written = pipeline::vtk::write_series(&run.frames, segments, &out, &series)
                     .unwrap_or_else(|e| fail(&e, 2));
                 if let Some(why) = &run.failed {
