@@ -57,21 +57,18 @@ fn color(k: usize) -> RGBColor {
     C[k % C.len()]
 }
 
-fn bounds(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+/// Range of the values with 5 % padding.
+fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+    for v in values.filter(|v| v.is_finite()) {
         lo = lo.min(v);
         hi = hi.max(v);
     }
     if !lo.is_finite() {
-        return (if log { 0.1 } else { 0.0 }, 1.0);
+        return (0.0, 1.0);
     }
-    if log {
-        (lo / 1.3, hi * 1.3)
-    } else {
-        let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1e-300));
-        (lo - pad, hi + pad)
-    }
+    let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(1e-300));
+    (lo - pad, hi + pad)
 }
 
 /// Three significant digits, without trailing zeros.
@@ -112,8 +109,8 @@ where
                 .collect()
         })
         .collect();
-    let xs = bounds(series.iter().flatten().map(|p| p.0), false);
-    let ys = bounds(series.iter().flatten().map(|p| p.1), false);
+    let xs = bounds(series.iter().flatten().map(|p| p.0));
+    let ys = bounds(series.iter().flatten().map(|p| p.1));
     let fx = |v: &f64| {
         if c.log_x {
             sig3(10f64.powf(*v))
