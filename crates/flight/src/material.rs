@@ -181,6 +181,24 @@ impl Material {
         }
     }
 
+    /// A Newton update of the specific enthalpy from `h` by `dh` (J/kg), stopped just past a
+    /// kink of T(H) (the solidus or liquidus enthalpy) when it would cross one: the slope dT/dH
+    /// changes there (13× for zirconia), so the next iterate restarts on the right branch.
+    pub fn kink_limited_enthalpy(&self, h: f64, dh: f64) -> f64 {
+        let target = h + dh;
+        let (h_s, h_l) = self.enthalpy_band();
+        for k in [h_s, h_l] {
+            let nudge = 1e-9 * k.abs().max(1.0);
+            if h < k && target > k + nudge {
+                return k + nudge;
+            }
+            if h > k && target < k - nudge {
+                return k - nudge;
+            }
+        }
+        target
+    }
+
     /// Apparent heat capacity c*(T) of eq. (27): c + q_L/(T_L - T_S) inside the mushy band,
     /// c outside it (J/(kg K)). Undefined for a pure material (the band has zero width).
     pub fn apparent_heat_capacity(&self, t_k: f64) -> f64 {

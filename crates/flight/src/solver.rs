@@ -592,23 +592,10 @@ impl<'a> Problem<'a> {
 
     /// Newton update that stops just past a kink of T(H) (solidus or liquidus enthalpy).
     fn limited_update(&self, x: f64, dx: f64) -> f64 {
-        let target = x + dx;
         if self.method != Method::Enthalpy {
-            return target;
+            return x + dx;
         }
-        let m = self.material;
-        let c = m.specific_heat_J_kgK;
-        let kinks = [c * m.solidus_K, c * m.liquidus_K + m.latent_heat_J_kg];
-        for k in kinks {
-            let nudge = 1e-9 * k.abs().max(1.0);
-            if x < k && target > k + nudge {
-                return k + nudge;
-            }
-            if x > k && target < k - nudge {
-                return k - nudge;
-            }
-        }
-        target
+        self.material.kink_limited_enthalpy(x, dx)
     }
 }
 

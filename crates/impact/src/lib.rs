@@ -4,6 +4,7 @@
 
 pub mod fem;
 pub mod flow;
+pub mod heat;
 pub mod linsys;
 pub mod mesh;
 pub mod model;

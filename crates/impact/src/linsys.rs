@@ -137,30 +137,38 @@ impl CholeskySolver {
     /// Solves the assembled system. `topology` identifies the mesh: a new value (after a
     /// remesh) recomputes the symbolic factorisation.
     pub fn solve(&mut self, asm: &Assembler<'_>, topology: usize) -> Result<Vec<f64>, SolveError> {
-        let n = asm.map.n;
+        self.solve_system(asm.map.n, &asm.triplets, &asm.rhs, topology)
+    }
+
+    /// Solves the `n` × `n` system given by lower-triangle `triplets` (duplicates summed) and
+    /// right-hand side `rhs`; `topology` as for [`Self::solve`].
+    pub fn solve_system(
+        &mut self,
+        n: usize,
+        triplets: &[Triplet<usize, usize, f64>],
+        rhs: &[f64],
+        topology: usize,
+    ) -> Result<Vec<f64>, SolveError> {
         let same_positions = self.pattern.as_ref().is_some_and(|p| {
-            p.positions.len() == asm.triplets.len()
+            p.positions.len() == triplets.len()
                 && p.positions
                     .iter()
-                    .zip(&asm.triplets)
+                    .zip(triplets)
                     .all(|(&(r, c), t)| r == t.row && c == t.col)
         });
         if !same_positions {
-            let pairs: Vec<Pair<usize, usize>> = asm
-                .triplets
-                .iter()
-                .map(|t| Pair::new(t.row, t.col))
-                .collect();
+            let pairs: Vec<Pair<usize, usize>> =
+                triplets.iter().map(|t| Pair::new(t.row, t.col)).collect();
             let (matrix, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
                 .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
             self.pattern = Some(Pattern {
-                positions: asm.triplets.iter().map(|t| (t.row, t.col)).collect(),
+                positions: triplets.iter().map(|t| (t.row, t.col)).collect(),
                 matrix,
                 argsort,
             });
         }
         let pattern = self.pattern.as_ref().unwrap();
-        let values: Vec<f64> = asm.triplets.iter().map(|t| t.val).collect();
+        let values: Vec<f64> = triplets.iter().map(|t| t.val).collect();
         let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
         let reuse = matches!(&self.symbolic, Some((t, _)) if *t == topology);
@@ -177,7 +185,7 @@ impl CholeskySolver {
             ))
         })?;
         self.numeric_count += 1;
-        let b = Mat::<f64>::from_fn(n, 1, |i, _| asm.rhs[i]);
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
         let x = llt.solve(&b);
         let out: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
         if out.iter().all(|v| v.is_finite()) {

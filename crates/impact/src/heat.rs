@@ -1,0 +1,291 @@
+//! Heat conduction with phase change on the Lagrangian mesh (eq. (24)-(32)).
+//!
+//! The mesh moves with the material, so the material derivative is the time derivative at a
+//! node and eq. (24) has no convective term:
+//!
+//! ```text
+//! ρ ∂H/∂t = (1/r) ∂/∂r(r λ ∂T/∂r) + ∂/∂z(λ ∂T/∂z) + Φ            in the droplet
+//! −λ ∂T/∂n = α (T − T_∞)                                         convective faces (the substrate, α_c)
+//! −λ ∂T/∂n = ε σ_SB (T⁴ − T_G⁴)                                  radiating faces (the free surface)
+//! ∂T/∂n = 0                                                      the axis, insulated faces
+//! ```
+//!
+//! with the specific enthalpy H(T) = c T + q_L f_l(T) of the material (`flight::Material`:
+//! latent heat spread over the mushy band, or at one temperature for a pure material) and Φ the
+//! viscous dissipation (W/m³).
+//!
+//! Discretisation: P2 temperatures on the flow mesh; capacity lumped by diagonal scaling (HRZ:
+//! m_i = M_ii · V / Σ_j M_jj, positive for P2, where row sums would give zero vertex masses), so
+//! that each node carries its own enthalpy and the energy is conserved exactly:
+//!
+//! ```text
+//! m_i ρ (H_i − H_iⁿ)/τ + Σ_j K_ij T_j + B_i(T) = Φ_i                  (backward Euler, ζ = 1)
+//! K_ij = ∫ λ ∇N_i·∇N_j dV,   B_i = ∫_Γ N_i q(T) dS,   Φ_i = ∫ N_i Φ dV
+//! ```
+//!
+//! solved by Newton on the nodal enthalpies (the form that works for any mushy width, NUMERICS.md):
+//! with D = diag(dT/dH), the Jacobian J_H = m ρ/τ + (K + B′) D = J_T D, J_T = m ρ/(τ D) + K + B′
+//! symmetric positive definite, so each iterate solves J_T δT = −R by sparse Cholesky and updates
+//! H by δH = δT / (dT/dH), stopped just past a kink of T(H) (`Material::kink_limited_enthalpy`).
+//! Inside the band of a pure material (dT/dH = 0) the capacity term is taken at the band's
+//! width floor `PURE_BAND_K`. The iteration is eq. (30)-(32) with the exact gradient.
+
+use crate::fem::QuadPoint;
+use crate::flow::element_quadrature;
+use crate::linsys::CholeskySolver;
+use crate::mesh::Mesh;
+use crate::surface::edge_quadrature;
+use faer::sparse::Triplet;
+use flight::Material;
+
+/// Stefan–Boltzmann constant (W/(m² K⁴)).
+pub const STEFAN_BOLTZMANN: f64 = 5.670_374_419e-8;
+
+/// Width (K) at which the capacity of a pure material's melting point is taken in the Newton
+/// Jacobian (only the Jacobian: the residual keeps the exact H(T)).
+const PURE_BAND_K: f64 = 1e-3;
+
+/// Thermal condition of a boundary edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Face {
+    Insulated,
+    /// Convection α (T − T_∞) (W/m²K, K).
+    Convective {
+        alpha_W_m2K: f64,
+        ambient_K: f64,
+    },
+    /// Radiation ε σ_SB (T⁴ − T_G⁴) (–, K).
+    Radiative {
+        emissivity: f64,
+        gas_K: f64,
+    },
+}
+
+/// Heat flux out of a face (W/m²) and its derivative with respect to T.
+fn face_flux(face: Face, t_k: f64) -> (f64, f64) {
+    match face {
+        Face::Insulated => (0.0, 0.0),
+        Face::Convective {
+            alpha_W_m2K,
+            ambient_K,
+        } => (alpha_W_m2K * (t_k - ambient_K), alpha_W_m2K),
+        Face::Radiative { emissivity, gas_K } => {
+            let e = emissivity * STEFAN_BOLTZMANN;
+            (e * (t_k.powi(4) - gas_K.powi(4)), 4.0 * e * t_k.powi(3))
+        }
+    }
+}
+
+/// Conduction matrix of an element, K_ab = ∫ λ ∇N_a·∇N_b dV (W/K).
+pub fn conduction_matrix(qp: &[QuadPoint; 7], conductivity_W_mK: f64) -> [[f64; 6]; 6] {
+    let mut k = [[0.0; 6]; 6];
+    for q in qp {
+        for a in 0..6 {
+            for b in 0..6 {
+                k[a][b] +=
+                    conductivity_W_mK * (q.dn[a][0] * q.dn[b][0] + q.dn[a][1] * q.dn[b][1]) * q.dv;
+            }
+        }
+    }
+    k
+}
+
+/// HRZ-lumped nodal volumes (m³): each element's volume shared in proportion to the diagonal of
+/// its consistent mass matrix.
+pub fn lumped_volumes(mesh: &Mesh) -> Result<Vec<f64>, String> {
+    let mut m = vec![0.0; mesh.x.len()];
+    for t in &mesh.tri {
+        let qp = element_quadrature(&mesh.x, t)
+            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let mut diag = [0.0; 6];
+        let mut vol = 0.0;
+        for q in &qp {
+            vol += q.dv;
+            for a in 0..6 {
+                diag[a] += q.n[a] * q.n[a] * q.dv;
+            }
+        }
+        let sum: f64 = diag.iter().sum();
+        for a in 0..6 {
+            m[t[a]] += diag[a] * vol / sum;
+        }
+    }
+    Ok(m)
+}
+
+/// What one heat step did (J over the step).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepHeat {
+    /// Heat out through convective faces (to the substrate).
+    pub convected_J: f64,
+    /// Heat out by radiation.
+    pub radiated_J: f64,
+    /// Heat generated in the volume (dissipation).
+    pub generated_J: f64,
+    pub newton_iterations: usize,
+}
+
+/// The thermal state: nodal specific enthalpy (J/kg); temperatures follow from the material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Thermal {
+    pub enthalpy_J_kg: Vec<f64>,
+}
+
+impl Thermal {
+    pub fn from_temperatures(material: &Material, t_k: &[f64]) -> Thermal {
+        Thermal {
+            enthalpy_J_kg: t_k.iter().map(|&t| material.enthalpy_J_kg(t)).collect(),
+        }
+    }
+
+    pub fn temperatures(&self, material: &Material) -> Vec<f64> {
+        self.enthalpy_J_kg
+            .iter()
+            .map(|&h| material.temperature_of_enthalpy(h).0)
+            .collect()
+    }
+
+    /// Total enthalpy Σ m_i ρ H_i (J) on the lumped volumes.
+    pub fn total_J(&self, volumes: &[f64], material: &Material) -> f64 {
+        volumes
+            .iter()
+            .zip(&self.enthalpy_J_kg)
+            .map(|(v, h)| v * material.density_kg_m3 * h)
+            .sum()
+    }
+}
+
+/// Settings of the Newton iteration.
+#[derive(Debug, Clone, Copy)]
+pub struct HeatNumerics {
+    /// Converged when max |δT| < this (K).
+    pub tolerance_K: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for HeatNumerics {
+    fn default() -> Self {
+        HeatNumerics {
+            tolerance_K: 1e-6,
+            max_iterations: 30,
+        }
+    }
+}
+
+/// One backward-Euler step of size `tau_s` on the mesh (its current geometry). `faces[k]` is
+/// the condition of `mesh.boundary[k]`; `source_W[i]` = Φ_i (W, already integrated against
+/// N_i), or empty. `topology` identifies the mesh for the reuse of the symbolic factorisation.
+pub fn step(
+    mesh: &Mesh,
+    state: &Thermal,
+    tau_s: f64,
+    material: &Material,
+    faces: &[Face],
+    source_W: &[f64],
+    num: &HeatNumerics,
+    solver: &mut CholeskySolver,
+    topology: usize,
+) -> Result<(Thermal, StepHeat), String> {
+    let n = mesh.x.len();
+    let rho = material.density_kg_m3;
+    let volumes = lumped_volumes(mesh)?;
+    // the conduction matrix is linear (constant λ): assemble it once per step
+    let mut k_trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(21 * mesh.tri.len());
+    let mut k_elements = Vec::with_capacity(mesh.tri.len());
+    for t in &mesh.tri {
+        let qp = element_quadrature(&mesh.x, t)
+            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let ke = conduction_matrix(&qp, material.conductivity_W_mK);
+        for a in 0..6 {
+            for b in 0..6 {
+                if t[b] <= t[a] {
+                    k_trip.push(Triplet::new(t[a], t[b], ke[a][b]));
+                }
+            }
+        }
+        k_elements.push(ke);
+    }
+    let edges: Vec<[[f64; 2]; 3]> = mesh
+        .boundary
+        .iter()
+        .map(|(e, _)| [mesh.x[e[0]], mesh.x[e[1]], mesh.x[e[2]]])
+        .collect();
+    let mut h = state.enthalpy_J_kg.clone();
+    let mut report = StepHeat::default();
+    for it in 0..num.max_iterations {
+        let temp: Vec<(f64, f64)> = h
+            .iter()
+            .map(|&x| material.temperature_of_enthalpy(x))
+            .collect();
+        // residual R = m ρ (H − Hⁿ)/τ + K T + B(T) − Φ, and the Jacobian J_T
+        let mut res: Vec<f64> = (0..n)
+            .map(|i| {
+                volumes[i] * rho * (h[i] - state.enthalpy_J_kg[i]) / tau_s
+                    - source_W.get(i).copied().unwrap_or(0.0)
+            })
+            .collect();
+        for (t, ke) in mesh.tri.iter().zip(&k_elements) {
+            for a in 0..6 {
+                for b in 0..6 {
+                    res[t[a]] += ke[a][b] * temp[t[b]].0;
+                }
+            }
+        }
+        let mut trip = k_trip.clone();
+        for i in 0..n {
+            let dtdh = temp[i].1.max(
+                1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK),
+            );
+            trip.push(Triplet::new(i, i, volumes[i] * rho / (tau_s * dtdh)));
+        }
+        let (mut convected, mut radiated) = (0.0, 0.0);
+        for ((e, _), (x, face)) in mesh.boundary.iter().zip(edges.iter().zip(faces)) {
+            if *face == Face::Insulated {
+                continue;
+            }
+            for q in edge_quadrature(x) {
+                let tq: f64 = (0..3).map(|a| q.n[a] * temp[e[a]].0).sum();
+                let (flux, dflux) = face_flux(*face, tq);
+                match face {
+                    Face::Convective { .. } => convected += flux * q.ds,
+                    Face::Radiative { .. } => radiated += flux * q.ds,
+                    Face::Insulated => {}
+                }
+                for a in 0..3 {
+                    res[e[a]] += q.n[a] * flux * q.ds;
+                    for b in 0..3 {
+                        if e[b] <= e[a] {
+                            trip.push(Triplet::new(e[a], e[b], q.n[a] * q.n[b] * dflux * q.ds));
+                        }
+                    }
+                }
+            }
+        }
+        let rhs: Vec<f64> = res.iter().map(|r| -r).collect();
+        let dt = solver
+            .solve_system(n, &trip, &rhs, topology)
+            .map_err(|e| format!("heat step: {}", e.0))?;
+        let mut max_dt = 0.0f64;
+        for i in 0..n {
+            let dtdh = temp[i].1.max(
+                1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK),
+            );
+            h[i] = material.kink_limited_enthalpy(h[i], dt[i] / dtdh);
+            max_dt = max_dt.max(dt[i].abs());
+        }
+        report.newton_iterations = it + 1;
+        report.convected_J = convected * tau_s;
+        report.radiated_J = radiated * tau_s;
+        if max_dt < num.tolerance_K {
+            report.generated_J = source_W.iter().sum::<f64>() * tau_s;
+            return Ok((Thermal { enthalpy_J_kg: h }, report));
+        }
+        if !max_dt.is_finite() {
+            return Err("heat step: non-finite temperature update".into());
+        }
+    }
+    Err(format!(
+        "heat step: Newton did not converge in {} iterations (τ = {tau_s:.3e} s)",
+        num.max_iterations
+    ))
+}

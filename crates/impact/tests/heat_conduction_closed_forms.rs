@@ -1,0 +1,271 @@
+//! # Heat conduction on the axisymmetric P2 mesh against closed forms
+//!
+//! Sources:
+//! - Carslaw & Jaeger (1959) §9.4: a sphere at rest cooled through its whole surface by
+//!   convection, θ = (T − T_∞)/(T₀ − T_∞) as a series in the eigenvalues of
+//!   1 − ζ cot ζ = Bi (`flight::analytical::sphere_convective_theta`), here Bi = hR/λ = 1 at
+//!   Fo = αt/R² = 0.1, centre and surface;
+//! - Carslaw & Jaeger (1959) §2.7: a semi-infinite body cooled through a convective face,
+//!   (T − T₀)/(T_∞ − T₀) = erfc(x/2√(αt)) − exp(hx/λ + h²αt/λ²) erfc(x/2√(αt) + h√(αt)/λ),
+//!   on a cylinder r ≤ R, 0 ≤ z ≤ L with only the face z = 0 convective (L = 8√(αt_end));
+//! - conservation: the lumped enthalpy changes by exactly the heat through the faces (a splat
+//!   at 3400 K freezing on a convective substrate and radiating), to the Newton tolerance.
+//! Material: the paper's zirconia (Table I), temperatures below the solidus for the closed forms.
+//! Tolerances and orders: backward Euler with τ ∝ h² makes the error O(h²) (max over the nodes,
+//! relative to T₀ − T_∞). Sphere, d/6, d/12, d/24: orders ≥ 1.4 then ≥ 1.8 (measured 1.61, 2.05:
+//! three elements per radius are pre-asymptotic), finest error < 0.5 % (measured 0.24 %).
+//! Semi-infinite body, √(αt)/2, /4, /8: orders ≥ 1.7 (measured 1.84, 2.01), finest < 1 %
+//! (0.07 %). Conservation to 1e-9 of the heat exchanged per step (measured 1e-11; the Newton
+//! tolerance is 1e-6 K).
+
+use flight::Material;
+use impact::heat::{step, Face, HeatNumerics, Thermal};
+use impact::linsys::CholeskySolver;
+use impact::mesh::{Mesh, Outline, Side};
+
+fn zirconia() -> Material {
+    Material::zirconia()
+}
+
+/// Runs `steps` steps of `tau` from uniform `t0` with the given faces; returns temperatures.
+fn run(mesh: &Mesh, faces: &[Face], t0: f64, tau: f64, steps: usize) -> Vec<f64> {
+    let m = zirconia();
+    let mut state = Thermal::from_temperatures(&m, &vec![t0; mesh.x.len()]);
+    let mut solver = CholeskySolver::default();
+    for _ in 0..steps {
+        state = step(
+            mesh,
+            &state,
+            tau,
+            &m,
+            faces,
+            &[],
+            &HeatNumerics::default(),
+            &mut solver,
+            0,
+        )
+        .unwrap()
+        .0;
+    }
+    state.temperatures(&m)
+}
+
+fn order(errors: &[f64]) -> Vec<f64> {
+    errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+#[test]
+fn sphere_cooled_by_convection_matches_carslaw_jaeger() {
+    let m = zirconia();
+    let radius = 10e-6;
+    let lambda = m.conductivity_W_mK;
+    let alpha = m.diffusivity_m2_s();
+    let biot = 1.0;
+    let h = biot * lambda / radius;
+    let (t0, t_inf) = (1500.0, 500.0);
+    let fourier = 0.1;
+    let t_end = fourier * radius * radius / alpha;
+    let exact = |rho: f64| {
+        t_inf
+            + (t0 - t_inf)
+                * flight::analytical::sphere_convective_theta(biot, rho / radius, fourier, 60)
+    };
+    let mut errors = vec![];
+    for (k, cells) in [6.0, 12.0, 24.0].iter().enumerate() {
+        let size = 2.0 * radius / cells;
+        let mesh = Mesh::from_outline(&Outline::sphere(radius, 0.0, |_, _| size), size).unwrap();
+        let faces: Vec<Face> = mesh
+            .boundary
+            .iter()
+            .map(|(_, s)| match s {
+                Side::Axis => Face::Insulated,
+                Side::Surface => Face::Convective {
+                    alpha_W_m2K: h,
+                    ambient_K: t_inf,
+                },
+            })
+            .collect();
+        let steps = 20 * 4usize.pow(k as u32); // τ ∝ h²
+        let t = run(&mesh, &faces, t0, t_end / steps as f64, steps);
+        let err = mesh
+            .x
+            .iter()
+            .zip(&t)
+            .map(|(p, v)| (v - exact(p[0].hypot(p[1] - radius))).abs())
+            .fold(0.0, f64::max)
+            / (t0 - t_inf);
+        eprintln!("d/{cells}: {steps} steps, max error {err:.3e} of T0 - T_inf");
+        errors.push(err);
+    }
+    let p = order(&errors);
+    eprintln!("observed orders {p:?}");
+    // d/6 (three elements per radius) is pre-asymptotic (measured 1.61); the finer pair is not
+    assert!(
+        p[0] >= 1.4 && p[1] >= 1.8,
+        "orders {p:?}, errors {errors:?}"
+    );
+    assert!(errors[2] < 5e-3, "finest error {}", errors[2]);
+}
+
+/// A cylinder r ≤ R, 0 ≤ z ≤ L meshed at `size`, vertical sides split at `size`.
+fn cylinder(radius: f64, length: f64, size: f64) -> Mesh {
+    let mut pts = vec![];
+    let mut sides = vec![];
+    let seg =
+        |a: [f64; 2], b: [f64; 2], side: Side, pts: &mut Vec<[f64; 2]>, sides: &mut Vec<Side>| {
+            let n = (((b[0] - a[0]).hypot(b[1] - a[1])) / size).ceil().max(1.0) as usize;
+            for k in 0..n {
+                let s = k as f64 / n as f64;
+                pts.push([a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]);
+                sides.push(side);
+            }
+        };
+    seg(
+        [0.0, 0.0],
+        [radius, 0.0],
+        Side::Surface,
+        &mut pts,
+        &mut sides,
+    );
+    seg(
+        [radius, 0.0],
+        [radius, length],
+        Side::Surface,
+        &mut pts,
+        &mut sides,
+    );
+    seg(
+        [radius, length],
+        [0.0, length],
+        Side::Surface,
+        &mut pts,
+        &mut sides,
+    );
+    seg([0.0, length], [0.0, 0.0], Side::Axis, &mut pts, &mut sides);
+    let n = pts.len();
+    let midpoints = (0..n)
+        .map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+        })
+        .collect();
+    Mesh::from_outline(
+        &Outline {
+            points: pts,
+            midpoints,
+            sides,
+        },
+        size,
+    )
+    .unwrap()
+}
+
+#[test]
+fn semi_infinite_body_cooled_through_a_convective_face_matches_erfc() {
+    let m = zirconia();
+    let lambda = m.conductivity_W_mK;
+    let alpha = m.diffusivity_m2_s();
+    let h = 1e6; // the paper's α_c
+    let (t0, t_inf) = (1500.0, 500.0);
+    let t_end = 2e-6;
+    let depth = (alpha * t_end).sqrt();
+    let length = 8.0 * depth;
+    let exact = |z: f64| {
+        let u = z / (2.0 * depth);
+        let b = h * depth / lambda;
+        let theta = libm::erfc(u) - (h * z / lambda + b * b).exp() * libm::erfc(u + b);
+        t0 + (t_inf - t0) * theta
+    };
+    let mut errors = vec![];
+    for (k, per_depth) in [2.0, 4.0, 8.0].iter().enumerate() {
+        let size = depth / per_depth;
+        let mesh = cylinder(2.0 * size, length, size);
+        let faces: Vec<Face> = mesh
+            .boundary
+            .iter()
+            .map(|(e, _)| {
+                if mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0 {
+                    Face::Convective {
+                        alpha_W_m2K: h,
+                        ambient_K: t_inf,
+                    }
+                } else {
+                    Face::Insulated
+                }
+            })
+            .collect();
+        let steps = 10 * 4usize.pow(k as u32);
+        let t = run(&mesh, &faces, t0, t_end / steps as f64, steps);
+        let err = mesh
+            .x
+            .iter()
+            .zip(&t)
+            .map(|(p, v)| (v - exact(p[1])).abs())
+            .fold(0.0, f64::max)
+            / (t0 - t_inf);
+        eprintln!("depth/{per_depth}: {steps} steps, max error {err:.3e}");
+        errors.push(err);
+    }
+    let p = order(&errors);
+    eprintln!("observed orders {p:?}");
+    assert!(
+        p.iter().all(|&o| o >= 1.7),
+        "orders {p:?}, errors {errors:?}"
+    );
+    assert!(errors[2] < 1e-2, "finest error {}", errors[2]);
+}
+
+#[test]
+fn freezing_splat_conserves_energy_through_its_faces() {
+    let m = zirconia();
+    // a thick disc of melt at 3400 K on a convective substrate (α_c = 1e6, 1200 K), radiating
+    // elsewhere to gas at 1800 K; 2 µs, through the solidification of its bottom layer
+    let mesh = cylinder(6e-6, 2e-6, 0.25e-6);
+    let faces: Vec<Face> = mesh
+        .boundary
+        .iter()
+        .map(|(e, side)| match side {
+            Side::Axis => Face::Insulated,
+            Side::Surface if mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0 => Face::Convective {
+                alpha_W_m2K: 1e6,
+                ambient_K: 1200.0,
+            },
+            Side::Surface => Face::Radiative {
+                emissivity: 0.3,
+                gas_K: 1800.0,
+            },
+        })
+        .collect();
+    let volumes = impact::heat::lumped_volumes(&mesh).unwrap();
+    let mut state = Thermal::from_temperatures(&m, &vec![3400.0; mesh.x.len()]);
+    let e0 = state.total_J(&volumes, &m);
+    let mut solver = CholeskySolver::default();
+    let (mut out, mut worst) = (0.0, 0.0f64);
+    for _ in 0..100 {
+        let before = state.total_J(&volumes, &m);
+        let (next, heat) = step(
+            &mesh,
+            &state,
+            2e-8,
+            &m,
+            &faces,
+            &[],
+            &HeatNumerics::default(),
+            &mut solver,
+            0,
+        )
+        .unwrap();
+        let lost = heat.convected_J + heat.radiated_J;
+        let change = next.total_J(&volumes, &m) - before;
+        worst = worst.max((change + lost).abs() / lost.abs());
+        out += lost;
+        state = next;
+    }
+    let t = state.temperatures(&m);
+    let solid = t.iter().filter(|&&x| x < m.solidus_K).count();
+    eprintln!(
+        "heat out {out:.3e} J of {e0:.3e}; worst step imbalance {worst:.2e}; {solid} nodes solid"
+    );
+    assert!(solid > 0, "the bottom layer must freeze in 2 µs");
+    assert!(worst < 1e-9, "step energy imbalance {worst:e}");
+}
