@@ -30,6 +30,14 @@ pub struct Physics {
     pub sheet_thickness_m: f64,
     /// … when it is longer than this many thicknesses.
     pub sheet_aspect: f64,
+    /// Thermal data of the melt (c, λ, q_L, ε; its density, solidus and liquidus are replaced by
+    /// the fields above, see [`Physics::material`]).
+    pub thermal: flight::Material,
+    /// Substrate heat sink α_c (T − T_∞) (Table II): α_c (W/m²K) and T_∞ (K).
+    pub alpha_c_W_m2K: f64,
+    pub substrate_temperature_K: f64,
+    /// Gas temperature T_G (K) the free surface radiates to.
+    pub gas_temperature_K: f64,
 }
 
 /// Tangential condition where the melt touches the substrate.
@@ -83,11 +91,26 @@ impl Default for Physics {
             wall: Wall::NoSlip,
             sheet_thickness_m: 100e-9,
             sheet_aspect: 10.0,
+            thermal: flight::Material::zirconia(),
+            alpha_c_W_m2K: 1e6,
+            substrate_temperature_K: 1200.0,
+            gas_temperature_K: 1800.0,
         }
     }
 }
 
 impl Physics {
+    /// The melt's material for the heat equation: `thermal` with this density, solidus and
+    /// liquidus.
+    pub fn material(&self) -> flight::Material {
+        flight::Material {
+            density_kg_m3: self.density_kg_m3,
+            solidus_K: self.solidus_K,
+            liquidus_K: self.liquidus_K,
+            ..self.thermal
+        }
+    }
+
     /// Viscosity μ(T) (Pa s), eq. (37) with the smooth rise below the liquidus.
     pub fn viscosity_Pa_s(&self, t_k: f64) -> f64 {
         let liquid = |t: f64| 1e-3 * self.viscosity_A_mPa_s * (self.viscosity_B_K / t).exp();

@@ -119,7 +119,7 @@ pub fn simulate(
     let model = if settings.isothermal {
         "fem-isothermal"
     } else {
-        "fem-frozen-temperature (no heat conduction yet)"
+        "fem-thermal"
     };
     let t0 = p.temperature_at(0.0);
     let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
@@ -164,6 +164,12 @@ pub fn simulate(
                 "max_remesh_volume_change": o.max_remesh_volume_change,
                 "energy_budget": o.budget,
                 "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
+                "heat_budget": o.heat,
+                "heat_budget_closure_rel_error": o.heat.map(|h| h.closure_rel_error()),
+                "melted_fraction_initial": o.solidification.map(|s| 1.0 - s.initial_solid_fraction),
+                "t_solid_start_s": o.solidification.and_then(|s| s.t_solid_start_s),
+                "t_solid_end_s": o.solidification.and_then(|s| s.t_solid_end_s),
+                "heat_only_steps": o.solidification.map(|s| s.heat_only_steps),
                 "steps": o.steps,
                 "rejected_steps": o.rejected_steps,
                 "remeshes": o.remeshes,

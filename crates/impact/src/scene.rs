@@ -170,6 +170,9 @@ impl Settings {
             wall: self.friction,
             viscosity_A_mPa_s: self.viscosity_A_mPa_s,
             surface_tension_N_m: self.surface_tension_N_m,
+            alpha_c_W_m2K: self.alpha_c_W_m2K,
+            substrate_temperature_K: self.substrate_temperature_K,
+            gas_temperature_K: self.gas_temperature_K,
             ..Physics::default()
         }
     }

@@ -39,6 +39,7 @@ use crate::flow::{
     divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
     ElementMatrix,
 };
+use crate::heat::{self, Face};
 use crate::linsys::{Assembler, CholeskySolver, DofMap};
 use crate::mesh::{Mesh, Outline, Side};
 use crate::model::{Physics, Wall};
@@ -93,6 +94,12 @@ pub struct Numerics {
     pub transfer_by_projection: bool,
     /// What a lamella sheet (`detect_sheet`) does to the run.
     pub sheet: SheetAction,
+    /// Passes of the staggered mechanics–heat iteration per step (1: viscosity lagged).
+    pub coupling_iterations: usize,
+    /// Largest step of the heat-only phase after spreading (s).
+    pub heat_dt_max_s: f64,
+    /// Give up solidifying after this physical time (s).
+    pub t_solid_max_s: f64,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -122,6 +129,9 @@ impl Default for Numerics {
             remesh_on_touchdown: true,
             transfer_by_projection: true,
             sheet: SheetAction::Detach,
+            coupling_iterations: 2,
+            heat_dt_max_s: 2e-8,
+            t_solid_max_s: 200e-6,
             trace: false,
         }
     }
@@ -292,6 +302,9 @@ pub struct Outcome {
     /// The run ended at a sheet it could not cut off (`Stop`, or an attached film under
     /// `Detach`): spreading has not ended.
     pub stopped_by_sheet: bool,
+    /// Heat budget and solidification times of a thermal run (not isothermal).
+    pub heat: Option<HeatBudget>,
+    pub solidification: Option<Solidification>,
 }
 
 /// Initial sphere of diameter `d` touching z = 0 at its lowest point, moving down at `speed`.
@@ -408,6 +421,8 @@ struct StepEnergy {
     friction: f64,
     contact: f64,
     numerical: f64,
+    /// Viscous dissipation power shared to the nodes (W), the heat source Φ_i.
+    dissipation_W: Vec<f64>,
 }
 
 /// One backward-Euler step of size τ; returns the new droplet or why it failed.
@@ -570,7 +585,10 @@ fn step(
         }
     }
     let mut new = d.clone();
-    let mut energy = StepEnergy::default();
+    let mut energy = StepEnergy {
+        dissipation_W: vec![0.0; x.len()],
+        ..StepEnergy::default()
+    };
     for i in 0..x.len() {
         new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
         new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
@@ -596,8 +614,15 @@ fn step(
         for i in 0..12 {
             dv[i] = a[i] - b[i];
         }
-        energy.dissipated += tau * (quad_form(kv, &a, &a) + quad_form(kp, &a, &a));
+        let power = quad_form(kv, &a, &a) + quad_form(kp, &a, &a);
+        energy.dissipated += tau * power;
         energy.numerical += 0.5 * quad_form(m, &dv, &dv);
+        // shared as the lumped capacity is (diagonal of the element mass)
+        let diag: [f64; 6] = std::array::from_fn(|n| m[2 * n][2 * n]);
+        let total: f64 = diag.iter().sum();
+        for n in 0..6 {
+            energy.dissipation_W[t[n]] += power * diag[n] / total;
+        }
     }
     new.v = v;
     new.in_contact = contact;
@@ -771,6 +796,10 @@ struct RemeshLog {
     kinetic_lost_J: f64,
     splash: Option<Splash>,
     splashed_volume_m3: f64,
+    /// Book the enthalpy the transfers change (thermal runs).
+    thermal: bool,
+    enthalpy_change_J: f64,
+    splashed_enthalpy_J: f64,
 }
 
 /// Remeshes and books the count, the volume change and the kinetic energy the transfer
@@ -785,13 +814,24 @@ fn remesh_accounted(
 ) -> Result<(Droplet, f64), String> {
     let density = phys.density_kg_m3;
     let ke_before = kinetic_energy(d);
+    let h_before = if log.thermal {
+        droplet_enthalpy(d, phys)
+    } else {
+        0.0
+    };
     let cut = detach.then_some((
         phys.sheet_thickness_m,
         phys.sheet_aspect * phys.sheet_thickness_m,
     ));
     let (new, dv, done) = remesh_droplet(d, diameter, density, num, cut)?;
     let ke_after = kinetic_energy(&new);
+    let h_change = if log.thermal {
+        droplet_enthalpy(&new, phys) - h_before
+    } else {
+        0.0
+    };
     if done.detached_m3 > 0.0 {
+        log.splashed_enthalpy_J -= h_change;
         // the sheet's kinetic and surface energy leave with it (booked whole: the transfer's
         // own change in this remesh, ~1e-4 of the initial, is included)
         let sigma = phys.surface_tension_N_m;
@@ -823,6 +863,7 @@ fn remesh_accounted(
     log.max_volume_change = log.max_volume_change.max(dv.abs());
     log.volume_restored += dv.abs();
     log.kinetic_lost_J += ke_before - ke_after;
+    log.enthalpy_change_J += h_change;
     Ok((new, ke_after))
 }
 
@@ -937,6 +978,117 @@ pub fn detect_sheet(
     })
 }
 
+/// Thermal condition of each boundary edge: the substrate (both end nodes in contact) is the
+/// heat sink α_c (T − T_∞), the free surface radiates to the gas, the axis is insulated.
+pub fn thermal_faces(d: &Droplet, phys: &Physics) -> Vec<Face> {
+    d.mesh
+        .boundary
+        .iter()
+        .map(|(e, side)| match side {
+            Side::Axis => Face::Insulated,
+            Side::Surface if d.in_contact[e[0]] && d.in_contact[e[2]] => Face::Convective {
+                alpha_W_m2K: phys.alpha_c_W_m2K,
+                ambient_K: phys.substrate_temperature_K,
+            },
+            Side::Surface => Face::Radiative {
+                emissivity: phys.thermal.emissivity,
+                gas_K: phys.gas_temperature_K,
+            },
+        })
+        .collect()
+}
+
+/// Heat over a step from `old` to `new` (same nodes; conduction on the new geometry, the
+/// dissipation `source_W` as source): sets `new.temperature`.
+fn heat_step(
+    old: &Droplet,
+    new: &mut Droplet,
+    tau: f64,
+    phys: &Physics,
+    source_W: &[f64],
+    solver: &mut CholeskySolver,
+) -> Result<heat::StepHeat, String> {
+    let material = phys.material();
+    let state = heat::Thermal::from_temperatures(&material, &old.temperature);
+    let faces = thermal_faces(new, phys);
+    let (next, report) = heat::step(
+        &new.mesh,
+        &state,
+        tau,
+        &material,
+        &faces,
+        source_W,
+        &heat::HeatNumerics::default(),
+        solver,
+        new.topology,
+    )?;
+    new.temperature = next.temperatures(&material);
+    Ok(report)
+}
+
+/// Volume fraction below the solidus, on the lumped nodal volumes.
+fn solid_fraction(d: &Droplet, phys: &Physics) -> f64 {
+    let Ok(v) = heat::lumped_volumes(&d.mesh) else {
+        return f64::NAN;
+    };
+    let total: f64 = v.iter().sum();
+    v.iter()
+        .zip(&d.temperature)
+        .filter(|(_, t)| **t < phys.solidus_K)
+        .map(|(v, _)| v)
+        .sum::<f64>()
+        / total
+}
+
+/// Enthalpy of the droplet Σ m_i ρ H(T_i) (J).
+fn droplet_enthalpy(d: &Droplet, phys: &Physics) -> f64 {
+    let material = phys.material();
+    heat::lumped_volumes(&d.mesh).map_or(f64::NAN, |v| {
+        heat::Thermal::from_temperatures(&material, &d.temperature).total_J(&v, &material)
+    })
+}
+
+/// Heat budget of a thermal run (J).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct HeatBudget {
+    pub initial_enthalpy_J: f64,
+    pub enthalpy_J: f64,
+    pub to_substrate_J: f64,
+    pub radiated_J: f64,
+    pub dissipation_J: f64,
+    /// Enthalpy change made by the remesh transfers.
+    pub remesh_J: f64,
+    /// Enthalpy of the sheets cut off.
+    pub splashed_J: f64,
+}
+
+impl HeatBudget {
+    /// |initial + dissipation − final − out − remesh − splashed| over the heat out.
+    pub fn closure_rel_error(&self) -> f64 {
+        let out = self.to_substrate_J + self.radiated_J;
+        (self.initial_enthalpy_J + self.dissipation_J
+            - self.enthalpy_J
+            - out
+            - self.remesh_J
+            - self.splashed_J)
+            .abs()
+            / out.abs().max(f64::MIN_POSITIVE)
+    }
+}
+
+/// Solidification of a thermal run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Solidification {
+    /// Volume fraction below the solidus at impact.
+    pub initial_solid_fraction: f64,
+    /// First time the solid fraction grew by 10⁻³ of the volume (t_ss of Table III).
+    pub t_solid_start_s: Option<f64>,
+    /// Time at which the whole splat is below the solidus (t_es).
+    pub t_solid_end_s: Option<f64>,
+    /// Steps of the heat-only phase after the end of spreading.
+    pub heat_only_steps: usize,
+}
+
 /// Spreading degree 2 max r / d and contact diameter ratio.
 pub fn spreading(d: &Droplet, diameter: f64) -> (f64, f64) {
     let rmax = d.mesh.x.iter().map(|p| p[0]).fold(0.0, f64::max);
@@ -967,6 +1119,98 @@ pub fn frame_json(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> serde
         "solidus_K": phys.solidus_K,
         "liquidus_K": phys.liquidus_K,
     })
+}
+
+/// One step of the coupled problem (eq. (33)), staggered: the mechanics with the viscosity of
+/// the current temperatures, then heat on the new geometry with the step's dissipation as
+/// source; when the temperatures moved the element viscosities by more than 5 %, the mechanics
+/// is repeated with the viscosity of the new temperatures, up to `coupling_iterations` passes.
+/// Isothermal runs do the mechanics only.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn coupled_step(
+    d: &Droplet,
+    diameter: f64,
+    tau: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    solver: &mut CholeskySolver,
+    heat_solver: &mut CholeskySolver,
+) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {
+    let mut mu = element_viscosity(d, phys, isothermal);
+    let mut pass = 0;
+    loop {
+        let (mut nd, e) = step(d, diameter, tau, phys, num, &mu, solver)?;
+        if isothermal.is_some() {
+            return Ok((nd, e, None));
+        }
+        let h = heat_step(d, &mut nd, tau, phys, &e.dissipation_W, heat_solver)?;
+        pass += 1;
+        let probe = Droplet {
+            temperature: nd.temperature.clone(),
+            ..d.clone()
+        };
+        let mu_new = element_viscosity(&probe, phys, None);
+        let moved = mu
+            .iter()
+            .zip(&mu_new)
+            .any(|(a, b)| (b / a - 1.0).abs() > 0.05);
+        if !moved || pass >= num.coupling_iterations {
+            return Ok((nd, e, Some(h)));
+        }
+        mu = mu_new;
+    }
+}
+
+/// After spreading: the mechanics frozen (mesh fixed), heat alone until the whole splat is
+/// below the solidus, with steps growing by 1.5× from `tau_s` up to `heat_dt_max_s`.
+fn solidify(
+    d: &mut Droplet,
+    phys: &Physics,
+    num: &Numerics,
+    tau_s: f64,
+    solver: &mut CholeskySolver,
+    budget: &mut HeatBudget,
+    out: &mut Solidification,
+) -> Result<(), String> {
+    let zero = vec![0.0; d.mesh.x.len()];
+    let mut tau = tau_s.max(1e-12);
+    d.v.iter_mut().for_each(|v| *v = [0.0, 0.0]);
+    loop {
+        let max_t = d.temperature.iter().copied().fold(f64::MIN, f64::max);
+        if max_t < phys.solidus_K {
+            out.t_solid_end_s = Some(d.t);
+            return Ok(());
+        }
+        if d.t > num.t_solid_max_s {
+            return Err(format!(
+                "solidification did not end by {:.2e} s (hottest node {max_t:.0} K)",
+                num.t_solid_max_s
+            ));
+        }
+        let mut nd = d.clone();
+        nd.t = d.t + tau;
+        match heat_step(d, &mut nd, tau, phys, &zero, solver) {
+            Ok(h) => {
+                budget.to_substrate_J += h.convected_J;
+                budget.radiated_J += h.radiated_J;
+                *d = nd;
+                out.heat_only_steps += 1;
+                if out.t_solid_start_s.is_none()
+                    && solid_fraction(d, phys) > out.initial_solid_fraction + 1e-3
+                {
+                    out.t_solid_start_s = Some(d.t);
+                }
+                tau = (tau * 1.5).min(num.heat_dt_max_s);
+            }
+            Err(m) => {
+                tau *= 0.5;
+                if tau < num.dt_min_s {
+                    return Err(format!("heat-only phase: {m}"));
+                }
+            }
+        }
+    }
 }
 
 /// Runs the impact to the end of spreading. With `frames` > 0, about that many snapshots are
@@ -1017,7 +1261,24 @@ fn run_recording(
     };
     let mut next_frame = 0.0;
     let (mut steps, mut rejected) = (0, 0);
-    let mut remesh_log = RemeshLog::default();
+    let thermal = isothermal.is_none();
+    let mut remesh_log = RemeshLog {
+        thermal,
+        ..RemeshLog::default()
+    };
+    let mut heat_solver = CholeskySolver::default();
+    let mut heat_budget = HeatBudget {
+        initial_enthalpy_J: if thermal {
+            droplet_enthalpy(&d, phys)
+        } else {
+            0.0
+        },
+        ..HeatBudget::default()
+    };
+    let mut solidification = Solidification {
+        initial_solid_fraction: solid_fraction(&d, phys),
+        ..Solidification::default()
+    };
     let mut first_tau: Option<f64> = None;
     let mut stalled_steps = 0usize;
     let mut history = vec![[0.0, spreading(&d, diameter).0]];
@@ -1084,9 +1345,23 @@ fn run_recording(
                 &d,
             ));
         }
-        let mu = element_viscosity(&d, phys, isothermal);
-        match step(&d, diameter, tau, phys, num, &mu, &mut solver) {
-            Ok((nd, e)) => {
+        let coupled = coupled_step(
+            &d,
+            diameter,
+            tau,
+            phys,
+            num,
+            isothermal,
+            &mut solver,
+            &mut heat_solver,
+        );
+        match coupled {
+            Ok((nd, e, h)) => {
+                if let Some(h) = h {
+                    heat_budget.to_substrate_J += h.convected_J;
+                    heat_budget.radiated_J += h.radiated_J;
+                    heat_budget.dissipation_J += h.generated_J;
+                }
                 budget.dissipated_J += e.dissipated;
                 budget.friction_J += e.friction;
                 budget.contact_J += e.contact;
@@ -1113,6 +1388,12 @@ fn run_recording(
                     ));
                 }
                 history.push([d.t, spreading(&d, diameter).0]);
+                if thermal
+                    && solidification.t_solid_start_s.is_none()
+                    && solid_fraction(&d, phys) > solidification.initial_solid_fraction + 1e-3
+                {
+                    solidification.t_solid_start_s = Some(d.t);
+                }
                 if num.sheet == SheetAction::Detach {
                     if let Some(found) = detect_sheet(&d, diameter, phys, true) {
                         sheet.get_or_insert(found);
@@ -1177,6 +1458,30 @@ fn run_recording(
             }
         }
     }
+    let spread_end_t = d.t;
+    let (xi, xi_contact) = spreading(&d, diameter);
+    if thermal && !(sheet.is_some() && num.sheet == SheetAction::Stop) && attached_sheet.is_none() {
+        let tau_last = history
+            .len()
+            .checked_sub(2)
+            .map_or(num.dt_max_s, |k| d.t - history[k][0]);
+        solidify(
+            &mut d,
+            phys,
+            num,
+            tau_last,
+            &mut heat_solver,
+            &mut heat_budget,
+            &mut solidification,
+        )
+        .map_err(|m| fail(m, &d))?;
+        out_frames.push(d.clone());
+    }
+    if thermal {
+        heat_budget.enthalpy_J = droplet_enthalpy(&d, phys);
+        heat_budget.remesh_J = -remesh_log.enthalpy_change_J;
+        heat_budget.splashed_J = remesh_log.splashed_enthalpy_J;
+    }
     budget.remesh_J = remesh_log.kinetic_lost_J;
     let splash = remesh_log.splash.map(|mut s| {
         s.volume_fraction = remesh_log.splashed_volume_m3 / v0;
@@ -1185,13 +1490,14 @@ fn run_recording(
     budget.splashed_J = splash.map_or(0.0, |s| s.energy_J);
     budget.kinetic_J = ke;
     budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
-    let (xi, xi_contact) = spreading(&d, diameter);
     let vol = volume(&d.mesh);
     out_frames.push(d.clone());
     Ok(Outcome {
         xi,
         xi_contact,
-        t_spread_s: d.t,
+        t_spread_s: spread_end_t,
+        heat: thermal.then_some(heat_budget),
+        solidification: thermal.then_some(solidification),
         xi_history: history,
         volume_initial_m3: v0,
         // the droplet's volume plus what was cut off, against the initial
