@@ -15,16 +15,17 @@
 //! viscous dissipation (W/m³).
 //!
 //! Discretisation: P2 temperatures on the flow mesh; capacity lumped by diagonal scaling (HRZ:
-//! m_i = M_ii · V / Σ_j M_jj, positive for P2, where row sums would give zero vertex masses), so
-//! that each node carries its own enthalpy and the energy is conserved exactly:
+//! m_i = M_ii · M / Σ_j M_jj, positive for P2, where row sums would give zero vertex masses), so
+//! that each node carries its own mass and enthalpy and the energy is conserved exactly; on the
+//! moving mesh m_i is the node's conserved (reference-configuration) mass, as in the mechanics:
 //!
 //! ```text
-//! m_i ρ (H_i − H_iⁿ)/τ + Σ_j K_ij T_j + B_i(T) = Φ_i                  (backward Euler, ζ = 1)
+//! m_i (H_i − H_iⁿ)/τ + Σ_j K_ij T_j + B_i(T) = Φ_i                    (backward Euler, ζ = 1)
 //! K_ij = ∫ λ ∇N_i·∇N_j dV,   B_i = ∫_Γ N_i q(T) dS,   Φ_i = ∫ N_i Φ dV
 //! ```
 //!
 //! solved by Newton on the nodal enthalpies (the form that works for any mushy width, NUMERICS.md):
-//! with D = diag(dT/dH), the Jacobian J_H = m ρ/τ + (K + B′) D = J_T D, J_T = m ρ/(τ D) + K + B′
+//! with D = diag(dT/dH), the Jacobian J_H = m/τ + (K + B′) D = J_T D, J_T = m/(τ D) + K + B′
 //! symmetric positive definite, so each iterate solves J_T δT = −R by sparse Cholesky and updates
 //! H by δH = δT / (dT/dH), stopped just past a kink of T(H) (`Material::kink_limited_enthalpy`).
 //! Inside the band of a pure material (dT/dH = 0) the capacity term is taken at the band's
@@ -145,12 +146,12 @@ impl Thermal {
             .collect()
     }
 
-    /// Total enthalpy Σ m_i ρ H_i (J) on the lumped volumes.
-    pub fn total_J(&self, volumes: &[f64], material: &Material) -> f64 {
-        volumes
+    /// Total enthalpy Σ m_i H_i (J) with the nodal masses (kg).
+    pub fn total_J(&self, mass_kg: &[f64]) -> f64 {
+        mass_kg
             .iter()
             .zip(&self.enthalpy_J_kg)
-            .map(|(v, h)| v * material.density_kg_m3 * h)
+            .map(|(m, h)| m * h)
             .sum()
     }
 }
@@ -175,8 +176,13 @@ impl Default for HeatNumerics {
 /// One backward-Euler step of size `tau_s` on the mesh (its current geometry). `faces[k]` is
 /// the condition of `mesh.boundary[k]`; `source_W[i]` = Φ_i (W, already integrated against
 /// N_i), or empty. `topology` identifies the mesh for the reuse of the symbolic factorisation.
+/// `mass_kg` are the nodal masses m_i: conserved by the Lagrangian motion (the mechanics'
+/// reference-configuration masses), so the step conserves energy exactly; on a mesh at rest,
+/// `lumped_volumes` × ρ.
+#[allow(clippy::too_many_arguments)]
 pub fn step(
     mesh: &Mesh,
+    mass_kg: &[f64],
     state: &Thermal,
     tau_s: f64,
     material: &Material,
@@ -187,8 +193,6 @@ pub fn step(
     topology: usize,
 ) -> Result<(Thermal, StepHeat), String> {
     let n = mesh.x.len();
-    let rho = material.density_kg_m3;
-    let volumes = lumped_volumes(mesh)?;
     // the conduction matrix is linear (constant λ): assemble it once per step
     let mut k_trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(21 * mesh.tri.len());
     let mut k_elements = Vec::with_capacity(mesh.tri.len());
@@ -217,10 +221,10 @@ pub fn step(
             .iter()
             .map(|&x| material.temperature_of_enthalpy(x))
             .collect();
-        // residual R = m ρ (H − Hⁿ)/τ + K T + B(T) − Φ, and the Jacobian J_T
+        // residual R = m (H − Hⁿ)/τ + K T + B(T) − Φ, and the Jacobian J_T
         let mut res: Vec<f64> = (0..n)
             .map(|i| {
-                volumes[i] * rho * (h[i] - state.enthalpy_J_kg[i]) / tau_s
+                mass_kg[i] * (h[i] - state.enthalpy_J_kg[i]) / tau_s
                     - source_W.get(i).copied().unwrap_or(0.0)
             })
             .collect();
@@ -236,7 +240,7 @@ pub fn step(
             let dtdh = temp[i].1.max(
                 1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK),
             );
-            trip.push(Triplet::new(i, i, volumes[i] * rho / (tau_s * dtdh)));
+            trip.push(Triplet::new(i, i, mass_kg[i] / (tau_s * dtdh)));
         }
         let (mut convected, mut radiated) = (0.0, 0.0);
         for ((e, _), (x, face)) in mesh.boundary.iter().zip(edges.iter().zip(faces)) {

@@ -1013,6 +1013,7 @@ fn heat_step(
     let faces = thermal_faces(new, phys);
     let (next, report) = heat::step(
         &new.mesh,
+        &nodal_masses(new),
         &state,
         tau,
         &material,
@@ -1026,26 +1027,40 @@ fn heat_step(
     Ok(report)
 }
 
-/// Volume fraction below the solidus, on the lumped nodal volumes.
+/// The nodes' conserved masses (kg): the HRZ lumping of the reference-configuration mass
+/// matrices the mechanics uses (each element's mass shared in proportion to its diagonal).
+pub fn nodal_masses(d: &Droplet) -> Vec<f64> {
+    let mut out = vec![0.0; d.mesh.x.len()];
+    for (t, m) in d.mesh.tri.iter().zip(&d.mass) {
+        let diag: [f64; 6] = std::array::from_fn(|a| m[2 * a][2 * a]);
+        // one velocity component's block sums to the element mass
+        let total: f64 = (0..6)
+            .flat_map(|a| (0..6).map(move |b| (a, b)))
+            .map(|(a, b)| m[2 * a][2 * b])
+            .sum();
+        let sum: f64 = diag.iter().sum();
+        for a in 0..6 {
+            out[t[a]] += diag[a] * total / sum;
+        }
+    }
+    out
+}
+
+/// Mass fraction below the solidus.
 fn solid_fraction(d: &Droplet, phys: &Physics) -> f64 {
-    let Ok(v) = heat::lumped_volumes(&d.mesh) else {
-        return f64::NAN;
-    };
-    let total: f64 = v.iter().sum();
-    v.iter()
+    let m = nodal_masses(d);
+    let total: f64 = m.iter().sum();
+    m.iter()
         .zip(&d.temperature)
         .filter(|(_, t)| **t < phys.solidus_K)
-        .map(|(v, _)| v)
+        .map(|(m, _)| m)
         .sum::<f64>()
         / total
 }
 
-/// Enthalpy of the droplet Σ m_i ρ H(T_i) (J).
+/// Enthalpy of the droplet Σ m_i H(T_i) (J).
 fn droplet_enthalpy(d: &Droplet, phys: &Physics) -> f64 {
-    let material = phys.material();
-    heat::lumped_volumes(&d.mesh).map_or(f64::NAN, |v| {
-        heat::Thermal::from_temperatures(&material, &d.temperature).total_J(&v, &material)
-    })
+    heat::Thermal::from_temperatures(&phys.material(), &d.temperature).total_J(&nodal_masses(d))
 }
 
 /// Heat budget of a thermal run (J).

@@ -8,6 +8,10 @@
 //! - Carslaw & Jaeger (1959) §2.7: a semi-infinite body cooled through a convective face,
 //!   (T − T₀)/(T_∞ − T₀) = erfc(x/2√(αt)) − exp(hx/λ + h²αt/λ²) erfc(x/2√(αt) + h√(αt)/λ),
 //!   on a cylinder r ≤ R, 0 ≤ z ≤ L with only the face z = 0 convective (L = 8√(αt_end));
+//! - the two-phase Neumann solution (Carslaw & Jaeger §11.2) for a pure material (solidus =
+//!   liquidus = 2880 K) freezing on a face held at 2380 K (a convective face with α = 10¹⁰ W/m²K,
+//!   a surface resistance of 0.2 nm), liquid initially at 3180 K: front depth 2ν√(αt) from the
+//!   solid volume (lumped), at t = 2 µs;
 //! - conservation: the lumped enthalpy changes by exactly the heat through the faces (a splat
 //!   at 3400 K freezing on a convective substrate and radiating), to the Newton tolerance.
 //! Material: the paper's zirconia (Table I), temperatures below the solidus for the closed forms.
@@ -15,7 +19,9 @@
 //! relative to T₀ − T_∞). Sphere, d/6, d/12, d/24: orders ≥ 1.4 then ≥ 1.8 (measured 1.61, 2.05:
 //! three elements per radius are pre-asymptotic), finest error < 0.5 % (measured 0.24 %).
 //! Semi-infinite body, √(αt)/2, /4, /8: orders ≥ 1.7 (measured 1.84, 2.01), finest < 1 %
-//! (0.07 %). Conservation to 1e-9 of the heat exchanged per step (measured 1e-11; the Newton
+//! (0.07 %). Neumann front, √(αt)/2, /4, /8: errors −2.7 %, +0.23 %, −0.20 % (the sign
+//! changes, so pairwise orders are erratic): the order over both halvings is asserted ≥ 0.8
+//! (measured 1.9) and the two finer errors < 1 %. Conservation to 1e-9 of the heat exchanged per step (measured 1e-11; the Newton
 //! tolerance is 1e-6 K).
 
 use flight::Material;
@@ -31,10 +37,12 @@ fn zirconia() -> Material {
 fn run(mesh: &Mesh, faces: &[Face], t0: f64, tau: f64, steps: usize) -> Vec<f64> {
     let m = zirconia();
     let mut state = Thermal::from_temperatures(&m, &vec![t0; mesh.x.len()]);
+    let mass = masses(mesh, &m);
     let mut solver = CholeskySolver::default();
     for _ in 0..steps {
         state = step(
             mesh,
+            &mass,
             &state,
             tau,
             &m,
@@ -48,6 +56,15 @@ fn run(mesh: &Mesh, faces: &[Face], t0: f64, tau: f64, steps: usize) -> Vec<f64>
         .0;
     }
     state.temperatures(&m)
+}
+
+/// Nodal masses of a mesh at rest: lumped volumes × ρ.
+fn masses(mesh: &Mesh, m: &Material) -> Vec<f64> {
+    impact::heat::lumped_volumes(mesh)
+        .unwrap()
+        .iter()
+        .map(|v| v * m.density_kg_m3)
+        .collect()
 }
 
 fn order(errors: &[f64]) -> Vec<f64> {
@@ -236,15 +253,16 @@ fn freezing_splat_conserves_energy_through_its_faces() {
             },
         })
         .collect();
-    let volumes = impact::heat::lumped_volumes(&mesh).unwrap();
     let mut state = Thermal::from_temperatures(&m, &vec![3400.0; mesh.x.len()]);
-    let e0 = state.total_J(&volumes, &m);
+    let mass = masses(&mesh, &m);
+    let e0 = state.total_J(&mass);
     let mut solver = CholeskySolver::default();
     let (mut out, mut worst) = (0.0, 0.0f64);
     for _ in 0..100 {
-        let before = state.total_J(&volumes, &m);
+        let before = state.total_J(&mass);
         let (next, heat) = step(
             &mesh,
+            &mass,
             &state,
             2e-8,
             &m,
@@ -256,7 +274,7 @@ fn freezing_splat_conserves_energy_through_its_faces() {
         )
         .unwrap();
         let lost = heat.convected_J + heat.radiated_J;
-        let change = next.total_J(&volumes, &m) - before;
+        let change = next.total_J(&mass) - before;
         worst = worst.max((change + lost).abs() / lost.abs());
         out += lost;
         state = next;
@@ -268,4 +286,85 @@ fn freezing_splat_conserves_energy_through_its_faces() {
     );
     assert!(solid > 0, "the bottom layer must freeze in 2 µs");
     assert!(worst < 1e-9, "step energy imbalance {worst:e}");
+}
+
+#[test]
+fn pure_material_freezes_on_a_cold_face_at_the_neumann_rate() {
+    let (t_wall, t_melt, t_init) = (2380.0, 2880.0, 3180.0);
+    let m = Material {
+        solidus_K: t_melt,
+        liquidus_K: t_melt,
+        ..zirconia()
+    };
+    let c = m.specific_heat_J_kgK;
+    // freezing: the phase at the face is the solid; Stefan numbers of the near and far phases
+    let nu = flight::analytical::neumann_nu(
+        c * (t_melt - t_wall) / m.latent_heat_J_kg,
+        c * (t_init - t_melt) / m.latent_heat_J_kg,
+    );
+    let alpha = m.diffusivity_m2_s();
+    let t_end = 2e-6;
+    let depth = (alpha * t_end).sqrt();
+    let exact_front = 2.0 * nu * depth;
+    let mut errors = vec![];
+    for (k, per_depth) in [2.0, 4.0, 8.0].iter().enumerate() {
+        let size = depth / per_depth;
+        let radius = 2.0 * size;
+        let mesh = cylinder(radius, 8.0 * depth, size);
+        let faces: Vec<Face> = mesh
+            .boundary
+            .iter()
+            .map(|(e, _)| {
+                if mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0 {
+                    Face::Convective {
+                        alpha_W_m2K: 1e10,
+                        ambient_K: t_wall,
+                    }
+                } else {
+                    Face::Insulated
+                }
+            })
+            .collect();
+        let steps = 20 * 4usize.pow(k as u32);
+        let mut state = Thermal::from_temperatures(&m, &vec![t_init; mesh.x.len()]);
+        let mass = masses(&mesh, &m);
+        let mut solver = CholeskySolver::default();
+        for _ in 0..steps {
+            state = step(
+                &mesh,
+                &mass,
+                &state,
+                t_end / steps as f64,
+                &m,
+                &faces,
+                &[],
+                &HeatNumerics::default(),
+                &mut solver,
+                0,
+            )
+            .unwrap()
+            .0;
+        }
+        let volumes = impact::heat::lumped_volumes(&mesh).unwrap();
+        let solid: f64 = volumes
+            .iter()
+            .zip(&state.enthalpy_J_kg)
+            .map(|(v, h)| v * (1.0 - m.liquid_fraction_of_enthalpy(*h)))
+            .sum();
+        let front = solid / (std::f64::consts::PI * radius * radius);
+        let err = (front - exact_front) / exact_front;
+        eprintln!(
+            "depth/{per_depth}: front {front:.4e} m vs {exact_front:.4e} m, error {err:+.3e}"
+        );
+        errors.push(err.abs());
+    }
+    // the error changes sign between the coarse meshes, so the pairwise orders are erratic: the
+    // order over the two halvings together is asserted
+    let overall = (errors[0] / errors[2]).log2() / 2.0;
+    eprintln!("order over two halvings {overall:.2}");
+    assert!(overall >= 0.8, "order {overall}, errors {errors:?}");
+    assert!(
+        errors[1] < 1e-2 && errors[2] < 1e-2,
+        "front errors {errors:?}"
+    );
 }

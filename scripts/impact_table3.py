@@ -1,26 +1,30 @@
 #!/usr/bin/env python3
-"""Isothermal runs of the Table III scenes (n = 1-6 and the low-viscosity n = 10) beside the
-paper's values, with the fit xi = M Re^0.2 over n = 1-6 (the paper: M = 0.925) and the
-least-squares exponent of xi against Re. Pure Python, calls the `impact` binary (two runs at a
-time). Re is the one simulated: rho V d / mu(T_0) with the scene's T_0 and A.
+"""The Table III scenes beside the paper's values: thermal (heat conduction, solidification:
+n = 1-10, with the solidification times t_ss, t_es) or isothermal (n = 1-6 and 10), with the fit
+xi = M Re^0.2 over n = 1-6 (the paper: M = 0.925) and the least-squares exponent of xi against
+Re. Pure Python, calls the `impact` binary (two runs at a time). Re is the one simulated:
+rho V d / mu(T_0) with the scene's T_0 and A.
 
 Usage (from the repository root, after `cargo build --release`):
-  scripts/impact_table3_isothermal.py [OUT.csv]   # default data/studies/impact-table3-isothermal.csv
+  scripts/impact_table3.py [OUT.csv]                 # thermal, default data/studies/impact-table3-thermal.csv
+  scripts/impact_table3.py --isothermal [OUT.csv]    # default data/studies/impact-table3-isothermal.csv
 """
 import concurrent.futures, json, math, os, subprocess, sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.environ.get("IMPACT_BIN", os.path.join(ROOT, "target", "release", "impact"))
-CASES = [1, 2, 3, 4, 5, 6, 10]
+ISOTHERMAL = "--isothermal" in sys.argv
+CASES = [1, 2, 3, 4, 5, 6, 10] if ISOTHERMAL else [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 COLUMNS = ["n", "d_um", "V_m_s", "T0_K", "A_mPa_s", "Re", "status", "xi", "xi_paper", "xi_rel_diff",
-           "t_spread_us", "t_s_paper_us", "volume_rel_error", "energy_closure", "steps", "remeshes",
-           "wall_s", "note"]
+           "t_spread_us", "t_s_paper_us", "t_ss_us", "t_ss_paper_us", "t_es_us", "t_es_paper_us",
+           "volume_rel_error", "energy_closure", "heat_closure", "steps", "remeshes", "wall_s", "note"]
 
 
 def run(n):
     scene = os.path.join(ROOT, "data", "scenes", f"impact-table3-n{n}.json")
     spec = json.load(open(scene))
-    p = subprocess.run([BIN, "--scene", scene, "--isothermal"], capture_output=True, text=True)
+    p = subprocess.run([BIN, "--scene", scene] + (["--isothermal"] if ISOTHERMAL else []),
+                       capture_output=True, text=True)
     doc = json.loads(p.stdout.splitlines()[-1])
     ref = spec.get("reference", {})
     xi = doc.get("xi")
@@ -40,6 +44,11 @@ def run(n):
         "xi_rel_diff": (xi / xi_paper - 1) if xi and xi_paper else None,
         "t_spread_us": doc["t_spread_s"] * 1e6 if doc.get("t_spread_s") else None,
         "t_s_paper_us": ref.get("t_s_us"),
+        "t_ss_us": doc["t_solid_start_s"] * 1e6 if doc.get("t_solid_start_s") else None,
+        "t_ss_paper_us": ref.get("t_ss_us"),
+        "t_es_us": doc["t_solid_end_s"] * 1e6 if doc.get("t_solid_end_s") else None,
+        "t_es_paper_us": ref.get("t_es_us"),
+        "heat_closure": doc.get("heat_budget_closure_rel_error"),
         "volume_rel_error": doc.get("volume_rel_error"),
         "energy_closure": doc.get("energy_budget_closure_rel_error"),
         "steps": doc.get("steps"),
@@ -58,7 +67,9 @@ def fmt(v):
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "data", "studies", "impact-table3-isothermal.csv")
+    args = [a for a in sys.argv[1:] if a != "--isothermal"]
+    name = "impact-table3-isothermal.csv" if ISOTHERMAL else "impact-table3-thermal.csv"
+    out = args[0] if args else os.path.join(ROOT, "data", "studies", name)
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         rows = list(pool.map(run, CASES))
     fit = [r for r in rows if r["n"] <= 6 and r["xi"] and r["Re"]]
