@@ -1,5 +1,6 @@
 //! Wall time of the reference impact (n = 1 of Table III, isothermal, sticking contact) to the
-//! end of spreading, at the default numerics: `cargo bench -p impact --bench reference_impact`.
+//! end of spreading (isothermal), and with heat to complete solidification, at the default
+//! numerics: `cargo bench -p impact --bench reference_impact`.
 //! Three samples of one run each (a run is several seconds); quote the median.
 
 use impact::model::Physics;
@@ -21,4 +22,19 @@ fn reference_case_to_end_of_spreading() -> f64 {
         .map_err(|f| f.message)
         .unwrap()
         .xi
+}
+
+/// The same impact with heat, to the complete solidification of the splat (t_es ≈ 7.7 µs):
+/// spreading coupled to conduction, then the heat-only phase.
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn reference_case_thermal_to_complete_solidification() -> f64 {
+    let num = Numerics::default();
+    let phys = Physics::default();
+    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
+    run(d, 20e-6, &phys, &num, None, 0)
+        .map_err(|f| f.message)
+        .unwrap()
+        .solidification
+        .and_then(|s| s.t_solid_end_s)
+        .unwrap()
 }

@@ -127,17 +127,26 @@ fn main() {
             });
             let mut code = 0;
             println!(
-                "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {}",
-                "scene", "melted", "paper", "xi", "paper", "t_s (us)", "status / model"
+                "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9} {:>10}  {}",
+                "scene",
+                "melted",
+                "paper",
+                "xi",
+                "paper",
+                "t_s (us)",
+                "t_es (us)",
+                "status / model"
             );
             for (scene, r) in scenes.iter().zip(results.into_inner().unwrap()) {
                 match r.expect("every scene ran") {
                     Ok(o) => {
                         let s = &o.summary;
                         let melted = &s["flight"]["melted_fraction"];
-                        let t_s = s["impact"]["t_spread_s"].as_f64().map(|t| t * 1e6);
+                        let us = |v: &serde_json::Value| {
+                            v.as_f64().map_or("-".into(), |t| format!("{:.3}", t * 1e6))
+                        };
                         println!(
-                            "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9}  {} / {}",
+                            "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9} {:>10}  {} / {}",
                             scene.name,
                             if melted.is_null() {
                                 "1 (uniform)".to_string()
@@ -147,7 +156,8 @@ fn main() {
                             cell(&s["reference"]["melted_fraction"], 2),
                             cell(&s["impact"]["xi"], 3),
                             cell(&s["reference"]["xi"], 2),
-                            t_s.map_or("-".into(), |t| format!("{t:.3}")),
+                            us(&s["impact"]["t_spread_s"]),
+                            us(&s["impact"]["t_solid_end_s"]),
                             s["status"].as_str().unwrap_or("?"),
                             s["model"]["impact"].as_str().unwrap_or("?"),
                         );
