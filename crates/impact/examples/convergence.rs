@@ -13,6 +13,8 @@
 //!     (d = 40 µm, the case whose lamella traps pockets)
 //! cargo run --release -p impact --example convergence -- sheet-thickness OUT.csv
 //!     rupture thickness of the sheet criterion (cut-off films), for n = 10 (A = 0.97)
+//! cargo run --release -p impact --example convergence -- heat-step OUT.csv
+//!     largest temperature change per step of the heat-only phase, thermal n = 1 (t_es)
 //! ```
 //!
 //! Each row: the varied settings, ξ, ξ_contact, t_s, volume error, energy-budget closure, the
@@ -23,7 +25,7 @@ use impact::model::{Physics, Wall};
 use impact::solver::{initial_droplet, run, Numerics};
 use std::io::Write;
 
-const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,splashed_volume_fraction,steps,remeshes,wall_s,status";
+const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,splashed_volume_fraction,steps,remeshes,wall_s,status,t_solid_end_s,heat_only_steps";
 
 /// A Table III case, isothermal: diameter (m), velocity (m/s), T_0 (K), physics.
 #[derive(Clone)]
@@ -31,6 +33,8 @@ struct Case {
     diameter_m: f64,
     velocity_m_s: f64,
     phys: Physics,
+    /// With heat and solidification (else isothermal).
+    thermal: bool,
 }
 
 fn reference() -> Case {
@@ -41,6 +45,7 @@ fn reference() -> Case {
             wall: Wall::NoSlip,
             ..Physics::default()
         },
+        thermal: false,
     }
 }
 
@@ -58,11 +63,12 @@ fn row(case: &Case, num: &Numerics) -> String {
         num,
     )
     .unwrap();
-    match run(d, dia, &phys, num, Some(3400.0), 0) {
+    let isothermal = (!case.thermal).then_some(3400.0);
+    match run(d, dia, &phys, num, isothermal, 0) {
         Ok(o) if o.stopped_by_sheet => {
             let sh = o.sheet.unwrap();
             format!(
-                ",,,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3})",
+                ",,,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3}),,",
                 o.steps,
                 o.remeshes,
                 t0.elapsed().as_secs_f64(),
@@ -72,7 +78,7 @@ fn row(case: &Case, num: &Numerics) -> String {
             )
         }
         Ok(o) => format!(
-            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok",
+            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok,{},{}",
             o.xi,
             o.xi_contact,
             o.t_spread_s,
@@ -82,10 +88,17 @@ fn row(case: &Case, num: &Numerics) -> String {
             o.splash.map_or(0.0, |s| s.volume_fraction),
             o.steps,
             o.remeshes,
-            t0.elapsed().as_secs_f64()
+            t0.elapsed().as_secs_f64(),
+            o.solidification
+                .as_ref()
+                .and_then(|s| s.t_solid_end_s)
+                .map_or(String::new(), |t| format!("{t:.4e}")),
+            o.solidification
+                .as_ref()
+                .map_or(String::new(), |s| s.heat_only_steps.to_string()),
         ),
         Err(f) => format!(
-            ",,,,,,,,,{:.2},failed: {}",
+            ",,,,,,,,,{:.2},failed: {},,",
             t0.elapsed().as_secs_f64(),
             f.message.replace(',', ";")
         ),
@@ -94,7 +107,7 @@ fn row(case: &Case, num: &Numerics) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness|heat-step) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
@@ -171,6 +184,24 @@ fn main() {
                 }
             }
             "case,pocket_height_d_over"
+        }
+        "heat-step" => {
+            // the heat-only phase's step control, thermal n = 1 to complete solidification
+            let case = Case {
+                thermal: true,
+                ..reference()
+            };
+            for dt_k in [40.0, 20.0, 10.0, 5.0, 2.5] {
+                runs.push((
+                    format!("{dt_k}"),
+                    case.clone(),
+                    Numerics {
+                        heat_dT_K: dt_k,
+                        ..base
+                    },
+                ));
+            }
+            "heat_dT_K"
         }
         "sheet-thickness" => {
             for h in [50e-9, 100e-9, 200e-9] {

@@ -96,8 +96,10 @@ pub struct Numerics {
     pub sheet: SheetAction,
     /// Passes of the staggered mechanics–heat iteration per step (1: viscosity lagged).
     pub coupling_iterations: usize,
-    /// Largest step of the heat-only phase after spreading (s).
+    /// Largest step of the heat-only phase after spreading (s) …
     pub heat_dt_max_s: f64,
+    /// … whose step follows this largest nodal temperature change per step (K).
+    pub heat_dT_K: f64,
     /// Give up solidifying after this physical time (s).
     pub t_solid_max_s: f64,
     /// Log steps and rejections on stderr.
@@ -130,8 +132,9 @@ impl Default for Numerics {
             transfer_by_projection: true,
             sheet: SheetAction::Detach,
             coupling_iterations: 2,
-            heat_dt_max_s: 2e-8,
-            t_solid_max_s: 200e-6,
+            heat_dt_max_s: 1e-6,
+            heat_dT_K: 10.0,
+            t_solid_max_s: 1e-3,
             trace: false,
         }
     }
@@ -1092,7 +1095,7 @@ impl HeatBudget {
 }
 
 /// Solidification of a thermal run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Solidification {
     /// Volume fraction below the solidus at impact.
     pub initial_solid_fraction: f64,
@@ -1102,6 +1105,8 @@ pub struct Solidification {
     pub t_solid_end_s: Option<f64>,
     /// Steps of the heat-only phase after the end of spreading.
     pub heat_only_steps: usize,
+    /// Why the splat was not followed to complete solidification (`t_solid_max_s` reached).
+    pub unfinished: Option<String>,
 }
 
 /// Spreading degree 2 max r / d and contact diameter ratio.
@@ -1178,7 +1183,9 @@ fn coupled_step(
 }
 
 /// After spreading: the mechanics frozen (mesh fixed), heat alone until the whole splat is
-/// below the solidus, with steps growing by 1.5× from `tau_s` up to `heat_dt_max_s`.
+/// below the solidus or `t_solid_max_s` is reached (then `t_solid_end_s` stays unknown: the
+/// spreading result stands). The step starts at `tau_s` and follows the largest nodal change
+/// ΔT: ×(`heat_dT_K`/ΔT) within [0.5, 1.5] per step, at most `heat_dt_max_s`.
 fn solidify(
     d: &mut Droplet,
     phys: &Physics,
@@ -1198,10 +1205,11 @@ fn solidify(
             return Ok(());
         }
         if d.t > num.t_solid_max_s {
-            return Err(format!(
-                "solidification did not end by {:.2e} s (hottest node {max_t:.0} K)",
+            out.unfinished = Some(format!(
+                "solidification not complete at {:.2e} s (t_solid_max_s; hottest node {max_t:.0} K)",
                 num.t_solid_max_s
             ));
+            return Ok(());
         }
         let mut nd = d.clone();
         nd.t = d.t + tau;
@@ -1209,6 +1217,12 @@ fn solidify(
             Ok(h) => {
                 budget.to_substrate_J += h.convected_J;
                 budget.radiated_J += h.radiated_J;
+                let change = d
+                    .temperature
+                    .iter()
+                    .zip(&nd.temperature)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
                 *d = nd;
                 out.heat_only_steps += 1;
                 if out.t_solid_start_s.is_none()
@@ -1216,7 +1230,8 @@ fn solidify(
                 {
                     out.t_solid_start_s = Some(d.t);
                 }
-                tau = (tau * 1.5).min(num.heat_dt_max_s);
+                tau = (tau * (num.heat_dT_K / change.max(1e-9)).clamp(0.5, 1.5))
+                    .min(num.heat_dt_max_s);
             }
             Err(m) => {
                 tau *= 0.5;

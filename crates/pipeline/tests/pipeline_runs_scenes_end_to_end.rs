@@ -3,8 +3,9 @@
 //! Source: the pipeline's contract (README, SPEC §2 and §8):
 //! - `pipeline` with no arguments runs the default study (the three Table IV particles through
 //!   flight and impact, and Table III n = 1) and writes, per scene, `summary.json`, the VTK
-//!   series and the charts; here at a coarse impact mesh (d/8) to keep the test short, which
-//!   changes ξ by a few per cent but none of the files;
+//!   series and the charts; at the default resolution (~1.5 min): on coarser meshes (d/8, d/12)
+//!   the 7 mm particle's run stalls at first contact (its shell is mushy and stiff), so a
+//!   reduced-resolution run would test the failure path instead of the study;
 //! - `pipeline run SCENE --out DIR` does the same for one scene file;
 //! - a bad scene (unknown key, wrong schema, out-of-range value, missing particle) exits with
 //!   code 2, names the key and the accepted range, and creates nothing in DIR.
@@ -79,7 +80,7 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
 fn default_study_writes_summaries_vtk_and_charts_for_four_scenes() {
     let dir = scratch("default-study");
     std::fs::create_dir_all(&dir).unwrap();
-    let out = pipeline(&["--mesh-size-over-d", "0.125", "--quiet"], &dir);
+    let out = pipeline(&["--quiet"], &dir);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
@@ -101,7 +102,7 @@ fn default_study_writes_summaries_vtk_and_charts_for_four_scenes() {
         let s = check_scene_dir(&dir.join("splat-out").join(name), name, flight);
         if name == "table3-n1" {
             let xi = s["impact"]["xi"].as_f64().unwrap();
-            // the reference impact at d/8 still spreads to ξ > 3 (3.27 at the default mesh)
+            // the thermal reference impact: 3.249 at the default mesh (README)
             assert!(xi > 3.0 && xi < 3.6, "ξ = {xi}");
         }
     }

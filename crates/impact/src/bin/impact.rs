@@ -5,8 +5,8 @@
 //! impact --uniform-temperature-K 3400 --diameter-m 20e-6 --velocity-m-s 180 --isothermal
 //! flight --scene data/scenes/flight-offset-3.5mm.json | impact          # profile lines on stdin
 //! ```
-//! Heat conduction is not part of this stage yet: without `--isothermal` the viscosity follows
-//! the initial temperature field, frozen (the output's `model` says so).
+//! Without `--isothermal` the run is thermal: heat conduction and solidification coupled to the
+//! flow, then heat alone to complete solidification (`model` `fem-thermal`).
 
 use clap::Parser;
 use impact::model::Wall;
@@ -37,14 +37,14 @@ struct Cli {
     /// Viscosity μ(T_0) everywhere.
     #[arg(long)]
     isothermal: bool,
-    /// Substrate temperature T_∞ (K) [default 1200] (recorded; used by the thermal stage).
+    /// Substrate temperature T_∞ (K) [default 1200] (the substrate heat sink).
     #[arg(long = "substrate-temperature-K", allow_hyphen_values = true)]
     substrate_temperature_k: Option<f64>,
-    /// Substrate heat-transfer coefficient α_c (W/m²K) [default 1e6] (recorded; used by the
-    /// thermal stage).
+    /// Substrate heat-transfer coefficient α_c (W/m²K) [default 1e6] (the heat sink
+    /// α_c (T − T_∞)).
     #[arg(long = "alpha-c-W-m2K", allow_hyphen_values = true)]
     alpha_c: Option<f64>,
-    /// Gas temperature T_G (K) [default 1800] (recorded; used by the thermal stage).
+    /// Gas temperature T_G (K) [default 1800] (radiation of the free surface).
     #[arg(long = "gas-temperature-K", allow_hyphen_values = true)]
     gas_temperature_k: Option<f64>,
     /// Tangential condition at the substrate: `no-slip` [default] (the wall condition of a
