@@ -361,6 +361,16 @@ pub fn regenerate(
     Ok((Mesh::from_outline(&outline, h)?, done))
 }
 
+/// Whether an outline point lies on the substrate z = 0 (to 10⁻⁹ of the outline's extent).
+fn substrate_test(outline: &Outline) -> impl Fn([f64; 2]) -> bool {
+    let extent = outline
+        .points
+        .iter()
+        .map(|p| p[0].abs().max(p[1].abs()))
+        .fold(0.0, f64::max);
+    move |p: [f64; 2]| p[1] <= 1e-9 * extent
+}
+
 /// Cuts a detached sheet off an outline: a free film, both faces free surface, thinner than
 /// `thickness_m` over more than `min_length_m` of outline (`solver::detect_sheet` with free
 /// faces only). The film's outline points are those with a point of the opposite face within
@@ -373,12 +383,7 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
     if n < 8 {
         return 0.0;
     }
-    let extent = outline
-        .points
-        .iter()
-        .map(|p| p[0].abs().max(p[1].abs()))
-        .fold(0.0, f64::max);
-    let on_substrate = |p: [f64; 2]| p[1] <= 1e-9 * extent;
+    let on_substrate = substrate_test(outline);
     let free: Vec<bool> = (0..n)
         .map(|i| {
             outline.sides[i] == Side::Surface
@@ -475,12 +480,7 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
 /// `keep_volume`.
 pub fn close_pockets(outline: &mut Outline, max_height_m: f64) -> usize {
     let n = outline.points.len();
-    let extent = outline
-        .points
-        .iter()
-        .map(|p| p[0].abs().max(p[1].abs()))
-        .fold(0.0, f64::max);
-    let on_substrate = |p: [f64; 2]| p[1] <= 1e-9 * extent;
+    let on_substrate = substrate_test(outline);
     let mut closed = 0;
     let mut i = 0;
     while i < n {
@@ -529,12 +529,7 @@ pub fn close_pockets(outline: &mut Outline, max_height_m: f64) -> usize {
 /// element size, so the boundary shape is unchanged to that order.
 pub fn keep_volume(outline: &mut Outline, target_m3: f64) {
     let n = outline.points.len();
-    let extent = outline
-        .points
-        .iter()
-        .map(|p| p[0].abs().max(p[1].abs()))
-        .fold(0.0, f64::max);
-    let on_substrate = |p: [f64; 2]| p[1] <= 1e-9 * extent;
+    let on_substrate = substrate_test(outline);
     // a point moves when it is on a free-surface segment (before or after it) and not on z = 0
     let free: Vec<bool> = (0..n)
         .map(|i| {
