@@ -31,6 +31,8 @@ pub struct Settings {
     #[serde(serialize_with = "ser_wall", deserialize_with = "de_wall")]
     pub friction: Wall,
     pub viscosity_A_mPa_s: f64,
+    /// Viscosity reached at the solidus (Pa s): the top of the rise between T_L and T_S.
+    pub solid_viscosity_Pa_s: f64,
     pub surface_tension_N_m: f64,
     pub mesh_size_over_d: Option<f64>,
     pub max_steps: Option<usize>,
@@ -59,6 +61,7 @@ impl Default for Settings {
             gas_temperature_K: 1800.0,
             friction: Wall::NoSlip,
             viscosity_A_mPa_s: 9.70,
+            solid_viscosity_Pa_s: 1e3,
             surface_tension_N_m: 0.5,
             mesh_size_over_d: None,
             max_steps: None,
@@ -152,6 +155,7 @@ impl Settings {
         check("alpha_c_W_m2K", self.alpha_c_W_m2K, 0.0, 1e9)?;
         check("gas_temperature_K", self.gas_temperature_K, 200.0, 20000.0)?;
         check("viscosity_A_mPa_s", self.viscosity_A_mPa_s, 1e-3, 1e3)?;
+        check("solid_viscosity_Pa_s", self.solid_viscosity_Pa_s, 1e-2, 1e6)?;
         check("surface_tension_N_m", self.surface_tension_N_m, 0.0, 10.0)?;
         if let Some(h) = self.mesh_size_over_d {
             check("mesh_size_over_d", h, 1e-3, 0.25)?;
@@ -169,6 +173,7 @@ impl Settings {
         Physics {
             wall: self.friction,
             viscosity_A_mPa_s: self.viscosity_A_mPa_s,
+            solid_viscosity_Pa_s: self.solid_viscosity_Pa_s,
             surface_tension_N_m: self.surface_tension_N_m,
             alpha_c_W_m2K: self.alpha_c_W_m2K,
             substrate_temperature_K: self.substrate_temperature_K,

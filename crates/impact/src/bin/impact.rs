@@ -55,6 +55,10 @@ struct Cli {
     /// A of eq. (37) (mPa s) [default 9.70].
     #[arg(long = "viscosity-A", allow_hyphen_values = true)]
     viscosity_a: Option<f64>,
+    /// Viscosity at the solidus (Pa s) [default 1e3]: μ rises exponentially from μ(T_L) of
+    /// eq. (37) to it between the liquidus and the solidus.
+    #[arg(long = "solid-viscosity-Pa-s")]
+    solid_viscosity: Option<f64>,
     /// Surface tension (N/m) [default 0.5].
     #[arg(long = "surface-tension-N-m", allow_hyphen_values = true)]
     surface_tension: Option<f64>,
@@ -99,6 +103,7 @@ fn settings(cli: &Cli) -> Settings {
     s.friction = cli.friction.unwrap_or(s.friction);
     s.viscosity_A_mPa_s = cli.viscosity_a.unwrap_or(s.viscosity_A_mPa_s);
     s.surface_tension_N_m = cli.surface_tension.unwrap_or(s.surface_tension_N_m);
+    s.solid_viscosity_Pa_s = cli.solid_viscosity.unwrap_or(s.solid_viscosity_Pa_s);
     if cli.mesh_size_over_d.is_some() {
         s.mesh_size_over_d = cli.mesh_size_over_d;
     }
