@@ -13,7 +13,8 @@ import meshio
 import numpy as np
 import pyvista as pv
 
-POINT_FIELDS = {"temperature_K": 1, "velocity_m_s": 3, "liquid_fraction": 1, "unmelted": 1, "in_contact": 1}
+POINT_FIELDS = {"temperature_K": 1, "velocity_m_s": 3, "liquid_fraction": 1, "unmelted": 1,
+                "solidification_time_s": 1, "in_contact": 1}
 CELL_FIELDS = {"viscosity_Pa_s": 1, "min_angle_deg": 1}
 failures = []
 

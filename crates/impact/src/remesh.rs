@@ -653,6 +653,20 @@ pub fn project(
     Ok(out)
 }
 
+/// A nodal field of `old` at the nodes of `new`, each taking the value of the node of its old
+/// element nearest in reference coordinates (no mixing: for markers and event times, which
+/// interpolation would blur or, where undefined (NaN), spread).
+pub fn transfer_nearest(old: &Mesh, new: &Mesh, field: &[f64]) -> Vec<f64> {
+    locate_points(old, &new.x)
+        .into_iter()
+        .map(|(t, xi, eta)| {
+            let (n, _) = crate::fem::shape(xi, eta);
+            let k = (0..6).max_by(|&a, &b| n[a].total_cmp(&n[b])).unwrap_or(0);
+            field[old.tri[t][k]]
+        })
+        .collect()
+}
+
 /// Element and reference coordinates (ξ, η) of each point in the old mesh.
 pub fn locate_points(old: &Mesh, points: &[[f64; 2]]) -> Vec<(usize, f64, f64)> {
     let locator = Locator::new(old);

@@ -219,6 +219,12 @@ pub struct Droplet {
     pub v: Vec<[f64; 2]>,
     /// Nodal temperature (K); carried through remeshing.
     pub temperature: Vec<f64>,
+    /// Material below the solidus at impact (the unmelted core), per node; carried through
+    /// remeshing from the nearest old node.
+    pub unmelted: Vec<bool>,
+    /// Time (s) at which the node's material, molten at impact, fell below the solidus; NaN
+    /// while molten (and for unmelted material). Carried like `unmelted`.
+    pub solidified_s: Vec<f64>,
     pub in_contact: Vec<bool>,
     /// Contact force of each node (N, +z on the droplet), from the last step.
     pub contact_force: Vec<f64>,
@@ -343,6 +349,8 @@ pub fn initial_droplet(
         volume_m3: volume(&mesh),
         v: vec![[0.0, -speed]; n],
         temperature,
+        unmelted: vec![false; n],
+        solidified_s: vec![f64::NAN; n],
         in_contact,
         contact_force: vec![0.0; n],
         mesh,
@@ -770,10 +778,22 @@ pub fn remesh_droplet(
     // within an element near the contact, so the carried field is not a density)
     let density_q = vec![[density; 7]; new_mesh.tri.len()];
     let (mass, ref_dv) = mass_with_density(&new_mesh, &density_q)?;
+    let marker: Vec<f64> = d
+        .unmelted
+        .iter()
+        .map(|&u| if u { 1.0 } else { 0.0 })
+        .collect();
+    let unmelted = remesh::transfer_nearest(mesh, &new_mesh, &marker)
+        .into_iter()
+        .map(|u| u > 0.5)
+        .collect();
+    let solidified_s = remesh::transfer_nearest(mesh, &new_mesh, &d.solidified_s);
     let new = Droplet {
         mesh: new_mesh,
         v,
         temperature: fields[1].clone(),
+        unmelted,
+        solidified_s,
         in_contact,
         contact_force: vec![0.0; n],
         t: d.t,
@@ -1027,6 +1047,14 @@ fn heat_step(
         new.topology,
     )?;
     new.temperature = next.temperatures(&material);
+    // the time each molten node crosses the solidus, linear within the step
+    let ts = phys.solidus_K;
+    for i in 0..new.temperature.len() {
+        let (a, b) = (old.temperature[i], new.temperature[i]);
+        if !new.unmelted[i] && new.solidified_s[i].is_nan() && a >= ts && b < ts {
+            new.solidified_s[i] = old.t + tau * (a - ts) / (a - b);
+        }
+    }
     Ok(report)
 }
 
@@ -1125,7 +1153,8 @@ pub fn spreading(d: &Droplet, diameter: f64) -> (f64, f64) {
 
 /// One snapshot as `impact --frames` prints it (and `pipeline vtk` reads it): nodes (m), P2
 /// triangles (corners, then the mid-edge nodes of edges 0-1, 1-2, 2-0), nodal velocity (m/s),
-/// temperature (K) and contact flags, the element viscosity the solver used (Pa s), and the
+/// temperature (K) and contact flags, the element viscosity the solver used (Pa s), the
+/// unmelted marker and the solidification time per node (s, null while molten), and the
 /// melting range (K) from which readers derive the liquid fraction.
 pub fn frame_json(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> serde_json::Value {
     serde_json::json!({
@@ -1136,6 +1165,8 @@ pub fn frame_json(d: &Droplet, phys: &Physics, isothermal: Option<f64>) -> serde
         "temperature_K": d.temperature,
         "in_contact": d.in_contact,
         "viscosity_Pa_s": element_viscosity(d, phys, isothermal),
+        "unmelted": d.unmelted,
+        "solidification_time_s": d.solidified_s,
         "solidus_K": phys.solidus_K,
         "liquidus_K": phys.liquidus_K,
     })
@@ -1292,6 +1323,7 @@ fn run_recording(
     let mut next_frame = 0.0;
     let (mut steps, mut rejected) = (0, 0);
     let thermal = isothermal.is_none();
+    d.unmelted = d.temperature.iter().map(|&t| t < phys.solidus_K).collect();
     let mut remesh_log = RemeshLog {
         thermal,
         ..RemeshLog::default()

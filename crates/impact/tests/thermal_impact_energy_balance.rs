@@ -5,7 +5,8 @@
 //! dissipation (+ what remeshing and cut-off sheets changed, booked apart); a particle that
 //! starts fully molten and ends fully solid releases exactly its latent heat ρ q_L V.
 //! Case: Table III n = 1 (20 µm, 180 m/s, 3400 K, α_c = 10⁶ W/m²K, T_∞ = 1200 K, T_G = 1800 K) on
-//! a d/12 initial mesh, to complete solidification.
+//! a d/12 initial mesh, to complete solidification; each node's solidification time (Fig. 10)
+//! lies between the first solidification and t_es.
 //! Tolerances: budget closure < 1e-6 (the issue asks 1 %; measured 4e-14: the step is exactly
 //! conservative on the conserved nodal masses, the remesh transfers are booked), latent heat
 //! released within 0.5 % of ρ q_L V (the volume the mesh keeps, ≤ 0.5 %), solidification ending
@@ -47,6 +48,20 @@ fn reference_impact_freezes_with_a_closed_heat_budget_and_its_latent_heat_releas
     );
     let m = phys.material();
     assert!(o.droplet.temperature.iter().all(|&t| t < m.solidus_K));
+    // every node, molten at impact, has its solidification time, within [first, last] of the
+    // run's (the last crossing sets t_es, to within the step that crossed)
+    let times = &o.droplet.solidified_s;
+    assert!(
+        times.iter().all(|t| t.is_finite()),
+        "a node without a solidification time"
+    );
+    let (lo, hi) = times
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), &t| (a.min(t), b.max(t)));
+    assert!(
+        lo > 0.0 && lo <= t_ss * 1.01 && hi <= t_es && hi > 0.9 * t_es,
+        "times {lo:e}..{hi:e}, t_ss {t_ss:e}, t_es {t_es:e}"
+    );
     // latent heat released: the enthalpy lost minus the sensible part, node by node
     let volumes = impact::heat::lumped_volumes(&o.droplet.mesh).unwrap();
     let latent_released: f64 = volumes

@@ -292,3 +292,136 @@ pub fn write_mesh(f: &Frame, base: &Path, title: &str) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Viridis-like colour of s ∈ [0, 1] (five stops, linear between them).
+fn colormap(s: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let x = s.clamp(0.0, 1.0) * 4.0;
+    let k = (x.floor() as usize).min(3);
+    let w = x - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |p: f64, q: f64| (p + w * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn draw_field<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    f: &Frame,
+    values: &[f64],
+    title: &str,
+    label: &str,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let (plot, bar) = root.split_horizontally(880);
+    let um = 1e6;
+    let rmax = f.nodes_m.iter().map(|p| p[0]).fold(0.0, f64::max) * um;
+    let zmax = f.nodes_m.iter().map(|p| p[1]).fold(0.0, f64::max) * um;
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let span = (hi - lo).max(1e-300);
+    let mut chart = ChartBuilder::on(&plot)
+        .caption(title, (FONT, 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(56)
+        .build_cartesian_2d(0.0..rmax * 1.03, 0.0..zmax * 1.08)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("r (µm)")
+        .y_desc("z (µm)")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(e)?;
+    let p = |i: usize| (f.nodes_m[i][0] * um, f.nodes_m[i][1] * um);
+    // each P2 triangle as its four corner/mid-node sub-triangles, filled by their mean value
+    // (grey where undefined)
+    let sub = |t: &[usize; 6]| {
+        [
+            [t[0], t[3], t[5]],
+            [t[3], t[1], t[4]],
+            [t[5], t[4], t[2]],
+            [t[3], t[4], t[5]],
+        ]
+    };
+    chart
+        .draw_series(f.triangles_p2.iter().flat_map(|t| {
+            sub(t).map(|s| {
+                let v = (values[s[0]] + values[s[1]] + values[s[2]]) / 3.0;
+                let col = if v.is_finite() {
+                    colormap((v - lo) / span)
+                } else {
+                    RGBColor(190, 190, 190)
+                };
+                Polygon::new(vec![p(s[0]), p(s[1]), p(s[2])], col.filled())
+            })
+        }))
+        .map_err(e)?;
+    // colour bar with its range
+    let bar = bar.margin(60, 60, 10, 30);
+    let (w, h) = bar.dim_in_pixel();
+    let rows = 100;
+    for k in 0..rows {
+        let y0 = (h as f64 * k as f64 / rows as f64) as i32;
+        let y1 = (h as f64 * (k + 1) as f64 / rows as f64) as i32;
+        let col = colormap(1.0 - k as f64 / (rows - 1) as f64);
+        bar.draw(&Rectangle::new([(0, y0), (20, y1)], col.filled()))
+            .map_err(e)?;
+    }
+    let text = |s: String, y: i32| Text::new(s, (26, y), (FONT, 14));
+    bar.draw(&text(sig3(hi), 0)).map_err(e)?;
+    bar.draw(&text(sig3(lo), h as i32 - 14)).map_err(e)?;
+    bar.draw(&text(label.to_string(), h as i32 / 2))
+        .map_err(e)?;
+    let _ = w;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// A nodal field over the r-z section (NaN drawn grey) with a colour bar, as `base.png` and
+/// `base.svg`; `label` names the field and its unit.
+pub fn write_field(
+    f: &Frame,
+    values: &[f64],
+    base: &Path,
+    title: &str,
+    label: &str,
+) -> Result<(), String> {
+    register_font();
+    let (png_tmp, svg_tmp) = (
+        base.with_extension("tmp.png"),
+        base.with_extension("tmp.svg"),
+    );
+    draw_field(
+        BitMapBackend::new(&png_tmp, (1000, 500)).into_drawing_area(),
+        f,
+        values,
+        title,
+        label,
+    )?;
+    draw_field(
+        SVGBackend::new(&svg_tmp, (1000, 500)).into_drawing_area(),
+        f,
+        values,
+        title,
+        label,
+    )?;
+    for (t, ext) in [(png_tmp, "png"), (svg_tmp, "svg")] {
+        let to = base.with_extension(ext);
+        std::fs::rename(&t, &to).map_err(|m| format!("{}: {m}", to.display()))?;
+    }
+    Ok(())
+}

@@ -14,7 +14,7 @@
 //! Without `flight`, `impact.uniform_temperature_K` is required. Everything is read and checked
 //! before anything is run or written.
 
-use crate::plot::{write_chart, write_mesh, Chart, Series, Style};
+use crate::plot::{write_chart, write_field, write_mesh, Chart, Series, Style};
 use crate::vtk::{write_series, Run};
 use flight::plasma::PlasmaTable;
 use flight::run::{build_cases, run_case, Case, Gas, Overrides};
@@ -190,7 +190,8 @@ fn write_json(v: &serde_json::Value, path: &Path) -> Result<(), String> {
 }
 
 /// Runs the scene and writes into `dir`: `summary.json`, `<name>-section/revolved-*.vtu` and
-/// `.pvd`, `xi.png|svg` (ξ(t)), `mesh-final.png|svg`, and for a flight particle
+/// `.pvd`, `xi.png|svg` (ξ(t)), `mesh-final.png|svg`, `solidification-time.png|svg` (thermal
+/// runs), and for a flight particle
 /// `temperature-at-impact.png|svg` and `gas-history.png|svg`. `progress` is told each stage.
 pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Outcome, Failure> {
     let command: Vec<String> = std::env::args().collect();
@@ -281,6 +282,29 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     )
     .map_err(fail)?;
     files.extend([dir.join("mesh-final.png"), dir.join("mesh-final.svg")]);
+    // Fig. 10: when each point of the splat fell below the solidus (thermal runs)
+    let times_us: Vec<f64> = last
+        .solidification_times()
+        .iter()
+        .map(|t| t * 1e6)
+        .collect();
+    if times_us.iter().any(|t| t.is_finite()) {
+        write_field(
+            last,
+            &times_us,
+            &dir.join("solidification-time"),
+            &format!(
+                "{}: solidification time (grey: unmelted or molten)",
+                scene.name
+            ),
+            "t (µs)",
+        )
+        .map_err(fail)?;
+        files.extend([
+            dir.join("solidification-time.png"),
+            dir.join("solidification-time.svg"),
+        ]);
+    }
     if let (Some(p), Some((case, _))) = (&profile, &scene.flight) {
         let r: Vec<(f64, f64)> = p
             .radius_m

@@ -9,8 +9,9 @@
 //!   the axis and tetrahedra (10) where two are, ordered so that their volumes are positive.
 //!
 //! Point fields (units in the names): `temperature_K`, `velocity_m_s` (3 components, Cartesian),
-//! `liquid_fraction` ((T − T_S)/(T_L − T_S) clamped to [0, 1]), `unmelted` (1 below the solidus),
-//! `in_contact` (1 on the substrate). Cell fields: `viscosity_Pa_s` (the element viscosity the
+//! `liquid_fraction` ((T − T_S)/(T_L − T_S) clamped to [0, 1]), `unmelted` (1 for material below
+//! the solidus at impact), `solidification_time_s` (when the molten material fell below the
+//! solidus; NaN while molten), `in_contact` (1 on the substrate). Cell fields: `viscosity_Pa_s` (the element viscosity the
 //! solver used), `min_angle_deg` (mesh quality of the element). Files are written to a
 //! temporary name and renamed, so a reader never sees a partial file.
 
@@ -37,6 +38,12 @@ pub struct Frame {
     pub viscosity_Pa_s: Vec<f64>,
     pub solidus_K: f64,
     pub liquidus_K: f64,
+    /// Material below the solidus at impact, per node (older frames: derived from T < T_S).
+    #[serde(default)]
+    pub unmelted: Option<Vec<bool>>,
+    /// Time (s) the node's molten material fell below the solidus; null while molten.
+    #[serde(default)]
+    pub solidification_time_s: Option<Vec<Option<f64>>>,
 }
 
 /// The frames of one `impact` result line, and why the run failed if it did.
@@ -106,6 +113,14 @@ impl Frame {
                 self.in_contact.len()
             ));
         }
+        let n_u = self.unmelted.as_ref().map_or(n, Vec::len);
+        let n_s = self.solidification_time_s.as_ref().map_or(n, Vec::len);
+        if n_u != n || n_s != n {
+            return Err(format!(
+                "frame at t = {:e} s: {n} nodes but {n_u} unmelted flags, {n_s} solidification times",
+                self.t_s
+            ));
+        }
         if self.viscosity_Pa_s.len() != self.triangles_p2.len() {
             return Err(format!(
                 "frame at t = {:e} s: {} triangles but {} viscosities",
@@ -133,6 +148,26 @@ impl Frame {
             ));
         }
         Ok(())
+    }
+
+    /// The unmelted marker per node (1/0).
+    fn unmelted_marker(&self) -> Vec<f64> {
+        match &self.unmelted {
+            Some(u) => u.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect(),
+            None => self
+                .temperature_k
+                .iter()
+                .map(|t| if *t < self.solidus_K { 1.0 } else { 0.0 })
+                .collect(),
+        }
+    }
+
+    /// Solidification time per node (s), NaN where the material is molten or was never molten.
+    pub fn solidification_times(&self) -> Vec<f64> {
+        match &self.solidification_time_s {
+            Some(t) => t.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
+            None => vec![f64::NAN; self.nodes_m.len()],
+        }
     }
 
     fn liquid_fraction(&self) -> Vec<f64> {
@@ -220,13 +255,8 @@ pub fn section(f: &Frame) -> Vtk {
                     .collect(),
             ),
             scalar("liquid_fraction", f.liquid_fraction()),
-            scalar(
-                "unmelted",
-                f.temperature_k
-                    .iter()
-                    .map(|t| flag(&(*t < f.solidus_K)))
-                    .collect(),
-            ),
+            scalar("unmelted", f.unmelted_marker()),
+            scalar("solidification_time_s", f.solidification_times()),
             scalar("in_contact", f.in_contact.iter().map(flag).collect()),
         ],
         cell: vec![
@@ -338,6 +368,7 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
         start = end as usize;
     }
     let lf = f.liquid_fraction();
+    let (unmelted, solidified) = (f.unmelted_marker(), f.solidification_times());
     let angles = f.min_angles();
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let data = Attributes {
@@ -362,10 +393,11 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
             ),
             scalar(
                 "unmelted",
-                source
-                    .iter()
-                    .map(|(i, _)| flag(f.temperature_k[*i] < f.solidus_K))
-                    .collect(),
+                source.iter().map(|(i, _)| unmelted[*i]).collect(),
+            ),
+            scalar(
+                "solidification_time_s",
+                source.iter().map(|(i, _)| solidified[*i]).collect(),
             ),
             scalar(
                 "in_contact",

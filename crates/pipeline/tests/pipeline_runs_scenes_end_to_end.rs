@@ -55,6 +55,9 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
         );
     }
     let mut charts = vec!["xi", "mesh-final"];
+    if summary["impact"]["model"] == "fem-thermal" {
+        charts.push("solidification-time");
+    }
     if flight {
         charts.extend(["temperature-at-impact", "gas-history"]);
         assert!(summary["flight"]["melted_fraction"].as_f64().is_some());
