@@ -10,7 +10,9 @@ the sheet's time, root and tip (2 r / d), its tip speed against the Taylor-Culic
 error, energy-budget closure, friction work (fraction of the initial kinetic energy), steps,
 remeshes, wall time (s), and the failure message if any.
 """
-import concurrent.futures, json, os, subprocess, sys
+import json, os, subprocess, sys
+
+from studylib import run_pairwise, table_lines, write_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.environ.get("IMPACT_BIN", os.path.join(ROOT, "target", "release", "impact"))
@@ -46,25 +48,13 @@ def run(wall):
     return row
 
 
-def fmt(v):
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return f"{v:.5g}"
-    return str(v)
 
 
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "data", "studies", "impact-friction.csv")
-    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        rows = list(pool.map(run, WALLS))
-    lines = [",".join(COLUMNS)] + [",".join(fmt(r[c]) for c in COLUMNS) for r in rows]
-    for line in lines:
-        print(line)
-    tmp = out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, out)
+    rows = run_pairwise(run, WALLS)
+    lines = table_lines(COLUMNS, rows)
+    write_table(lines, out)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,9 @@ Usage (from the repository root, after `cargo build --release`):
   scripts/impact_table3.py [OUT.csv]                 # thermal, default data/studies/impact-table3-thermal.csv
   scripts/impact_table3.py --isothermal [OUT.csv]    # default data/studies/impact-table3-isothermal.csv
 """
-import concurrent.futures, json, math, os, subprocess, sys
+import json, math, os, subprocess, sys
+
+from studylib import run_pairwise, table_lines, write_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.environ.get("IMPACT_BIN", os.path.join(ROOT, "target", "release", "impact"))
@@ -58,22 +60,15 @@ def run(n):
     }
 
 
-def fmt(v):
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return f"{v:.5g}"
-    return str(v)
 
 
 def main():
     args = [a for a in sys.argv[1:] if a != "--isothermal"]
     name = "impact-table3-isothermal.csv" if ISOTHERMAL else "impact-table3-thermal.csv"
     out = args[0] if args else os.path.join(ROOT, "data", "studies", name)
-    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        rows = list(pool.map(run, CASES))
+    rows = run_pairwise(run, CASES)
     fit = [r for r in rows if r["n"] <= 6 and r["xi"] and r["Re"]]
-    lines = [",".join(COLUMNS)] + [",".join(fmt(r[c]) for c in COLUMNS) for r in rows]
+    lines = table_lines(COLUMNS, rows)
     if len(fit) >= 2:
         m = sum(r["xi"] / r["Re"] ** 0.2 for r in fit) / len(fit)
         x = [math.log(r["Re"]) for r in fit]
@@ -82,12 +77,7 @@ def main():
         slope = sum((a - xm) * (b - ym) for a, b in zip(x, y)) / sum((a - xm) ** 2 for a in x)
         lines.append(f"# fit over n = 1-6: xi = M Re^0.2 with M = {m:.4f} (paper 0.925); "
                      f"least-squares exponent {slope:.3f}")
-    for line in lines:
-        print(line)
-    tmp = out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, out)
+    write_table(lines, out)
 
 
 if __name__ == "__main__":

@@ -7,7 +7,9 @@ the mushy band). Pure Python, calls the `flight` and `impact` binaries (two runs
 Usage (from the repository root, after `cargo build --release`):
   scripts/impact_viscosity_rise.py [OUT.csv]      # default data/studies/impact-viscosity-rise.csv
 """
-import concurrent.futures, json, os, subprocess, sys
+import json, os, subprocess, sys
+
+from studylib import run_pairwise, table_lines, write_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "target", "release")
@@ -28,8 +30,6 @@ def run(job):
             "wall_s": doc.get("wall_s"), "note": (doc.get("failed") or "").replace(",", ";")}
 
 
-def fmt(v):
-    return "" if v is None else (f"{v:.5g}" if isinstance(v, float) else str(v))
 
 
 def main():
@@ -37,14 +37,9 @@ def main():
     scene = os.path.join(ROOT, "data", "scenes", "flight-offset-7mm.json")
     profile = subprocess.run([os.path.join(BIN, "flight"), "--scene", scene], capture_output=True, text=True, check=True).stdout
     jobs = [("table3-n1", mu, None) for mu in SOLID] + [("table4-offset-7mm", mu, profile) for mu in SOLID]
-    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        rows = list(pool.map(run, jobs))
-    lines = [",".join(COLUMNS)] + [",".join(fmt(r[c]) for c in COLUMNS) for r in rows]
-    print("\n".join(lines))
-    tmp = out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(tmp, out)
+    rows = run_pairwise(run, jobs)
+    lines = table_lines(COLUMNS, rows)
+    write_table(lines, out)
 
 
 if __name__ == "__main__":

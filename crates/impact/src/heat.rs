@@ -214,6 +214,8 @@ pub fn step(
         .iter()
         .map(|(e, _)| [mesh.x[e[0]], mesh.x[e[1]], mesh.x[e[2]]])
         .collect();
+    // dT/dH inside a pure material's band (0) is floored at that of a PURE_BAND_K-wide band
+    let dtdh_floor = 1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK);
     let mut h = state.enthalpy_J_kg.clone();
     let mut report = StepHeat::default();
     for it in 0..num.max_iterations {
@@ -237,9 +239,7 @@ pub fn step(
         }
         let mut trip = k_trip.clone();
         for i in 0..n {
-            let dtdh = temp[i].1.max(
-                1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK),
-            );
+            let dtdh = temp[i].1.max(dtdh_floor);
             trip.push(Triplet::new(i, i, mass_kg[i] / (tau_s * dtdh)));
         }
         let (mut convected, mut radiated) = (0.0, 0.0);
@@ -271,9 +271,7 @@ pub fn step(
             .map_err(|e| format!("heat step: {}", e.0))?;
         let mut max_dt = 0.0f64;
         for i in 0..n {
-            let dtdh = temp[i].1.max(
-                1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK),
-            );
+            let dtdh = temp[i].1.max(dtdh_floor);
             h[i] = material.kink_limited_enthalpy(h[i], dt[i] / dtdh);
             max_dt = max_dt.max(dt[i].abs());
         }

@@ -177,6 +177,25 @@ fn cylinder(radius: f64, length: f64, size: f64) -> Mesh {
     .unwrap()
 }
 
+/// Whether a boundary edge lies on z = 0.
+fn on_bottom(mesh: &Mesh, e: &[usize; 3]) -> bool {
+    mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0
+}
+
+/// `bottom` on the edges of z = 0, insulated elsewhere.
+fn bottom_face_only(mesh: &Mesh, bottom: Face) -> Vec<Face> {
+    mesh.boundary
+        .iter()
+        .map(|(e, _)| {
+            if on_bottom(mesh, e) {
+                bottom
+            } else {
+                Face::Insulated
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn semi_infinite_body_cooled_through_a_convective_face_matches_erfc() {
     let m = zirconia();
@@ -197,20 +216,13 @@ fn semi_infinite_body_cooled_through_a_convective_face_matches_erfc() {
     for (k, per_depth) in [2.0, 4.0, 8.0].iter().enumerate() {
         let size = depth / per_depth;
         let mesh = cylinder(2.0 * size, length, size);
-        let faces: Vec<Face> = mesh
-            .boundary
-            .iter()
-            .map(|(e, _)| {
-                if mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0 {
-                    Face::Convective {
-                        alpha_W_m2K: h,
-                        ambient_K: t_inf,
-                    }
-                } else {
-                    Face::Insulated
-                }
-            })
-            .collect();
+        let faces = bottom_face_only(
+            &mesh,
+            Face::Convective {
+                alpha_W_m2K: h,
+                ambient_K: t_inf,
+            },
+        );
         let steps = 10 * 4usize.pow(k as u32);
         let t = run(&mesh, &faces, t0, t_end / steps as f64, steps);
         let err = mesh
@@ -243,7 +255,7 @@ fn freezing_splat_conserves_energy_through_its_faces() {
         .iter()
         .map(|(e, side)| match side {
             Side::Axis => Face::Insulated,
-            Side::Surface if mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0 => Face::Convective {
+            Side::Surface if on_bottom(&mesh, e) => Face::Convective {
                 alpha_W_m2K: 1e6,
                 ambient_K: 1200.0,
             },
@@ -311,20 +323,13 @@ fn pure_material_freezes_on_a_cold_face_at_the_neumann_rate() {
         let size = depth / per_depth;
         let radius = 2.0 * size;
         let mesh = cylinder(radius, 8.0 * depth, size);
-        let faces: Vec<Face> = mesh
-            .boundary
-            .iter()
-            .map(|(e, _)| {
-                if mesh.x[e[0]][1] == 0.0 && mesh.x[e[2]][1] == 0.0 {
-                    Face::Convective {
-                        alpha_W_m2K: 1e10,
-                        ambient_K: t_wall,
-                    }
-                } else {
-                    Face::Insulated
-                }
-            })
-            .collect();
+        let faces = bottom_face_only(
+            &mesh,
+            Face::Convective {
+                alpha_W_m2K: 1e10,
+                ambient_K: t_wall,
+            },
+        );
         let steps = 20 * 4usize.pow(k as u32);
         let mut state = Thermal::from_temperatures(&m, &vec![t_init; mesh.x.len()]);
         let mass = masses(&mesh, &m);

@@ -3,6 +3,7 @@
 //! the r-z section.
 
 use crate::vtk::Frame;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -200,20 +201,22 @@ pub fn write_chart(c: &Chart, base: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn draw_mesh<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
+/// Micrometres per metre: the section charts' unit.
+const UM: f64 = 1e6;
+
+/// The r-z axes (µm) of a section chart over the frame's extent, drawn with their labels.
+fn section_axes<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
     f: &Frame,
     title: &str,
-) -> Result<(), String>
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, String>
 where
     DB::ErrorType: 'static,
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let um = 1e6;
-    let rmax = f.nodes_m.iter().map(|p| p[0]).fold(0.0, f64::max) * um;
-    let zmax = f.nodes_m.iter().map(|p| p[1]).fold(0.0, f64::max) * um;
-    let mut chart = ChartBuilder::on(&root)
+    let rmax = f.nodes_m.iter().map(|p| p[0]).fold(0.0, f64::max) * UM;
+    let zmax = f.nodes_m.iter().map(|p| p[1]).fold(0.0, f64::max) * UM;
+    let mut chart = ChartBuilder::on(area)
         .caption(title, (FONT, 20))
         .margin(12)
         .x_label_area_size(44)
@@ -229,7 +232,21 @@ where
         .axis_desc_style((FONT, 16))
         .draw()
         .map_err(e)?;
-    let p = |i: usize| (f.nodes_m[i][0] * um, f.nodes_m[i][1] * um);
+    Ok(chart)
+}
+
+fn draw_mesh<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    f: &Frame,
+    title: &str,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = section_axes(&root, f, title)?;
+    let p = |i: usize| (f.nodes_m[i][0] * UM, f.nodes_m[i][1] * UM);
     // each element's three curved edges (corner, mid-edge node, corner)
     chart
         .draw_series(f.triangles_p2.iter().flat_map(|t| {
@@ -323,30 +340,12 @@ where
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (plot, bar) = root.split_horizontally(880);
-    let um = 1e6;
-    let rmax = f.nodes_m.iter().map(|p| p[0]).fold(0.0, f64::max) * um;
-    let zmax = f.nodes_m.iter().map(|p| p[1]).fold(0.0, f64::max) * um;
     let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let span = (hi - lo).max(1e-300);
-    let mut chart = ChartBuilder::on(&plot)
-        .caption(title, (FONT, 20))
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(56)
-        .build_cartesian_2d(0.0..rmax * 1.03, 0.0..zmax * 1.08)
-        .map_err(e)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("r (µm)")
-        .y_desc("z (µm)")
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(e)?;
-    let p = |i: usize| (f.nodes_m[i][0] * um, f.nodes_m[i][1] * um);
+    let mut chart = section_axes(&plot, f, title)?;
+    let p = |i: usize| (f.nodes_m[i][0] * UM, f.nodes_m[i][1] * UM);
     // each P2 triangle as its four corner/mid-node sub-triangles, filled by their mean value
     // (grey where undefined)
     let sub = |t: &[usize; 6]| {
