@@ -69,6 +69,9 @@ pub struct Trajectory {
     pub impact_velocity_m_s: f64,
 }
 
+/// Largest path offset accepted (m).
+pub const MAX_OFFSET_M: f64 = 0.1;
+
 const RK4_STEP_S: f64 = 1e-6;
 const RECORD_EVERY: usize = 2;
 
@@ -129,6 +132,14 @@ impl Jet {
     /// Gaussian radius b(x) (m).
     pub fn width_m(&self, x: f64) -> f64 {
         self.nozzle_radius_m + self.spreading_rate * x
+    }
+
+    /// The jet's edge for path searches (m): twice the Gaussian radius at the stand-off,
+    /// 2 b(L). Since b grows with x, a path this far out sees at most e^{-4} ≈ 1.8 % of the
+    /// axis's excess temperature T_c(x) − T_a everywhere along the flight. Capped at the largest
+    /// accepted offset, [`MAX_OFFSET_M`].
+    pub fn edge_offset_m(&self) -> f64 {
+        (2.0 * self.width_m(self.standoff_m)).min(MAX_OFFSET_M)
     }
 
     /// Axis temperature T_c(x) (K).

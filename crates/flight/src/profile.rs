@@ -16,6 +16,13 @@ pub const PROFILE_SCHEMA: &str = "splat.flight-profile/1";
 pub struct Profile {
     pub schema: String,
     pub diameter_m: f64,
+    /// Distance of the jet path from the axis (m); absent for a given gas history.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<f64>,
+    /// How the offset was found, when it was searched for a target melted fraction
+    /// (`--target-melted-fraction`, module [`crate::inverse`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inverse: Option<crate::inverse::InverseSearch>,
     /// Time at the end of the run (impact for a jet, last history time otherwise) (s).
     pub time_s: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -25,8 +32,17 @@ pub struct Profile {
     pub liquid_fraction: Vec<f64>,
     /// Volume fraction above the solidus (the paper's "melted"), 0..1.
     pub melted_fraction: f64,
-    /// Liquid-fraction-weighted volume fraction (latent heat taken up), 0..1.
+    /// Volume fraction above the liquidus (fully liquid), 0..1.
+    #[serde(default)]
+    pub volume_fraction_above_liquidus: f64,
+    /// Volume fraction between solidus and liquidus (mushy): `melted_fraction` minus the above.
+    #[serde(default)]
+    pub mushy_volume_fraction: f64,
+    /// Liquid-fraction-weighted volume fraction (latent heat taken up / the whole particle's), 0..1.
     pub liquid_volume_fraction: f64,
+    /// Latent heat taken up (J): `liquid_volume_fraction` × m q_L.
+    #[serde(default)]
+    pub latent_heat_taken_up_J: f64,
     pub mean_temperature_K: f64,
     pub surface_temperature_K: f64,
     pub max_surface_temperature_K: f64,

@@ -83,6 +83,9 @@ pub struct Case {
     pub model: FlightModel,
     /// Relative error the `auto` model choice may accept.
     pub tolerance: f64,
+    /// Inverse flight ([`crate::inverse`]): find the jet path offset at which the particle
+    /// arrives with this melted fraction (the jet's `offset_m` is then ignored).
+    pub target_melted_fraction: Option<f64>,
 }
 
 impl Case {
@@ -98,6 +101,7 @@ impl Case {
             gas,
             model: FlightModel::Auto,
             tolerance: 0.01,
+            target_melted_fraction: None,
         }
     }
 
@@ -123,13 +127,25 @@ impl Case {
         self.method.check_material(&self.material, source)?;
         if let Gas::Jet { jet, offset_m } = &self.gas {
             jet.validate(source)?;
-            check_range(source, "offset_m", *offset_m, 0.0, 0.1)?;
+            check_range(source, "offset_m", *offset_m, 0.0, crate::jet::MAX_OFFSET_M)?;
+        }
+        if let Some(a) = self.target_melted_fraction {
+            check_range(source, "target_melted_fraction", a, 0.0, 1.0)?;
+            if !matches!(self.gas, Gas::Jet { .. }) {
+                return Err(Error::field(
+                    source,
+                    "target_melted_fraction",
+                    a,
+                    "only with a jet (the search moves the path's offset), not with a history",
+                ));
+            }
         }
         Ok(())
     }
 }
 
-/// Runs one case; `inputs` is recorded as provenance.
+/// Runs one case; `inputs` is recorded as provenance. With a target melted fraction, the path
+/// offset is searched first ([`crate::inverse`]) and the profile at the offset found returned.
 pub fn run_case(
     case: &Case,
     table: &PlasmaTable,
@@ -137,6 +153,53 @@ pub fn run_case(
     inputs: serde_json::Value,
 ) -> Result<Profile> {
     case.validate("input")?;
+    let (Some(target), Gas::Jet { jet, .. }) = (case.target_melted_fraction, &case.gas) else {
+        return run_fixed(case, table, command, inputs);
+    };
+    let at_offset = |r: f64| {
+        let mut c = case.clone();
+        c.gas = Gas::Jet { jet: *jet, offset_m: r };
+        c.target_melted_fraction = None;
+        let p = run_fixed(&c, table, command, inputs.clone())?;
+        Ok((p.melted_fraction, p))
+    };
+    let tolerance = crate::inverse::MELTED_FRACTION_TOLERANCE;
+    match crate::inverse::find_offset(target, tolerance, jet.edge_offset_m(), at_offset)? {
+        Ok((mut profile, _, search)) => {
+            profile.inverse = Some(search);
+            Ok(profile)
+        }
+        Err(crate::inverse::InverseFailure::Unreachable { reachable }) => Err(Error::field(
+            "input",
+            "target_melted_fraction",
+            target,
+            format!(
+                "a melted fraction this jet can give the particle: [{:.4}, {:.4}] (from its edge, offset {:.4} m, to its axis), within {tolerance}",
+                reachable[0], reachable[1], jet.edge_offset_m()
+            ),
+        )),
+        Err(crate::inverse::InverseFailure::Jump { at_m, melted }) => Err(Error::Numerics {
+            message: format!(
+                "inverse flight: the melted fraction jumps from {:.4} to {:.4} between offsets {:.9} and {:.9} m, over the target {target} (no path gives it within {tolerance})",
+                melted[0], melted[1], at_m[0], at_m[1]
+            ),
+        }),
+        Err(crate::inverse::InverseFailure::NoConvergence { bracket_m }) => Err(Error::Numerics {
+            message: format!(
+                "inverse flight: no offset within {tolerance} of the target {target} after {} runs (bracket [{:.9}, {:.9}] m)",
+                crate::inverse::MAX_ITERATIONS, bracket_m[0], bracket_m[1]
+            ),
+        }),
+    }
+}
+
+/// Runs one case at its given gas (history, or jet path at its offset).
+fn run_fixed(
+    case: &Case,
+    table: &PlasmaTable,
+    command: &[String],
+    inputs: serde_json::Value,
+) -> Result<Profile> {
     let m = &case.material;
     let (history, impact_velocity, knudsen) = match &case.gas {
         Gas::History(h) => (h.clone(), None, true),
@@ -244,15 +307,25 @@ pub fn run_case(
         }
     };
     let mass = m.density_kg_m3 * std::f64::consts::PI / 6.0 * case.diameter_m.powi(3);
+    let melted_fraction = sol.melted_fraction(m);
+    let above_liquidus = sol.volume_fraction_above_liquidus(m);
     Ok(Profile {
         schema: PROFILE_SCHEMA.into(),
         diameter_m: case.diameter_m,
+        offset_m: match &case.gas {
+            Gas::Jet { offset_m, .. } => Some(*offset_m),
+            Gas::History(_) => None,
+        },
+        inverse: None,
         time_s: sol.time_s,
         impact_velocity_m_s: impact_velocity,
         radius_m: sol.grid.r.clone(),
         liquid_fraction: sol.liquid_fraction(m),
-        melted_fraction: sol.melted_fraction(m),
+        melted_fraction,
+        volume_fraction_above_liquidus: above_liquidus,
+        mushy_volume_fraction: (melted_fraction - above_liquidus).max(0.0),
         liquid_volume_fraction: sol.liquid_volume_fraction(m),
+        latent_heat_taken_up_J: sol.liquid_volume_fraction(m) * mass * m.latent_heat_J_kg,
         mean_temperature_K: sol.mean_temperature_K(),
         surface_temperature_K: sol.surface_temperature_K(),
         max_surface_temperature_K: sol.max_surface_temperature_K,
@@ -330,6 +403,9 @@ pub struct Scene {
     pub history: Option<String>,
     pub jet: Option<PathOr<Jet>>,
     pub offset_m: Option<OneOrMany>,
+    /// Inverse flight: search the offset at which the particle arrives with this melted
+    /// fraction (instead of `offset_m`).
+    pub target_melted_fraction: Option<f64>,
     /// The paper's reference values for this case (not used by the run; kept in the output).
     pub reference: Option<serde_json::Value>,
 }
@@ -420,6 +496,7 @@ pub struct Overrides {
     /// `auto`, `lumped` or `conduction-1d`.
     pub model: Option<String>,
     pub tolerance: Option<f64>,
+    pub target_melted_fraction: Option<f64>,
 }
 
 /// The particles of a scene (every diameter × every offset), with the flags' overrides, each
@@ -494,6 +571,29 @@ pub fn build_cases(
             .map(|d| d.values())
             .unwrap_or(vec![case.diameter_m])
     };
+    // the offset or the target: a flag overrides the scene's either; both at one level is an
+    // error
+    if o.target_melted_fraction.is_some() && !o.offset_m.is_empty() {
+        return Err(Error::field(
+            "--target-melted-fraction",
+            "target_melted_fraction",
+            o.target_melted_fraction.unwrap(),
+            "either --target-melted-fraction or --offset-m, not both",
+        ));
+    }
+    if scene.target_melted_fraction.is_some() && scene.offset_m.is_some() {
+        return Err(Error::field(
+            scene_path.map_or("scene".into(), |p| p.display().to_string()),
+            "target_melted_fraction",
+            scene.target_melted_fraction.unwrap(),
+            "either target_melted_fraction or offset_m in a scene, not both",
+        ));
+    }
+    case.target_melted_fraction = if o.offset_m.is_empty() {
+        o.target_melted_fraction.or(scene.target_melted_fraction)
+    } else {
+        None
+    };
     let history_path = o
         .history
         .clone()
@@ -519,6 +619,8 @@ pub fn build_cases(
         };
         let offsets = if !o.offset_m.is_empty() {
             o.offset_m.clone()
+        } else if case.target_melted_fraction.is_some() {
+            vec![0.0] // searched from the axis
         } else {
             scene
                 .offset_m
@@ -554,6 +656,7 @@ pub fn build_cases(
                 "settings": c.settings,
                 "model": c.model,
                 "tolerance": c.tolerance,
+                "target_melted_fraction": c.target_melted_fraction,
                 "reference": scene.reference,
             }));
             cases.push(c);

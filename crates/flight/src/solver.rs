@@ -641,6 +641,14 @@ impl Solution {
             .volume_fraction_above(&self.temperature_K, m.solidus_K)
     }
 
+    /// Volume fraction above the liquidus: fully liquid (piecewise-linear T(r); 0 for a pure
+    /// material, whose melt sits at T_S = T_L until it is all liquid: its state is then in
+    /// [`Solution::liquid_volume_fraction`]).
+    pub fn volume_fraction_above_liquidus(&self, m: &Material) -> f64 {
+        self.grid
+            .volume_fraction_above(&self.temperature_K, m.liquidus_K)
+    }
+
     /// Liquid-fraction-weighted volume fraction (latent heat taken up / total latent heat).
     pub fn liquid_volume_fraction(&self, m: &Material) -> f64 {
         let f = self.liquid_fraction(m);

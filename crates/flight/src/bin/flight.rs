@@ -39,6 +39,10 @@ struct Cli {
     /// Distance of the path from the jet axis (m); a comma list runs several particles.
     #[arg(long = "offset-m", value_delimiter = ',', allow_hyphen_values = true)]
     offset_m: Vec<f64>,
+    /// Inverse flight: search the path offset (between the jet's axis and its edge) at which the
+    /// particle arrives with this melted fraction (volume above the solidus), to within 0.005.
+    #[arg(long = "target-melted-fraction", conflicts_with_all = ["offset_m", "history"])]
+    target_melted_fraction: Option<f64>,
     /// Material JSON; default the paper's zirconia (Table I).
     #[arg(long)]
     material: Option<PathBuf>,
@@ -124,6 +128,7 @@ fn real_main(cli: Cli) -> Result<(), Error> {
         theta: cli.theta,
         model: cli.model.clone(),
         tolerance: cli.tolerance,
+        target_melted_fraction: cli.target_melted_fraction,
     };
     let (cases, inputs) = build_cases(cli.scene.as_deref(), &overrides)?;
     if let (Some(path), Some(case)) = (&cli.write_history, cases.first()) {
