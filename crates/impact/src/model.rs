@@ -5,7 +5,25 @@
 //! (exponentially in T) to the solid value `μ_solid` at the solidus and stays there below it
 //! (Section 3, Fig. 2 bottom): `μ = μ_L (μ_solid/μ_L)^s`, `s = (T_L − T)/(T_L − T_S)` clamped to
 //! [0, 1]. The size of the rise, μ_solid/μ_L, is a modelling choice (the thermal issue shows ξ is
-//! insensitive to it).
+//! insensitive to it). This is the `paper` mushy law ([`MushyViscosity::Paper`], the default).
+//!
+//! The `krieger-dougherty` mushy law ([`MushyViscosity::KriegerDougherty`]) treats the mushy
+//! band as a suspension of crystals in the melt, with the solid volume fraction φ_s = 1 − f_l
+//! taken from the enthalpy law (the liquid fraction of `flight::Material`, linear in T across
+//! the band):
+//!
+//! ```text
+//! μ = min( μ_L(T) (1 − φ_s/φ_m)^(−[η] φ_m),  μ_solid )      φ_s < φ_m
+//!   = μ_solid                                              φ_s ≥ φ_m (and below the solidus)
+//! ```
+//!
+//! after Krieger & Dougherty, Trans. Soc. Rheol. 3 (1959) 137-152, eq. (8) (their form for a
+//! suspension of rigid spheres), with [η] = 2.5, Einstein's intrinsic viscosity of spheres
+//! (Ann. Phys. 19 (1906) 289), and φ_m = 0.64, the random close packing of equal spheres (Scott
+//! & Kilgour, J. Phys. D 2 (1969) 863). μ_L(T) is eq. (37) at the local temperature. A mushy
+//! shell with φ_s = 0.5 is then 10× its melt (0.5 Pa s), where the paper's law makes it 150×
+//! (7 Pa s); the suspension law is the one that mushy-alloy rheology measures (e.g. Flemings,
+//! Metall. Trans. A 22 (1991) 957, for semi-solid metals below the coherency fraction).
 
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +41,8 @@ pub struct Physics {
     pub liquidus_K: f64,
     /// Viscosity of solid material (Pa s).
     pub solid_viscosity_Pa_s: f64,
+    /// How the viscosity rises through the mushy band.
+    pub mushy_viscosity: MushyViscosity,
     /// Tangential condition at the substrate (eq. (21)-(22)).
     pub wall: Wall,
     /// Lamella-sheet criterion (`solver::detect_sheet`): film thickness (m) below which the
@@ -41,6 +61,68 @@ pub struct Physics {
     /// A conducting substrate under the contact resistance R_c = 1/α_c
     /// (`crate::substrate`); None: the heat sink α_c (T − T_∞).
     pub substrate: Option<crate::substrate::SubstrateMaterial>,
+}
+
+/// The viscosity law between the liquidus and the solidus (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MushyViscosity {
+    /// Eq. (37) at the liquidus, rising exponentially in T to μ_solid at the solidus.
+    Paper,
+    /// A suspension of crystals, solid fraction from the enthalpy (Krieger & Dougherty 1959).
+    KriegerDougherty {
+        /// φ_m: the solid fraction at which the suspension locks ([`KD_MAX_PACKING`]).
+        max_packing_fraction: f64,
+        /// [η]: the intrinsic viscosity of the crystals ([`KD_INTRINSIC_VISCOSITY`]).
+        intrinsic_viscosity: f64,
+    },
+}
+
+/// φ_m of the Krieger–Dougherty law: random close packing of equal spheres (Scott & Kilgour 1969).
+pub const KD_MAX_PACKING: f64 = 0.64;
+/// [η] of the Krieger–Dougherty law: Einstein's value for rigid spheres (1906).
+pub const KD_INTRINSIC_VISCOSITY: f64 = 2.5;
+
+impl MushyViscosity {
+    /// `paper` or `krieger-dougherty` (with the default φ_m and [η]).
+    pub fn parse(s: &str) -> Result<MushyViscosity, String> {
+        match s {
+            "paper" => Ok(MushyViscosity::Paper),
+            "krieger-dougherty" => Ok(MushyViscosity::KriegerDougherty {
+                max_packing_fraction: KD_MAX_PACKING,
+                intrinsic_viscosity: KD_INTRINSIC_VISCOSITY,
+            }),
+            _ => Err(format!("`{s}`: accepted \"paper\" or \"krieger-dougherty\"")),
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            MushyViscosity::Paper => "paper",
+            MushyViscosity::KriegerDougherty { .. } => "krieger-dougherty",
+        }
+    }
+
+    /// Where the law comes from (the result line's `mushy_viscosity.source`).
+    pub fn source(&self) -> &'static str {
+        match self {
+            MushyViscosity::Paper => "Bertagnolli et al. 1997, Section 3: exponential rise from eq. (37) at the liquidus to the solid viscosity at the solidus",
+            MushyViscosity::KriegerDougherty { .. } => "Krieger & Dougherty, Trans. Soc. Rheol. 3 (1959) 137, with the solid fraction from the enthalpy, capped at the solid viscosity",
+        }
+    }
+}
+
+/// The Krieger–Dougherty relative viscosity (1 − φ_s/φ_m)^(−[η] φ_m), infinite from φ_m on.
+pub fn krieger_dougherty_relative_viscosity(
+    solid_fraction: f64,
+    max_packing_fraction: f64,
+    intrinsic_viscosity: f64,
+) -> f64 {
+    let free = 1.0 - solid_fraction.max(0.0) / max_packing_fraction;
+    if free <= 0.0 {
+        return f64::INFINITY;
+    }
+    free.powf(-intrinsic_viscosity * max_packing_fraction)
 }
 
 /// Tangential condition where the melt touches the substrate.
@@ -91,6 +173,7 @@ impl Default for Physics {
             solidus_K: 2880.0,
             liquidus_K: 2980.0,
             solid_viscosity_Pa_s: 1e3,
+            mushy_viscosity: MushyViscosity::Paper,
             wall: Wall::NoSlip,
             sheet_thickness_m: 100e-9,
             sheet_aspect: 10.0,
@@ -115,16 +198,38 @@ impl Physics {
         }
     }
 
-    /// Viscosity μ(T) (Pa s), eq. (37) with the smooth rise below the liquidus.
+    /// The melt's viscosity, eq. (37): μ_L(T) = A exp(B/T) (Pa s; A in mPa s).
+    pub fn melt_viscosity_Pa_s(&self, t_k: f64) -> f64 {
+        1e-3 * self.viscosity_A_mPa_s * (self.viscosity_B_K / t_k).exp()
+    }
+
+    /// Viscosity μ(T) (Pa s): eq. (37) above the liquidus, the mushy law between liquidus and
+    /// solidus, μ_solid below.
     pub fn viscosity_Pa_s(&self, t_k: f64) -> f64 {
-        let liquid = |t: f64| 1e-3 * self.viscosity_A_mPa_s * (self.viscosity_B_K / t).exp();
         if t_k >= self.liquidus_K {
-            return liquid(t_k);
+            return self.melt_viscosity_Pa_s(t_k);
         }
-        let mu_l = liquid(self.liquidus_K);
-        let width = (self.liquidus_K - self.solidus_K).max(1e-9);
-        let s = ((self.liquidus_K - t_k) / width).clamp(0.0, 1.0);
-        mu_l * (self.solid_viscosity_Pa_s / mu_l).max(1.0).powf(s)
+        match self.mushy_viscosity {
+            MushyViscosity::Paper => {
+                let mu_l = self.melt_viscosity_Pa_s(self.liquidus_K);
+                let width = (self.liquidus_K - self.solidus_K).max(1e-9);
+                let s = ((self.liquidus_K - t_k) / width).clamp(0.0, 1.0);
+                mu_l * (self.solid_viscosity_Pa_s / mu_l).max(1.0).powf(s)
+            }
+            MushyViscosity::KriegerDougherty {
+                max_packing_fraction,
+                intrinsic_viscosity,
+            } => {
+                let mu_l = self.melt_viscosity_Pa_s(t_k);
+                let solid = 1.0 - self.material().liquid_fraction_of_temperature(t_k);
+                let rel = krieger_dougherty_relative_viscosity(
+                    solid,
+                    max_packing_fraction,
+                    intrinsic_viscosity,
+                );
+                (mu_l * rel).min(self.solid_viscosity_Pa_s.max(mu_l))
+            }
+        }
     }
 }
 
@@ -183,6 +288,51 @@ mod tests {
         let part = decoupled_xi(1000.0, 0.36, PAPER_M).xi;
         assert!((part / full - 0.36f64.powf(0.4)).abs() < 1e-12);
         assert!(!decoupled_xi(50.0, 0.5, PAPER_M).valid);
+    }
+
+    fn kd() -> Physics {
+        Physics {
+            mushy_viscosity: MushyViscosity::parse("krieger-dougherty").unwrap(),
+            ..Physics::default()
+        }
+    }
+
+    /// The suspension law alone at its limits: no crystals (φ_s → 0, at the liquidus) is the
+    /// melt, eq. (37); φ_s → φ_m reaches the cap, the solid viscosity, and stays there to the
+    /// solidus and below; between, the Krieger–Dougherty power (1 − φ/φ_m)^(−[η]φ_m) and
+    /// Einstein's dilute limit 1 + [η]φ.
+    #[test]
+    fn krieger_dougherty_is_the_melt_without_crystals_and_the_cap_at_maximum_packing() {
+        let p = kd();
+        let (t_l, t_s) = (p.liquidus_K, p.solidus_K);
+        // φ_s → 0 from inside the band is μ_L(T_L), continuous with the melt
+        let just_below = p.viscosity_Pa_s(t_l - 1e-9);
+        assert!((just_below / p.melt_viscosity_Pa_s(t_l) - 1.0).abs() < 1e-9);
+        // dilute limit: relative viscosity 1 + [η] φ to first order
+        let phi = 1e-4;
+        let rel = krieger_dougherty_relative_viscosity(phi, KD_MAX_PACKING, KD_INTRINSIC_VISCOSITY);
+        assert!((rel - (1.0 + KD_INTRINSIC_VISCOSITY * phi)).abs() < 1e-7, "{rel}");
+        // φ_s = φ_m: T = T_L − φ_m (T_L − T_S), and everything colder, is μ_solid
+        let t_lock = t_l - KD_MAX_PACKING * (t_l - t_s);
+        for t in [t_lock, t_lock - 1.0, t_s + 1.0, t_s, 2000.0] {
+            assert_eq!(p.viscosity_Pa_s(t), p.solid_viscosity_Pa_s, "T = {t}");
+        }
+        // approaching φ_m the law grows without bound until the cap takes over
+        assert!(p.viscosity_Pa_s(t_lock + 1e-3) <= p.solid_viscosity_Pa_s);
+        assert!(p.viscosity_Pa_s(t_lock + 1.0) > 10.0 * p.viscosity_Pa_s(t_l - 1.0));
+        // monotone through the band
+        let mut last = 0.0;
+        for k in 0..=100 {
+            let mu = p.viscosity_Pa_s(t_l - k as f64 * (t_l - t_s) / 100.0);
+            assert!(mu >= last);
+            last = mu;
+        }
+        // half solid: 10× the melt, where the paper's law gives ~150×
+        let half = t_l - 0.5 * (t_l - t_s);
+        let r_kd = p.viscosity_Pa_s(half) / p.melt_viscosity_Pa_s(half);
+        assert!((r_kd - (1.0 - 0.5 / 0.64f64).powf(-1.6)).abs() < 1e-9 && (10.0..12.0).contains(&r_kd));
+        let r_paper = Physics::default().viscosity_Pa_s(half) / p.melt_viscosity_Pa_s(t_l);
+        assert!((100.0..200.0).contains(&r_paper), "{r_paper}");
     }
 
     #[test]

@@ -47,6 +47,10 @@ pub struct Settings {
     pub viscosity_A_mPa_s: f64,
     /// Viscosity reached at the solidus (Pa s): the top of the rise between T_L and T_S.
     pub solid_viscosity_Pa_s: f64,
+    /// The viscosity law of the mushy band: `"paper"` (default: exponential in T from eq. (37)
+    /// at the liquidus to `solid_viscosity_Pa_s` at the solidus) or `"krieger-dougherty"` (a
+    /// suspension of crystals, solid fraction from the enthalpy; `model::MushyViscosity`).
+    pub mushy_viscosity: String,
     pub surface_tension_N_m: f64,
     pub mesh_size_over_d: Option<f64>,
     pub max_steps: Option<usize>,
@@ -81,6 +85,7 @@ impl Default for Settings {
             friction: Wall::NoSlip,
             viscosity_A_mPa_s: 9.70,
             solid_viscosity_Pa_s: 1e3,
+            mushy_viscosity: "paper".into(),
             surface_tension_N_m: 0.5,
             mesh_size_over_d: None,
             max_steps: None,
@@ -205,6 +210,8 @@ impl Settings {
         check("gas_temperature_K", self.gas_temperature_K, 200.0, 20000.0)?;
         check("viscosity_A_mPa_s", self.viscosity_A_mPa_s, 1e-3, 1e3)?;
         check("solid_viscosity_Pa_s", self.solid_viscosity_Pa_s, 1e-2, 1e6)?;
+        crate::model::MushyViscosity::parse(&self.mushy_viscosity)
+            .map_err(|e| format!("field `mushy_viscosity` (--mushy-viscosity) = {e}"))?;
         check("surface_tension_N_m", self.surface_tension_N_m, 0.0, 10.0)?;
         if let Some(h) = self.mesh_size_over_d {
             check("mesh_size_over_d", h, 1e-3, 0.25)?;
@@ -238,6 +245,8 @@ impl Settings {
             wall: self.friction,
             viscosity_A_mPa_s: self.viscosity_A_mPa_s,
             solid_viscosity_Pa_s: self.solid_viscosity_Pa_s,
+            mushy_viscosity: crate::model::MushyViscosity::parse(&self.mushy_viscosity)
+                .expect("validated"),
             surface_tension_N_m: self.surface_tension_N_m,
             alpha_c_W_m2K: self.alpha_c_W_m2K,
             substrate_temperature_K: self.substrate_temperature_K,

@@ -12,6 +12,22 @@
 //! for a whole sphere standing on its pole (a = R, c = √6 R); the aspect c/a is 1 for a
 //! hemisphere, below 1 for a flattened core.
 //!
+//! Bulk spreading degree ξ_bulk: the diameter of the coaxial cylinder r ≤ ρ_q that holds the
+//! fraction q = [`BULK_VOLUME_FRACTION`] of the splat's volume, over d:
+//!
+//! ```text
+//! ξ_bulk = 2 ρ_q / d,    V(ρ_q) = π ∮ min(r, ρ_q)² dz = q V      (the meridian's P2 outline)
+//! ```
+//!
+//! The paper's ξ = 2 max r / d is set by a single node: for a stiff particle (a solid core under
+//! a mushy shell) it is the tip of a film a few tenths of a µm thick squeezed out along the
+//! substrate, which carries < 1 % of the volume and whose reach changes by 10-20 % with the mesh
+//! and with round-off-sized input changes (README, "Stiff particles"). ξ_bulk is an integral of
+//! the volume distribution: it converges with the mesh like the volume does, and is moved by such
+//! a film only through the film's volume. For a flat splat of uniform thickness ξ_bulk = √q ξ
+//! (0.995 ξ); a sphere gives 2ρ_q/d = √(1 − (1 − q)^{2/3}) = 0.977, a hemisphere of the same
+//! volume 2^{1/3} · 0.977 = 1.231.
+//!
 //! Fragmentation flag (Section 4.3: the 36 % melted particle's outer-rim jet "can be
 //! interpreted as an indication for fragmentation"): flagged when a sheet was found, i.e. a
 //! film of the splat thinner than the rupture thickness h over more than `sheet_aspect`·h,
@@ -21,6 +37,66 @@
 
 use crate::solver::{nodal_masses, Droplet, Sheet};
 use serde::Serialize;
+
+/// q of ξ_bulk: the volume fraction the bulk footprint holds. 1 % left out is above the
+/// film volumes of the stiff particles (0.2-0.8 %, `data/studies/impact-table4.csv`) and costs a
+/// flat splat 0.5 % of its ξ.
+pub const BULK_VOLUME_FRACTION: f64 = 0.99;
+
+/// Volume (m³) of the droplet within the cylinder r ≤ ρ: slicing the meridian at each z, the
+/// revolved volume π ∮ r² dz of a counter-clockwise contour becomes π ∮ f(r) dz for any f with
+/// f(0) = 0, here f = min(r, ρ)², which clips every slice at ρ. Each quadratic boundary edge is
+/// integrated by 3-point Gauss on [`CLIP_SUBINTERVALS`] pieces (the kink of the min inside an
+/// edge costs the rule its exactness; 16 pieces leave < 1e-6 of the volume, unit test).
+pub fn volume_within_radius_m3(d: &Droplet, rho_m: f64) -> f64 {
+    let o = d.mesh.outline();
+    let n = o.points.len();
+    let g = [
+        (-0.774_596_669_241_483_4, 5.0 / 9.0),
+        (0.0, 8.0 / 9.0),
+        (0.774_596_669_241_483_4, 5.0 / 9.0),
+    ];
+    let mut v = 0.0;
+    for i in 0..n {
+        let (a, m, b) = (o.points[i], o.midpoints[i], o.points[(i + 1) % n]);
+        for k in 0..CLIP_SUBINTERVALS {
+            let (lo, hi) = (
+                -1.0 + 2.0 * k as f64 / CLIP_SUBINTERVALS as f64,
+                -1.0 + 2.0 * (k + 1) as f64 / CLIP_SUBINTERVALS as f64,
+            );
+            for (x, w) in g {
+                let xi = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x;
+                let sh = [0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)];
+                let dsh = [xi - 0.5, -2.0 * xi, xi + 0.5];
+                let r = sh[0] * a[0] + sh[1] * m[0] + sh[2] * b[0];
+                let dz = dsh[0] * a[1] + dsh[1] * m[1] + dsh[2] * b[1];
+                let rc = r.min(rho_m);
+                v += w * 0.5 * (hi - lo) * rc * rc * dz;
+            }
+        }
+    }
+    std::f64::consts::PI * v
+}
+
+/// Gauss pieces per boundary edge of [`volume_within_radius_m3`].
+pub const CLIP_SUBINTERVALS: usize = 16;
+
+/// ξ_bulk = 2 ρ_q / d (module doc): ρ_q from V(ρ_q) = q V(∞) by bisection on the monotone
+/// [`volume_within_radius_m3`], to 1e-9 of the splat's radius.
+pub fn bulk_spreading(d: &Droplet, diameter: f64, q: f64) -> f64 {
+    let r_max = d.mesh.x.iter().map(|p| p[0]).fold(0.0, f64::max);
+    let total = volume_within_radius_m3(d, 2.0 * r_max);
+    let (mut lo, mut hi) = (0.0, r_max);
+    while hi - lo > 1e-9 * r_max {
+        let mid = 0.5 * (lo + hi);
+        if volume_within_radius_m3(d, mid) < q * total {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo + hi) / diameter
+}
 
 /// Shape of the unmelted core at the end of the run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -135,6 +211,43 @@ pub fn fragmentation(sheet: Option<&Sheet>) -> Fragmentation {
 mod tests {
     use super::*;
     use crate::solver::{initial_droplet, Numerics};
+
+    /// ξ_bulk of the resting sphere against its closed form √(1 − (1 − q)^{2/3}) (module doc),
+    /// on meshes d/8, d/16, d/32: the error of the P2 outline falls at order ≥ 2.5 over the 4×
+    /// span (observed printed) and is below 1e-5 at the default d/24. The clipped volume at
+    /// ρ ≥ R is the whole volume to 1e-6 (the Gauss pieces at the kink).
+    #[test]
+    fn bulk_footprint_of_a_sphere_is_the_closed_form_and_converges() {
+        let (d_m, rho) = (20e-6, 5550.0);
+        let q = BULK_VOLUME_FRACTION;
+        let exact = (1.0 - (1.0 - q).powf(2.0 / 3.0)).sqrt();
+        let errors: Vec<f64> = [8.0, 16.0, 32.0]
+            .iter()
+            .map(|n| {
+                let num = Numerics {
+                    mesh_size_over_d: 1.0 / n,
+                    ..Numerics::default()
+                };
+                let d = initial_droplet(d_m, 100.0, &|_, _| 3000.0, rho, &num).unwrap();
+                (bulk_spreading(&d, d_m, q) - exact).abs() / exact
+            })
+            .collect();
+        let order = (errors[0] / errors[2]).log2() / 2.0;
+        eprintln!("bulk footprint errors {errors:?}, order over d/8-d/32 {order:.2}");
+        assert!(order >= 2.5, "{errors:?}: order {order}");
+        let num = Numerics::default();
+        let d = initial_droplet(d_m, 100.0, &|_, _| 3000.0, rho, &num).unwrap();
+        assert!((bulk_spreading(&d, d_m, q) / exact - 1.0).abs() < 1e-5);
+        let whole = crate::solver::volume(&d.mesh);
+        for f in [1.0, 1.5] {
+            let v = volume_within_radius_m3(&d, f * 0.5 * d_m);
+            assert!((v / whole - 1.0).abs() < 1e-6, "{f}: {v} {whole}");
+        }
+        // half the radius: the cylinder through the sphere, V = (4/3)πR³ (1 − (3/4)^{3/2})
+        let r = 0.5 * d_m;
+        let cyl = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * (1.0 - 0.75f64.powf(1.5));
+        assert!((volume_within_radius_m3(&d, 0.5 * r) / cyl - 1.0).abs() < 1e-4);
+    }
 
     /// A sphere whose inner half radius is marked unmelted: V_c/V = 1/8, extent r = R/2 and
     /// z = 1.5 R (the top of the inner sphere), moment semi-axes a = R/2 and c = √6 R/2 (a

@@ -304,6 +304,9 @@ pub struct Outcome {
     pub droplet: Droplet,
     pub xi: f64,
     pub xi_contact: f64,
+    /// Diameter of the cylinder holding 99 % of the volume over d, at the end of spreading
+    /// (`shape::bulk_spreading`): the measure that converges for stiff particles.
+    pub xi_bulk: f64,
     pub t_spread_s: f64,
     pub xi_history: Vec<[f64; 2]>,
     /// Kinetic energy (J) at the start of every iteration of the spreading loop, [t (s), E_k]:
@@ -1264,8 +1267,11 @@ impl HeatBudget {
 pub struct Solidification {
     /// Volume fraction below the solidus at impact.
     pub initial_solid_fraction: f64,
-    /// First time the solid fraction grew by 10⁻³ of the volume (t_ss of Table III).
+    /// First time the solid fraction grew by 10⁻³ of the volume (the mass-based t_ss).
     pub t_solid_start_s: Option<f64>,
+    /// First time a node molten at impact fell below the solidus: the paper's t_ss, "the
+    /// instant of first appearance of solidification" (Table III).
+    pub t_first_node_solid_s: Option<f64>,
     /// Time at which the whole splat is below the solidus (t_es).
     pub t_solid_end_s: Option<f64>,
     /// Steps of the heat-only phase after the end of spreading.
@@ -1405,6 +1411,9 @@ fn solidify(
                 {
                     out.t_solid_start_s = Some(d.t);
                 }
+                if out.t_first_node_solid_s.is_none() {
+                    out.t_first_node_solid_s = first_node_solidified_s(d);
+                }
                 tau = (tau * (num.heat_dT_K / change.max(1e-9)).clamp(0.5, 1.5))
                     .min(num.heat_dt_max_s);
             }
@@ -1416,6 +1425,16 @@ fn solidify(
             }
         }
     }
+}
+
+/// The earliest solidification time of the droplet's nodes (None while none has solidified):
+/// checked after every step, so the first crossing is caught before a remesh can drop its node.
+fn first_node_solidified_s(d: &Droplet) -> Option<f64> {
+    d.solidified_s
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite())
+        .reduce(f64::min)
 }
 
 /// Runs the impact to the end of spreading. With `frames` > 0, about that many snapshots are
@@ -1646,6 +1665,9 @@ fn run_recording(
                 {
                     solidification.t_solid_start_s = Some(d.t);
                 }
+                if thermal && solidification.t_first_node_solid_s.is_none() {
+                    solidification.t_first_node_solid_s = first_node_solidified_s(&d);
+                }
                 if num.sheet == SheetAction::Detach {
                     if let Some(found) = detect_sheet(&d, diameter, phys, true) {
                         sheet.get_or_insert(found);
@@ -1717,6 +1739,8 @@ fn run_recording(
     }
     let spread_end_t = d.t;
     let (xi, xi_contact) = spreading(&d, diameter);
+    let xi_bulk =
+        crate::shape::bulk_spreading(&d, diameter, crate::shape::BULK_VOLUME_FRACTION);
     if thermal && !(sheet.is_some() && num.sheet == SheetAction::Stop) && attached_sheet.is_none() {
         let tau_last = history
             .len()
@@ -1774,6 +1798,7 @@ fn run_recording(
         warnings,
         xi,
         xi_contact,
+        xi_bulk,
         t_spread_s: spread_end_t,
         heat: thermal.then_some(heat_budget),
         solidification: thermal.then_some(solidification),

@@ -181,6 +181,12 @@ fn bad_scene_files_are_refused_naming_file_and_key() {
         r#"{"schema": "splat.impact-scene/1", "uniform_temperature_K": 3400, "velocity_m_s": 1e6}"#,
     );
     assert_refused(&["--scene", &range], "", "velocity_m_s");
+    let law = write(
+        "law.json",
+        r#"{"schema": "splat.impact-scene/1", "uniform_temperature_K": 3400, "mushy_viscosity": "stiff"}"#,
+    );
+    assert_refused(&["--scene", &law], "", "mushy_viscosity");
+    assert_refused(&["--scene", &law], "", "krieger-dougherty");
     // a flag overriding the scene is checked too
     let good = write(
         "good.json",

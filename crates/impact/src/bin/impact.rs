@@ -78,6 +78,11 @@ struct Cli {
     /// eq. (37) to it between the liquidus and the solidus.
     #[arg(long = "solid-viscosity-Pa-s")]
     solid_viscosity: Option<f64>,
+    /// Viscosity law of the mushy band: `paper` [default] (exponential in T from eq. (37) at
+    /// the liquidus to the solid viscosity at the solidus) or `krieger-dougherty` (a suspension
+    /// of crystals, solid fraction from the enthalpy, capped at the solid viscosity).
+    #[arg(long = "mushy-viscosity", value_parser = ["paper", "krieger-dougherty"])]
+    mushy_viscosity: Option<String>,
     /// Surface tension (N/m) [default 0.5].
     #[arg(long = "surface-tension-N-m", allow_hyphen_values = true)]
     surface_tension: Option<f64>,
@@ -136,6 +141,9 @@ fn settings(cli: &Cli) -> Settings {
     s.viscosity_A_mPa_s = cli.viscosity_a.unwrap_or(s.viscosity_A_mPa_s);
     s.surface_tension_N_m = cli.surface_tension.unwrap_or(s.surface_tension_N_m);
     s.solid_viscosity_Pa_s = cli.solid_viscosity.unwrap_or(s.solid_viscosity_Pa_s);
+    if let Some(v) = &cli.mushy_viscosity {
+        s.mushy_viscosity = v.clone();
+    }
     if cli.mesh_size_over_d.is_some() {
         s.mesh_size_over_d = cli.mesh_size_over_d;
     }

@@ -1,0 +1,116 @@
+//! # A stiff, partly mushy particle: its bulk footprint ξ_bulk is reproducible, its ξ = 2 max r/d is not
+//!
+//! Source: the issue's reproducibility requirement for the Table IV particles (Section 4.3):
+//! over the default mesh, d/20, d/28 and impact speeds ×(1 ± 0.005), ξ stays within ±3 % of the
+//! mean of those runs.
+//! Case: the 7 mm flight particle (40 µm zirconia, 13,000 K jet, 7 mm off the axis: melted
+//! fraction 0.358, all of it mushy; Table I data), thermal impact at the reference conditions
+//! (Table II), the paper's mushy law and the Krieger–Dougherty law. Spreading only: the run is
+//! stopped at the end of spreading (t_solid_max_s = 0), the freezing of the heat-only phase
+//! does not move the footprint.
+//! Why ξ_bulk: the solid core and the stiff mushy shell barely deform; a film a few tenths of a
+//! µm thick is squeezed out along the substrate, and its tip, which sets 2 max r/d, reached
+//! 1.04-1.24 d over these five runs (data/studies/impact-table4.csv). The footprint of 99 % of
+//! the volume (`impact::shape::bulk_spreading`) is an integral of the volume distribution and
+//! moves by 0.2 %.
+//! Status: FAILS today, so it is ignored in the test command (`cargo test --release -p impact
+//! --test stiff_particle_bulk_spreading_is_reproducible -- --ignored --nocapture`, ~5 min on
+//! two free cores). Measured (session 6): paper law ξ_bulk 0.987 / 0.984 / 0.984 / 1.445 /
+//! 0.983 (d/24, d/20, d/28, V×0.995, V×1.005): the V×0.995 run spreads to ξ 1.62; the
+//! Krieger–Dougherty law stops 4 of 5 runs at ~7.5 ns with the ill-conditioning guard (forward
+//! error 1.6e-6 > 1e-6: the locked shell at 10³ Pa s against a melt of 0.05-0.5 Pa s). The
+//! issue (12, item 4) stays open until both pass.
+//! Asserted: every run spreads; ξ_bulk of each within ±3 % of the mean (the issue's band; the
+//! measured spread, printed, is ~0.2 %); ξ_bulk ≥ 0.97 (a resting sphere gives 0.977: the
+//! particle cannot have a smaller footprint than its own) and below the hemisphere 1.231 (it does
+//! not flow like a liquid).
+
+use flight::run::{run_case, Case, Gas};
+use impact::model::{MushyViscosity, Physics};
+use impact::particle::Particle;
+use impact::shape::{bulk_spreading, BULK_VOLUME_FRACTION};
+use impact::solver::{initial_droplet, run, Numerics};
+
+fn seven_mm_particle() -> Particle {
+    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
+    let case = Case::reference(Gas::Jet { jet, offset_m: 0.007 });
+    let table = flight::plasma::PlasmaTable::ar_h2();
+    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    assert!((p.melted_fraction - 0.358).abs() < 0.005, "{}", p.melted_fraction);
+    Particle::from_profile(&p, None, None, "7 mm profile").unwrap()
+}
+
+fn bulk_xi(p: &Particle, law: MushyViscosity, mesh_over_d: f64, speed_factor: f64) -> (f64, f64) {
+    let phys = Physics {
+        mushy_viscosity: law,
+        ..Physics::default()
+    };
+    let num = Numerics {
+        mesh_size_over_d: mesh_over_d,
+        t_solid_max_s: 0.0,
+        ..Numerics::default()
+    };
+    let d0 = initial_droplet(
+        p.diameter,
+        p.velocity * speed_factor,
+        &|r, z| p.temperature_at(r.hypot(z)),
+        phys.density_kg_m3,
+        &num,
+    )
+    .unwrap();
+    let o = run(d0, p.diameter, &phys, &num, None, 0).unwrap_or_else(|f| panic!("{}", f.message));
+    assert!(!o.stopped_by_sheet);
+    // the outcome's own value, and the same measure taken again from its final droplet
+    let again = bulk_spreading(&o.droplet, p.diameter, BULK_VOLUME_FRACTION);
+    assert!((again - o.xi_bulk).abs() < 1e-9, "{again} {}", o.xi_bulk);
+    (o.xi_bulk, o.xi)
+}
+
+fn assert_reproducible(law: MushyViscosity) {
+    let p = seven_mm_particle();
+    let variants = [
+        (1.0 / 24.0, 1.0),
+        (1.0 / 20.0, 1.0),
+        (1.0 / 28.0, 1.0),
+        (1.0 / 24.0, 0.995),
+        (1.0 / 24.0, 1.005),
+    ];
+    let runs: Vec<(f64, f64)> = std::thread::scope(|s| {
+        let handles: Vec<_> = variants
+            .iter()
+            .map(|&(h, f)| {
+                let p = &p;
+                s.spawn(move || bulk_xi(p, law, h, f))
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let mean = runs.iter().map(|r| r.0).sum::<f64>() / runs.len() as f64;
+    let spread = runs
+        .iter()
+        .map(|r| (r.0 / mean - 1.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "{}: xi_bulk {:?} (mean {mean:.4}, spread ±{:.2} %); xi = 2 max r/d {:?}",
+        law.name(),
+        runs.iter().map(|r| r.0).collect::<Vec<_>>(),
+        100.0 * spread,
+        runs.iter().map(|r| r.1).collect::<Vec<_>>()
+    );
+    assert!(spread <= 0.03, "{runs:?}");
+    for (bulk, _) in &runs {
+        assert!((0.97..1.231).contains(bulk), "{runs:?}");
+    }
+}
+
+#[test]
+#[ignore = "fails today (issue 12, item 4): one of five paper-law runs spreads to 1.45, the Krieger-Dougherty runs stop ill-conditioned"]
+fn seven_mm_particle_under_the_paper_law() {
+    assert_reproducible(MushyViscosity::Paper);
+}
+
+#[test]
+#[ignore = "fails today (issue 12, item 4): the ill-conditioning guard stops 4 of 5 runs"]
+fn seven_mm_particle_under_the_krieger_dougherty_law() {
+    assert_reproducible(MushyViscosity::parse("krieger-dougherty").unwrap());
+}
