@@ -18,7 +18,7 @@ BIN = os.environ.get("IMPACT_BIN", os.path.join(ROOT, "target", "release", "impa
 ISOTHERMAL = "--isothermal" in sys.argv
 CASES = [1, 2, 3, 4, 5, 6, 10] if ISOTHERMAL else [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 COLUMNS = ["n", "d_um", "V_m_s", "T0_K", "A_mPa_s", "Re", "status", "xi", "xi_paper", "xi_rel_diff",
-           "t_spread_us", "t_s_paper_us", "t_ss_us", "t_ss_paper_us", "t_es_us", "t_es_paper_us",
+           "t_spread_us", "t_s_paper_us", "t_ss_first_node_us", "t_ss_us", "t_ss_paper_us", "t_es_us", "t_es_paper_us",
            "volume_rel_error", "energy_closure", "heat_closure", "steps", "remeshes", "min_angle_deg", "max_solve_error_estimate", "warnings", "wall_s", "note"]
 
 
@@ -46,6 +46,9 @@ def run(n):
         "xi_rel_diff": (xi / xi_paper - 1) if xi and xi_paper else None,
         "t_spread_us": doc["t_spread_s"] * 1e6 if doc.get("t_spread_s") else None,
         "t_s_paper_us": ref.get("t_s_us"),
+        # the paper's t_ss ("instant of first appearance of solidification": the first node below
+        # the solidus) beside the mass-based one (the solid mass grew by 1e-3 of the droplet's)
+        "t_ss_first_node_us": doc["t_first_node_solid_s"] * 1e6 if doc.get("t_first_node_solid_s") else None,
         "t_ss_us": doc["t_solid_start_s"] * 1e6 if doc.get("t_solid_start_s") else None,
         "t_ss_paper_us": ref.get("t_ss_us"),
         "t_es_us": doc["t_solid_end_s"] * 1e6 if doc.get("t_solid_end_s") else None,

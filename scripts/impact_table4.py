@@ -22,8 +22,9 @@ Usage (from the repository root, after `cargo build --release`):
   scripts/impact_table4.py --quick [DIR]     # default variant only (~5 min)
   scripts/impact_table4.py --sensitivity OUT # two-layer sensitivity to core / shell temperature
                                              # and the solid viscosity (~3 min)
-  scripts/impact_table4.py --rim-jet OUT     # the 36 % particles' outer rim: Coulomb friction
-                                             # 0-0.4 (Table II) under both laws, shell 3400/3800 K
+  scripts/impact_table4.py --rim-jet OUT     # the 36 % particles' outer rim: two-layer under
+                                             # Coulomb c_f 0 / 0.2 / 0.4 (Table II) and a 3800 K
+                                             # shell; inverse flight at c_f 0.2, both laws (~5 min)
 """
 import json, os, statistics, subprocess, sys
 
@@ -169,16 +170,13 @@ def main():
         return
     if "--rim-jet" in argv:
         out = [a for a in argv if not a.startswith("--")][0]
-        jobs = []
-        for row, paper_a, fs, isc in ROWS:
-            if paper_a != 0.36 or row == "flight 7 mm":
-                continue
-            for law in LAWS:
-                for cf in ("0", "0.1", "0.2", "0.4"):
-                    jobs.append((row, paper_a, fs, isc, law, f"c_f {cf}", ["--friction", cf]))
-                if isc:
-                    jobs.append((row, paper_a, fs, isc, law, "shell 3800 K c_f 0.2",
-                                 ["--friction", "0.2", "--uniform-temperature-K", "3800"]))
+        # the two-layer 36 % particle over Table II's friction range and a hotter shell (paper
+        # law), and the inverse-flight 36 % particle at the paper's c_f = 0.2 under both laws
+        two = next(r for r in ROWS if r[0] == "two-layer 0.36")
+        inv = next(r for r in ROWS if r[0] == "flight-inverse 0.36")
+        jobs = [two + ("paper", f"c_f {cf}", ["--friction", cf]) for cf in ("0", "0.2", "0.4")]
+        jobs.append(two + ("paper", "shell 3800 K, c_f 0.2", ["--friction", "0.2", "--uniform-temperature-K", "3800"]))
+        jobs += [inv + (law, "c_f 0.2", ["--friction", "0.2"]) for law in LAWS]
         write_table(table_lines(RUN_COLUMNS, run_pairwise(rim_jet_job, jobs)), out)
         return
     quick = "--quick" in argv

@@ -3,19 +3,9 @@
 //! Goal: every refusal of the list (missing column, negative diameter, solidus above
 //! liquidus, non-monotone times, NaN, unknown scene key) stops the binary before any output line.
 
-use std::process::Command;
 
-fn flight(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_flight"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::flight_binary as flight;
 
 fn temp_file(name: &str, text: &str) -> String {
     let dir = std::env::temp_dir().join(format!("flight-cli-{}", std::process::id()));
@@ -101,7 +91,7 @@ fn apparent_capacity_refuses_a_pure_material() {
 #[test]
 fn a_reader_that_closes_early_ends_the_run_cleanly() {
     // `flight --offset-m ... | head -1`: the broken pipe must not panic.
-    let mut child = Command::new("sh")
+    let mut child = std::process::Command::new("sh")
         .arg("-c")
         .arg(format!(
             "{} --offset-m 0,0.0035,0.007 --cells 10 | head -c 10 >/dev/null",

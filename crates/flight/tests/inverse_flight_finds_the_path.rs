@@ -9,20 +9,9 @@
 //! 1 on the axis to 0 at its edge; a 100 µm particle reaches only 0.67 on the axis.
 
 use flight::profile::Profile;
-use std::process::Command;
 
-fn flight(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_flight"))
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::flight_binary as flight;
 
 fn profiles(args: &[&str]) -> Vec<Profile> {
     let (code, out, err) = flight(args);

@@ -1536,7 +1536,15 @@ fn run_recording(
         kinetic_history.push([d.t, ke]);
         if steps >= num.max_steps || d.t > num.t_max_s {
             let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
-            return Err(fail(format!("spreading did not end within the step budget, {} steps / {:.2e} s (t = {:.3e} s, kinetic energy {:.2e} of the initial, ξ = {:.3}); the fastest node moves at {:.1} times the impact speed and the smallest edge is {:.1e} of the diameter: an unresolved fast thin feature (a contact-line jet at low viscosity, beyond the solver's verified Re ≤ {:.0})", num.max_steps, num.t_max_s, d.t, ke / ke0, spreading(&d, diameter).0, vmax / speed0.max(1e-12), d.mesh.min_edge() / diameter, crate::reduced::FEM_MAX_REYNOLDS), &d));
+            let ratio = vmax / speed0.max(1e-12);
+            let defaults = Numerics::default();
+            let cause = if num.max_steps < defaults.max_steps && steps >= num.max_steps {
+                // a budget set below the default is the user's: name it, do not diagnose
+                format!("the budget max_steps = {} (--max-steps) was set below the default {} and ran out while the splat was still spreading; raise it (the fastest node moves at {ratio:.1} times the impact speed, the smallest edge is {:.1e} of the diameter)", num.max_steps, defaults.max_steps, d.mesh.min_edge() / diameter)
+            } else {
+                format!("the fastest node moves at {ratio:.1} times the impact speed and the smallest edge is {:.1e} of the diameter: an unresolved fast thin feature (a contact-line jet at low viscosity, beyond the solver's verified Re ≤ {:.0})", d.mesh.min_edge() / diameter, crate::reduced::FEM_MAX_REYNOLDS)
+            };
+            return Err(fail(format!("spreading did not end within the step budget, {} steps / {:.2e} s (t = {:.3e} s, kinetic energy {:.2e} of the initial, ξ = {:.3}); {cause}", num.max_steps, num.t_max_s, d.t, ke / ke0, spreading(&d, diameter).0), &d));
         }
         if d.t >= next_frame {
             out_frames.push(d.clone());

@@ -242,10 +242,12 @@ fn low_viscosity_crawl_stops_at_the_step_budget_with_its_diagnostic() {
         ..num
     };
     let f = failure(run_isothermal(&budget, &phys));
+    // a budget below the default is named as the cause (the default budget's stop adds the
+    // contact-line-jet reading, `verified Re`); the evidence of the crawl is in the message
     assert!(
         f.message.contains("step budget")
-            && f.message.contains("times the impact speed")
-            && f.message.contains("verified Re"),
+            && f.message.contains("max_steps = 300")
+            && f.message.contains("times the impact speed"),
         "{}",
         f.message
     );

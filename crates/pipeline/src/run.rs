@@ -473,7 +473,8 @@ fn write_impact_views(
 }
 
 /// The default study on embedded defaults: the three particles of Table IV through both stages
-/// (40 µm zirconia in the 13,000 K jet on the axis, 3.5 mm and 7 mm off it), the paper's
+/// (40 µm zirconia in the 13,000 K jet on the axis, 3.5 mm and 7 mm off it), the 83 % and 36 %
+/// particles on the paths searched for them (inverse flight) under both mushy laws, the paper's
 /// two-layer structure of its 83 % and 36 % particles (impact only), and the reference
 /// impact n = 1 of Table III (uniform 3400 K, 20 µm, 180 m/s). `mesh_size_over_d` overrides the
 /// impact's initial mesh size (tests use a coarse one).
@@ -504,6 +505,29 @@ pub fn default_study(mesh_size_over_d: Option<f64>) -> Result<Vec<Scene>, Failur
             impact: impact.clone(),
             reference: Some(serde_json::json!({"source": "Bertagnolli et al. 1997, Table IV", "melted_fraction": melted, "xi": xi})),
         });
+    }
+    // the paper's choice of path: the offset searched for its 83 % and 36 % melted particles
+    // (inverse flight), under the paper's mushy law and the suspension law
+    for (melted, xi) in [(0.83, 3.5), (0.36, 2.7)] {
+        for law in ["paper", "krieger-dougherty"] {
+            let mut case = Case::reference(Gas::Jet {
+                jet: jet.clone(),
+                offset_m: 0.0,
+            });
+            case.target_melted_fraction = Some(melted);
+            let inputs = serde_json::json!({"jet": "embedded ar-h2-13000K", "target_melted_fraction": melted, "diameter_m": case.diameter_m});
+            let suffix = if law == "paper" { "" } else { "-kd" };
+            scenes.push(Scene {
+                name: format!("table4-inverse-{melted:.2}{suffix}"),
+                description: Some(format!("40 µm zirconia in the 13,000 K jet on the path that gives {melted} melted (inverse flight), mushy law {law} (Table IV)")),
+                flight: Some((case, inputs)),
+                impact: Settings {
+                    mushy_viscosity: law.into(),
+                    ..impact.clone()
+                },
+                reference: Some(serde_json::json!({"source": "Bertagnolli et al. 1997, Table IV", "melted_fraction": melted, "xi": xi})),
+            });
+        }
     }
     // the paper's structure of those particles without the flight stage (Fig. 15): a molten
     // shell at T_0 over a solid core (scenes data/scenes/impact-table4-two-layer-*.json)

@@ -94,7 +94,7 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
 }
 
 #[test]
-fn default_study_writes_summaries_vtk_and_charts_for_six_scenes() {
+fn default_study_writes_summaries_vtk_and_charts_for_ten_scenes() {
     let dir = scratch("default-study");
     std::fs::create_dir_all(&dir).unwrap();
     let out = pipeline(&["--quiet", "--mesh-size-over-d", "0.0625"], &dir);
@@ -113,12 +113,25 @@ fn default_study_writes_summaries_vtk_and_charts_for_six_scenes() {
         ("table4-axis", true),
         ("table4-offset-3.5mm", true),
         ("table4-offset-7mm", true),
+        ("table4-inverse-0.83", true),
+        ("table4-inverse-0.83-kd", true),
+        ("table4-inverse-0.36", true),
+        ("table4-inverse-0.36-kd", true),
         ("table4-two-layer-0.83", false),
         ("table4-two-layer-0.36", false),
         ("table3-n1", false),
     ] {
         assert!(stdout.contains(name), "table lacks {name}:\n{stdout}");
         let s = check_scene_dir(&dir.join("splat-out").join(name), name, flight);
+        if name.starts_with("table4-inverse") {
+            // the path was searched: the flight line reports it, within the 0.005
+            let target = if name.contains("0.83") { 0.83 } else { 0.36 };
+            let found = s["flight"]["melted_fraction"].as_f64().unwrap();
+            assert!((found - target).abs() <= 0.005, "{name}: {found}");
+            assert!(s["flight"]["inverse"]["iterations"].as_u64().is_some());
+            let law = if name.ends_with("-kd") { "krieger-dougherty" } else { "paper" };
+            assert_eq!(s["impact"]["mushy_viscosity"]["law"], law, "{name}");
+        }
         if name.starts_with("table4-two-layer") || name == "table4-offset-7mm" {
             assert!(is_png(
                 &dir.join("splat-out").join(name).join("unmelted-core.png")

@@ -147,11 +147,13 @@ fn main() {
             });
             let mut code = 0;
             println!(
-                "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {}",
+                "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {}",
                 "scene",
                 "melted",
+                "liquid",
                 "paper",
                 "xi",
+                "xi_bulk",
                 "paper",
                 "eq. (40)",
                 "t_s (us)",
@@ -170,12 +172,19 @@ fn main() {
                         let us = |v: &serde_json::Value| {
                             v.as_f64().map_or("-".into(), |t| format!("{:.3}", t * 1e6))
                         };
+                        let liquid = if s["flight"].is_null() {
+                            &s["impact"]["model_reason"]["regime"]["liquid_fraction"]
+                        } else {
+                            &s["flight"]["volume_fraction_above_liquidus"]
+                        };
                         println!(
-                            "{:<22} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {} / {}",
+                            "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {} / {}",
                             scene.name,
                             cell(melted, 3),
+                            cell(liquid, 3),
                             cell(&s["reference"]["melted_fraction"], 2),
                             cell(&s["impact"]["xi"], 3),
+                            cell(&s["impact"]["xi_bulk"], 3),
                             cell(&s["reference"]["xi"], 2),
                             cell(&s["impact"]["decoupled_model"]["xi"], 2),
                             us(&s["impact"]["t_spread_s"]),
@@ -188,7 +197,7 @@ fn main() {
                         }
                     }
                     Err(e) => {
-                        println!("{:<22} failed: {}", scene.name, e.message);
+                        println!("{:<24} failed: {}", scene.name, e.message);
                         code = code.max(e.code);
                     }
                 }
