@@ -348,18 +348,38 @@ pub fn regenerate(
     pocket_height_m: f64,
     detach: Option<(f64, f64)>,
 ) -> Result<(Mesh, Regenerated), MeshError> {
-    let mut outline = resample_outline(mesh, is_corner, size);
-    let mut done = Regenerated::default();
-    if let Some((thickness, length)) = detach {
-        let v_mesh = outline.revolved_volume();
-        let cut = detach_sheet(&mut outline, thickness, length);
-        // the cut's share of the target: the same fraction of it as of the current outline
-        done.detached_m3 = cut / v_mesh * volume_m3;
+    // a resampled outline whose straight segments cross (a film thinner than the spacing, its
+    // surface curving down to the substrate at the contact line) is resampled at half the
+    // spacing, up to `OUTLINE_RETRIES` times, before the remesh fails
+    let mut refine = 1.0;
+    loop {
+        let finer = |r: f64, z: f64| refine * size(r, z);
+        let mut outline = resample_outline(mesh, is_corner, &finer);
+        let mut done = Regenerated::default();
+        if let Some((thickness, length)) = detach {
+            let v_mesh = outline.revolved_volume();
+            let cut = detach_sheet(&mut outline, thickness, length);
+            // the cut's share of the target: the same fraction of it as of the current outline
+            done.detached_m3 = cut / v_mesh * volume_m3;
+        }
+        done.pockets_closed = close_pockets(&mut outline, pocket_height_m);
+        keep_volume(&mut outline, volume_m3 - done.detached_m3);
+        match Mesh::from_outline(&outline, h) {
+            Ok(m) => return Ok((m, done)),
+            Err(e) if e.0.contains("intersects itself") && refine > 0.5f64.powi(OUTLINE_RETRIES) => {
+                refine *= 0.5;
+            }
+            Err(e) => return Err(e),
+        }
     }
-    done.pockets_closed = close_pockets(&mut outline, pocket_height_m);
-    keep_volume(&mut outline, volume_m3 - done.detached_m3);
-    Ok((Mesh::from_outline(&outline, h)?, done))
 }
+
+/// Times a self-intersecting resampled outline is resampled at half the spacing before the
+/// remesh fails. The Table IV study (`data/studies/impact-table4.csv`) ran with it; it did not
+/// remove the crossing of the six stiff-particle runs that failed there (the squeezed film at the
+/// contact line, whose old outline may itself cross); whether it rescued any other run is not
+/// recorded. The failures keep their last good state (exit 3).
+pub const OUTLINE_RETRIES: i32 = 2;
 
 /// Whether an outline point lies on the substrate z = 0 (to 10⁻⁹ of the outline's extent).
 fn substrate_test(outline: &Outline) -> impl Fn([f64; 2]) -> bool {
