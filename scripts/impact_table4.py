@@ -20,6 +20,8 @@ Usage (from the repository root, after `cargo build --release`):
   scripts/impact_table4.py [DIR]             # default data/studies: impact-table4.csv (every run)
                                              # and impact-table4-summary.csv (~25 min, 2 cores)
   scripts/impact_table4.py --quick [DIR]     # default variant only (~5 min)
+  scripts/impact_table4.py --rows "flight 7 mm,flight-inverse 0.36" [DIR]
+                                             # rerun these rows, replace them in DIR's tables
   scripts/impact_table4.py --sensitivity OUT # two-layer sensitivity to core / shell temperature
                                              # and the solid viscosity (~3 min)
   scripts/impact_table4.py --rim-jet OUT     # the 36 % particles' outer rim: two-layer under
@@ -175,11 +177,17 @@ def main():
         two = next(r for r in ROWS if r[0] == "two-layer 0.36")
         inv = next(r for r in ROWS if r[0] == "flight-inverse 0.36")
         jobs = [two + ("paper", f"c_f {cf}", ["--friction", cf]) for cf in ("0", "0.2", "0.4")]
-        jobs.append(two + ("paper", "shell 3800 K, c_f 0.2", ["--friction", "0.2", "--uniform-temperature-K", "3800"]))
+        jobs.append(two + ("paper", "shell 3800 K; c_f 0.2", ["--friction", "0.2", "--uniform-temperature-K", "3800"]))
         jobs += [inv + (law, "c_f 0.2", ["--friction", "0.2"]) for law in LAWS]
         write_table(table_lines(RUN_COLUMNS, run_pairwise(rim_jet_job, jobs)), out)
         return
     quick = "--quick" in argv
+    only = None
+    if "--rows" in argv:
+        # --rows "ROW,ROW": rerun these rows only and replace them in DIR's tables
+        k = argv.index("--rows")
+        only = argv[k + 1].split(",")
+        argv = argv[:k] + argv[k + 2:]
     rest = [a for a in argv if not a.startswith("--")]
     out_dir = rest[0] if rest else os.path.join(ROOT, "data", "studies")
     for _, _, fs, _ in ROWS:
@@ -187,9 +195,19 @@ def main():
             profile(fs)
     jobs = [(row, a, fs, isc, law, name, extra)
             for row, a, fs, isc in ROWS for law in LAWS
-            for name, extra in (VARIANTS[:1] if quick else VARIANTS)]
+            for name, extra in (VARIANTS[:1] if quick else VARIANTS)
+            if only is None or row in only]
     rows = run_pairwise(table4_job, jobs)
     suffix = "-quick" if quick else ""
+    if only is not None:
+        import csv
+        old = list(csv.DictReader(open(os.path.join(out_dir, f"impact-table4{suffix}.csv"))))
+        fresh = {(r["row"], r["law"], r["variant"]): r for r in rows}
+        rows = [fresh.get((r["row"], r["law"], r["variant"]), r) for r in old]
+        for r in rows:  # the kept rows come back as text: numbers again for the summary
+            for c in ("xi", "xi_bulk"):
+                r[c] = float(r[c]) if r[c] not in ("", None) and not isinstance(r[c], float) else (r[c] or None)
+            r["fragmentation"] = r["fragmentation"] in (True, "True")
     write_table(table_lines(RUN_COLUMNS, rows), os.path.join(out_dir, f"impact-table4{suffix}.csv"))
     write_table(table_lines(SUMMARY_COLUMNS, summary(rows)), os.path.join(out_dir, f"impact-table4-summary{suffix}.csv"))
 
