@@ -16,10 +16,11 @@
 //! Status: FAILS today, so it is ignored in the test command (`cargo test --release -p impact
 //! --test stiff_particle_bulk_spreading_is_reproducible -- --ignored --nocapture`, ~5 min on
 //! two free cores). Measured (session 6): paper law ξ_bulk 0.987 / 0.984 / 0.984 / 1.445 /
-//! 0.983 (d/24, d/20, d/28, V×0.995, V×1.005): the V×0.995 run spreads to ξ 1.62; the
-//! Krieger–Dougherty law stops 4 of 5 runs at ~7.5 ns with the ill-conditioning guard (forward
-//! error 1.6e-6 > 1e-6: the locked shell at 10³ Pa s against a melt of 0.05-0.5 Pa s). The
-//! issue (12, item 4) stays open until both pass.
+//! 0.983 (d/24, d/20, d/28, V×0.995, V×1.005): the V×0.995 run jets out along the substrate
+//! (ξ 1.62); the Krieger–Dougherty law stops 4 of 5 runs within ~12 ns, by a remesh failure (the
+//! free-surface edge at the contact line folds: its mid-node runs out along the substrate) or
+//! by the ill-conditioning guard (forward error 1.6e-6 > 1e-6). The issue (12, item 4) stays
+//! open until both pass (README, "Stiff particles").
 //! Asserted: every run spreads; ξ_bulk of each within ±3 % of the mean (the issue's band; the
 //! measured spread, printed, is ~0.2 %); ξ_bulk ≥ 0.97 (a resting sphere gives 0.977: the
 //! particle cannot have a smaller footprint than its own) and below the hemisphere 1.231 (it does
@@ -104,13 +105,13 @@ fn assert_reproducible(law: MushyViscosity) {
 }
 
 #[test]
-#[ignore = "fails today (issue 12, item 4): one of five paper-law runs spreads to 1.45, the Krieger-Dougherty runs stop ill-conditioned"]
+#[ignore = "fails today (issue 12, item 4): one of five paper-law runs (V x 0.995) jets out to xi_bulk 1.45"]
 fn seven_mm_particle_under_the_paper_law() {
     assert_reproducible(MushyViscosity::Paper);
 }
 
 #[test]
-#[ignore = "fails today (issue 12, item 4): the ill-conditioning guard stops 4 of 5 runs"]
+#[ignore = "fails today (issue 12, item 4): 4 of 5 runs stop (the contact-line edge folds, or the ill-conditioning guard)"]
 fn seven_mm_particle_under_the_krieger_dougherty_law() {
     assert_reproducible(MushyViscosity::parse("krieger-dougherty").unwrap());
 }
