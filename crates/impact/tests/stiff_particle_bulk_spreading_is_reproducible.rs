@@ -1,6 +1,6 @@
 //! # A stiff, partly mushy particle: its bulk footprint ξ_bulk is reproducible, its ξ = 2 max r/d is not
 //!
-//! Source: the issue's reproducibility requirement for the Table IV particles (Section 4.3):
+//! Source: the reproducibility requirement for the Table IV particles (Section 4.3):
 //! over the default mesh, d/20, d/28 and impact speeds ×(1 ± 0.005), ξ stays within ±3 % of the
 //! mean of those runs.
 //! Case: the 7 mm flight particle (40 µm zirconia, 13,000 K jet, 7 mm off the axis: melted
@@ -10,19 +10,19 @@
 //! does not move the footprint.
 //! Why ξ_bulk: the solid core and the stiff mushy shell barely deform; a film a few tenths of a
 //! µm thick is squeezed out along the substrate, and its tip, which sets 2 max r/d, reached
-//! 1.04-1.24 d over these five runs (data/studies/impact-table4.csv). The footprint of 99 % of
-//! the volume (`impact::shape::bulk_spreading`) is an integral of the volume distribution and
-//! moves by 0.2 %.
+//! 1.04-1.24 d over four of these runs (data/studies/impact-table4.csv). The footprint of 99 %
+//! of the volume (`impact::shape::bulk_spreading`) is an integral of the volume distribution and
+//! moves by 0.2 % over them.
 //! Status: FAILS today, so it is ignored in the test command (`cargo test --release -p impact
 //! --test stiff_particle_bulk_spreading_is_reproducible -- --ignored --nocapture`, ~5 min on
 //! two free cores). Measured (session 6): paper law ξ_bulk 0.987 / 0.984 / 0.984 / 1.445 /
 //! 0.983 (d/24, d/20, d/28, V×0.995, V×1.005): the V×0.995 run jets out along the substrate
 //! (ξ 1.62); the Krieger–Dougherty law stops 4 of 5 runs within ~12 ns, by a remesh failure (the
 //! free-surface edge at the contact line folds: its mid-node runs out along the substrate) or
-//! by the ill-conditioning guard (forward error 1.6e-6 > 1e-6). The issue (12, item 4) stays
-//! open until both pass (README, "Stiff particles").
-//! Asserted: every run spreads; ξ_bulk of each within ±3 % of the mean (the issue's band; the
-//! measured spread, printed, is ~0.2 %); ξ_bulk ≥ 0.97 (a resting sphere gives 0.977: the
+//! by the ill-conditioning guard (forward error 1.6e-6 > 1e-6). The tests stay ignored until
+//! both pass (README, "Stiff particles").
+//! Asserted: every run spreads; ξ_bulk of each within ±3 % of the mean (the required band; the
+//! four paper-law runs without the jet spread by 0.2 %); ξ_bulk ≥ 0.97 (a resting sphere gives 0.977: the
 //! particle cannot have a smaller footprint than its own) and below the hemisphere 1.231 (it does
 //! not flow like a liquid).
 
@@ -105,13 +105,13 @@ fn assert_reproducible(law: MushyViscosity) {
 }
 
 #[test]
-#[ignore = "fails today (issue 12, item 4): one of five paper-law runs (V x 0.995) jets out to xi_bulk 1.45"]
+#[ignore = "fails today (README, Stiff particles): one of five paper-law runs (V x 0.995) jets out to xi_bulk 1.45"]
 fn seven_mm_particle_under_the_paper_law() {
     assert_reproducible(MushyViscosity::Paper);
 }
 
 #[test]
-#[ignore = "fails today (issue 12, item 4): 4 of 5 runs stop (the contact-line edge folds, or the ill-conditioning guard)"]
+#[ignore = "fails today (README, Stiff particles): 4 of 5 runs stop (the contact-line edge folds, or the ill-conditioning guard)"]
 fn seven_mm_particle_under_the_krieger_dougherty_law() {
     assert_reproducible(MushyViscosity::parse("krieger-dougherty").unwrap());
 }
