@@ -156,8 +156,7 @@ mod tests {
     type Found = (f64, f64, InverseSearch);
 
     fn solve(target: f64, a: impl Fn(f64) -> f64) -> std::result::Result<Found, InverseFailure> {
-        find_offset::<f64, ()>(target, MELTED_FRACTION_TOLERANCE, 0.01, |r| Ok((a(r), r)))
-            .unwrap()
+        find_offset::<f64, ()>(target, MELTED_FRACTION_TOLERANCE, 0.01, |r| Ok((a(r), r))).unwrap()
     }
 
     /// A smooth decreasing A(r) (a Gaussian-like fall-off): the root to the tolerance, in fewer
@@ -170,7 +169,9 @@ mod tests {
             assert_eq!(run, r);
             assert!((a(r) - target).abs() <= MELTED_FRACTION_TOLERANCE);
             assert!(s.iterations <= 12, "{target}: {} runs", s.iterations);
-            assert!(s.bracket_melted_fraction[0] >= target && s.bracket_melted_fraction[1] <= target);
+            assert!(
+                s.bracket_melted_fraction[0] >= target && s.bracket_melted_fraction[1] <= target
+            );
         }
     }
 
@@ -204,11 +205,15 @@ mod tests {
         let a = |r: f64| 0.9 - 50.0 * r; // 0.9 on the axis, 0.4 at the edge
         assert_eq!(
             solve(0.95, a).unwrap_err(),
-            InverseFailure::Unreachable { reachable: [0.4, 0.9] }
+            InverseFailure::Unreachable {
+                reachable: [0.4, 0.9]
+            }
         );
         assert_eq!(
             solve(0.3, a).unwrap_err(),
-            InverseFailure::Unreachable { reachable: [0.4, 0.9] }
+            InverseFailure::Unreachable {
+                reachable: [0.4, 0.9]
+            }
         );
         assert_eq!(solve(0.903, a).unwrap().1, 0.0);
         assert_eq!(solve(0.398, a).unwrap().1, 0.01);

@@ -158,7 +158,10 @@ pub fn run_case(
     };
     let at_offset = |r: f64| {
         let mut c = case.clone();
-        c.gas = Gas::Jet { jet: *jet, offset_m: r };
+        c.gas = Gas::Jet {
+            jet: *jet,
+            offset_m: r,
+        };
         c.target_melted_fraction = None;
         let p = run_fixed(&c, table, command, inputs.clone())?;
         Ok((p.melted_fraction, p))

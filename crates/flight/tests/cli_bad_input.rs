@@ -3,7 +3,6 @@
 //! Goal: every refusal of the list (missing column, negative diameter, solidus above
 //! liquidus, non-monotone times, NaN, unknown scene key) stops the binary before any output line.
 
-
 mod common;
 use common::flight_binary as flight;
 

@@ -16,18 +16,31 @@ use common::flight_binary as flight;
 fn profiles(args: &[&str]) -> Vec<Profile> {
     let (code, out, err) = flight(args);
     assert_eq!(code, 0, "{args:?}: {err}");
-    out.lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+    out.lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
 }
 
 #[test]
 fn table4_scenes_find_the_83_and_36_percent_particles() {
     for (scene, target) in [("0.83", 0.83), ("0.36", 0.36)] {
-        let p = &profiles(&["--scene", &format!("data/scenes/flight-table4-{scene}.json")])[0];
+        let p = &profiles(&[
+            "--scene",
+            &format!("data/scenes/flight-table4-{scene}.json"),
+        ])[0];
         let s = p.inverse.as_ref().expect("the search is reported");
-        assert!((p.melted_fraction - target).abs() <= 0.005, "{scene}: {}", p.melted_fraction);
+        assert!(
+            (p.melted_fraction - target).abs() <= 0.005,
+            "{scene}: {}",
+            p.melted_fraction
+        );
         assert_eq!(s.found_melted_fraction, p.melted_fraction);
         let r = p.offset_m.expect("offset at top level");
-        assert!(s.bracket_m[0] <= r && r <= s.bracket_m[1], "{r} outside {:?}", s.bracket_m);
+        assert!(
+            s.bracket_m[0] <= r && r <= s.bracket_m[1],
+            "{r} outside {:?}",
+            s.bracket_m
+        );
         assert!(s.bracket_melted_fraction[0] >= target && s.bracket_melted_fraction[1] <= target);
         // regula falsi with a bisection guard: well below bisection's 22 runs from [0, 27 mm]
         assert!(s.iterations <= 16, "{scene}: {} runs", s.iterations);
@@ -57,7 +70,10 @@ fn an_unreachable_target_is_refused_naming_the_reachable_range() {
     let (code, out, err) = flight(&["--diameter-m", "100e-6", "--target-melted-fraction", "0.8"]);
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty());
-    assert!(err.contains("target_melted_fraction") && err.contains("[0.0000, 0.66"), "{err}");
+    assert!(
+        err.contains("target_melted_fraction") && err.contains("[0.0000, 0.66"),
+        "{err}"
+    );
     // the target with an offset, or with a history, is refused too
     let (code, _, err) = flight(&["--offset-m", "0.005", "--target-melted-fraction", "0.5"]);
     assert_eq!(code, 2, "{err}");

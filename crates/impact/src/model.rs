@@ -92,7 +92,9 @@ impl MushyViscosity {
                 max_packing_fraction: KD_MAX_PACKING,
                 intrinsic_viscosity: KD_INTRINSIC_VISCOSITY,
             }),
-            _ => Err(format!("`{s}`: accepted \"paper\" or \"krieger-dougherty\"")),
+            _ => Err(format!(
+                "`{s}`: accepted \"paper\" or \"krieger-dougherty\""
+            )),
         }
     }
 
@@ -311,7 +313,10 @@ mod tests {
         // dilute limit: relative viscosity 1 + [η] φ to first order
         let phi = 1e-4;
         let rel = krieger_dougherty_relative_viscosity(phi, KD_MAX_PACKING, KD_INTRINSIC_VISCOSITY);
-        assert!((rel - (1.0 + KD_INTRINSIC_VISCOSITY * phi)).abs() < 1e-7, "{rel}");
+        assert!(
+            (rel - (1.0 + KD_INTRINSIC_VISCOSITY * phi)).abs() < 1e-7,
+            "{rel}"
+        );
         // φ_s = φ_m: T = T_L − φ_m (T_L − T_S), and everything colder, is μ_solid
         let t_lock = t_l - KD_MAX_PACKING * (t_l - t_s);
         for t in [t_lock, t_lock - 1.0, t_s + 1.0, t_s, 2000.0] {
@@ -330,7 +335,9 @@ mod tests {
         // half solid: 10× the melt, where the paper's law gives ~150×
         let half = t_l - 0.5 * (t_l - t_s);
         let r_kd = p.viscosity_Pa_s(half) / p.melt_viscosity_Pa_s(half);
-        assert!((r_kd - (1.0 - 0.5 / 0.64f64).powf(-1.6)).abs() < 1e-9 && (10.0..12.0).contains(&r_kd));
+        assert!(
+            (r_kd - (1.0 - 0.5 / 0.64f64).powf(-1.6)).abs() < 1e-9 && (10.0..12.0).contains(&r_kd)
+        );
         let r_paper = Physics::default().viscosity_Pa_s(half) / p.melt_viscosity_Pa_s(t_l);
         assert!((100.0..200.0).contains(&r_paper), "{r_paper}");
     }

@@ -366,7 +366,9 @@ pub fn regenerate(
         keep_volume(&mut outline, volume_m3 - done.detached_m3);
         match Mesh::from_outline(&outline, h) {
             Ok(m) => return Ok((m, done)),
-            Err(e) if e.0.contains("intersects itself") && refine > 0.5f64.powi(OUTLINE_RETRIES) => {
+            Err(e)
+                if e.0.contains("intersects itself") && refine > 0.5f64.powi(OUTLINE_RETRIES) =>
+            {
                 refine *= 0.5;
             }
             Err(e) => return Err(e),

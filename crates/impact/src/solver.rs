@@ -1747,8 +1747,7 @@ fn run_recording(
     }
     let spread_end_t = d.t;
     let (xi, xi_contact) = spreading(&d, diameter);
-    let xi_bulk =
-        crate::shape::bulk_spreading(&d, diameter, crate::shape::BULK_VOLUME_FRACTION);
+    let xi_bulk = crate::shape::bulk_spreading(&d, diameter, crate::shape::BULK_VOLUME_FRACTION);
     if thermal && !(sheet.is_some() && num.sheet == SheetAction::Stop) && attached_sheet.is_none() {
         let tau_last = history
             .len()

@@ -158,7 +158,10 @@ fn unfinished_run_exits_3_with_the_last_good_state_and_no_xi() {
     assert!(line["failed"].as_str().unwrap().contains("20 steps"));
     assert!(line["last_good_t_s"].as_f64().unwrap() > 0.0);
     // the user's budget is named as the cause, not a contact-line jet
-    assert!(err.contains("--max-steps") && err.contains("raise it") && !err.contains("jet"), "{err}");
+    assert!(
+        err.contains("--max-steps") && err.contains("raise it") && !err.contains("jet"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -34,10 +34,17 @@ use impact::solver::{initial_droplet, run, Numerics};
 
 fn seven_mm_particle() -> Particle {
     let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
-    let case = Case::reference(Gas::Jet { jet, offset_m: 0.007 });
+    let case = Case::reference(Gas::Jet {
+        jet,
+        offset_m: 0.007,
+    });
     let table = flight::plasma::PlasmaTable::ar_h2();
     let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
-    assert!((p.melted_fraction - 0.358).abs() < 0.005, "{}", p.melted_fraction);
+    assert!(
+        (p.melted_fraction - 0.358).abs() < 0.005,
+        "{}",
+        p.melted_fraction
+    );
     Particle::from_profile(&p, None, None, "7 mm profile").unwrap()
 }
 

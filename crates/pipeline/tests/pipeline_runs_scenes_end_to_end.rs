@@ -129,7 +129,11 @@ fn default_study_writes_summaries_vtk_and_charts_for_ten_scenes() {
             let found = s["flight"]["melted_fraction"].as_f64().unwrap();
             assert!((found - target).abs() <= 0.005, "{name}: {found}");
             assert!(s["flight"]["inverse"]["iterations"].as_u64().is_some());
-            let law = if name.ends_with("-kd") { "krieger-dougherty" } else { "paper" };
+            let law = if name.ends_with("-kd") {
+                "krieger-dougherty"
+            } else {
+                "paper"
+            };
             assert_eq!(s["impact"]["mushy_viscosity"]["law"], law, "{name}");
         }
         if name.starts_with("table4-two-layer") || name == "table4-offset-7mm" {
