@@ -13,16 +13,17 @@
 //!
 //! by the Illinois variant of regula falsi (Dowell & Jarratt 1971), which keeps a bracket
 //! [r_lo, r_hi] with g(r_lo) ≥ 0 ≥ g(r_hi) and converges superlinearly where g is smooth. A(r)
-//! is steep where the particle's centre crosses the solidus; a step that does not shrink the
-//! bracket by at least half of [`MIN_BRACKET_SHRINK`] is replaced by bisection, so the cost is
-//! bounded by that of bisection. The search stops at |g| ≤ `tolerance` (default
+//! is steep where the particle's centre crosses the solidus; after the first step, a step that
+//! would keep more than [`MIN_BRACKET_SHRINK`] of the bracket is replaced by bisection, so the
+//! bracket shrinks by at least that factor per run and the search ends within
+//! 2 + ln(r_edge / [`MIN_BRACKET_M`]) / ln(1/[`MIN_BRACKET_SHRINK`]) runs (53 for the shipped
+//! jet's 27 mm edge). The search stops at |g| ≤ `tolerance` (default
 //! [`MELTED_FRACTION_TOLERANCE`]); a bracket narrower than [`MIN_BRACKET_M`] with |g| still
 //! larger means A jumps over the target, and the search fails naming the jump.
 
 use serde::{Deserialize, Serialize};
 
-/// |A_found − A*| the search stops at (the requirement; 0.005 of the volume is 1/7 of
-/// a cell of the default 40-cell grid at the 7 mm particle's solidus radius).
+/// |A_found − A*| the search stops at (the required accuracy of the melted fraction).
 pub const MELTED_FRACTION_TOLERANCE: f64 = 0.005;
 
 /// A bracket narrower than this (m) with the target still not met means A(r) jumps over the
@@ -33,7 +34,8 @@ pub const MIN_BRACKET_M: f64 = 1e-8;
 /// (one step of bisection halves it; Illinois may crawl along a steep one-sided bracket).
 pub const MIN_BRACKET_SHRINK: f64 = 0.75;
 
-/// Iterations before giving up (bisection from the edge bracket to 10 nm needs 21).
+/// Runs before giving up: above the bound of the module doc for edges up to the largest
+/// accepted offset, 0.1 m (2 + ln(1e7)/ln(4/3) = 58).
 pub const MAX_ITERATIONS: usize = 60;
 
 /// How the offset was found: the profile line's `inverse` object.
@@ -175,14 +177,18 @@ mod tests {
         }
     }
 
-    /// A steep step (the centre crossing the solidus over 1 µm): still found, by bisection's
-    /// bound.
+    /// A steep step (the centre crossing the solidus over 1 µm): still found, within the bound
+    /// the bisection guard gives (module doc: 2 + ln(0.01 m / 10 nm)/ln(4/3) = 50 runs for this
+    /// 1 cm edge). Observed 19; Illinois without the guard also takes 19 here: the guard bounds
+    /// the worst case, it does not speed this one up.
     #[test]
     fn steep_step_is_found_within_the_bisection_bound() {
         let a = |r: f64| 0.5 * (1.0 - ((r - 0.007) / 1e-6).tanh());
         let (_, r, s) = solve(0.36, a).unwrap();
         assert!((a(r) - 0.36).abs() <= MELTED_FRACTION_TOLERANCE);
-        assert!(s.iterations <= 2 + 30, "{} runs", s.iterations);
+        let bound = 2.0 + (0.01f64 / MIN_BRACKET_M).ln() / (1.0 / MIN_BRACKET_SHRINK).ln();
+        eprintln!("steep step: {} runs (bound {bound:.0})", s.iterations);
+        assert!(s.iterations as f64 <= bound, "{} runs", s.iterations);
     }
 
     /// A jump over the target is reported as a jump, with the offsets around it.

@@ -312,6 +312,7 @@ fn run_fixed(
     let mass = m.density_kg_m3 * std::f64::consts::PI / 6.0 * case.diameter_m.powi(3);
     let melted_fraction = sol.melted_fraction(m);
     let above_liquidus = sol.volume_fraction_above_liquidus(m);
+    let latent_fraction = sol.liquid_volume_fraction(m);
     Ok(Profile {
         schema: PROFILE_SCHEMA.into(),
         diameter_m: case.diameter_m,
@@ -327,8 +328,8 @@ fn run_fixed(
         melted_fraction,
         volume_fraction_above_liquidus: above_liquidus,
         mushy_volume_fraction: (melted_fraction - above_liquidus).max(0.0),
-        liquid_volume_fraction: sol.liquid_volume_fraction(m),
-        latent_heat_taken_up_J: sol.liquid_volume_fraction(m) * mass * m.latent_heat_J_kg,
+        liquid_volume_fraction: latent_fraction,
+        latent_heat_taken_up_J: latent_fraction * mass * m.latent_heat_J_kg,
         mean_temperature_K: sol.mean_temperature_K(),
         surface_temperature_K: sol.surface_temperature_K(),
         max_surface_temperature_K: sol.max_surface_temperature_K,

@@ -119,18 +119,39 @@ impl Outline {
 /// π ∫ r² dz along a quadratic segment a→m→b (3-point Gauss on the exact quadratic); summed
 /// over a counter-clockwise closed meridian this is the revolved volume.
 pub fn revolved_segment(a: [f64; 2], m: [f64; 2], b: [f64; 2]) -> f64 {
+    revolved_segment_within(a, m, b, f64::INFINITY, 1)
+}
+
+/// π ∫ min(r, ρ)² dz along a quadratic segment a→m→b, by 3-point Gauss on each of `pieces`
+/// equal parameter intervals. Slicing the meridian at each z, the revolved volume π ∮ r² dz
+/// becomes π ∮ f(r) dz for any f with f(0) = 0; f = min(r, ρ)² clips every slice at ρ, so the
+/// sum over a closed counter-clockwise meridian is the volume within the cylinder r ≤ ρ. The kink
+/// of the min inside a segment costs the rule its exactness: hence the pieces. With ρ = ∞ and one
+/// piece this is [`revolved_segment`] operation for operation.
+pub fn revolved_segment_within(
+    a: [f64; 2],
+    m: [f64; 2],
+    b: [f64; 2],
+    rho_m: f64,
+    pieces: usize,
+) -> f64 {
     let g = [
         (-0.774_596_669_241_483_4, 5.0 / 9.0),
         (0.0, 8.0 / 9.0),
         (0.774_596_669_241_483_4, 5.0 / 9.0),
     ];
     let mut s = 0.0;
-    for (xi, w) in g {
-        let n = [0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)];
-        let dn = [xi - 0.5, -2.0 * xi, xi + 0.5];
-        let r = n[0] * a[0] + n[1] * m[0] + n[2] * b[0];
-        let dz = dn[0] * a[1] + dn[1] * m[1] + dn[2] * b[1];
-        s += w * r * r * dz;
+    for k in 0..pieces {
+        let lo = -1.0 + 2.0 * k as f64 / pieces as f64;
+        let hi = -1.0 + 2.0 * (k + 1) as f64 / pieces as f64;
+        for (x, w) in g {
+            let xi = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x;
+            let n = [0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)];
+            let dn = [xi - 0.5, -2.0 * xi, xi + 0.5];
+            let r = (n[0] * a[0] + n[1] * m[0] + n[2] * b[0]).min(rho_m);
+            let dz = dn[0] * a[1] + dn[1] * m[1] + dn[2] * b[1];
+            s += w * 0.5 * (hi - lo) * r * r * dz;
+        }
     }
     std::f64::consts::PI * s
 }

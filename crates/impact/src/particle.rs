@@ -219,6 +219,9 @@ pub fn simulate(
         }
     };
     let (valid, range) = regime.covers(chosen);
+    // the mushy-viscosity law the run used, as the result line names it
+    let mushy_law = serde_json::json!({"law": phys.mushy_viscosity.name(),
+        "parameters": phys.mushy_viscosity, "source": phys.mushy_viscosity.source()});
     let reason = if valid {
         reason
     } else {
@@ -251,7 +254,7 @@ pub fn simulate(
             "model_reason": model_json, "xi": xi, "diameter_m": p.diameter,
             "velocity_m_s": p.velocity, "reynolds": regime.reynolds, "weber": regime.weber,
             "melted_fraction_initial": regime.melted_fraction,
-            "mushy_viscosity": {"law": phys.mushy_viscosity.name(), "parameters": phys.mushy_viscosity, "source": phys.mushy_viscosity.source()},
+            "mushy_viscosity": mushy_law,
             "energy_balance": balance,
             "wall_s": start.elapsed().as_secs_f64(),
             "provenance": provenance(serde_json::json!({"settings": settings, "physics": phys})),
@@ -328,7 +331,7 @@ pub fn simulate(
                 "diameter_m": p.diameter,
                 "velocity_m_s": p.velocity,
                 "reynolds": crate::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
-                "mushy_viscosity": {"law": phys.mushy_viscosity.name(), "parameters": phys.mushy_viscosity, "source": phys.mushy_viscosity.source()},
+                "mushy_viscosity": mushy_law,
                 "xi": xi(o.xi),
                 "xi_contact": xi(o.xi_contact),
                 "xi_bulk": xi(o.xi_bulk),

@@ -43,39 +43,18 @@ use serde::Serialize;
 /// flat splat 0.5 % of its ξ.
 pub const BULK_VOLUME_FRACTION: f64 = 0.99;
 
-/// Volume (m³) of the droplet within the cylinder r ≤ ρ: slicing the meridian at each z, the
-/// revolved volume π ∮ r² dz of a counter-clockwise contour becomes π ∮ f(r) dz for any f with
-/// f(0) = 0, here f = min(r, ρ)², which clips every slice at ρ. Each quadratic boundary edge is
-/// integrated by 3-point Gauss on [`CLIP_SUBINTERVALS`] pieces (the kink of the min inside an
-/// edge costs the rule its exactness; 16 pieces leave < 1e-6 of the volume, unit test).
+/// Volume (m³) of the droplet within the cylinder r ≤ ρ: π ∮ min(r, ρ)² dz over its outline
+/// ([`crate::mesh::revolved_segment_within`], [`CLIP_SUBINTERVALS`] Gauss pieces per edge; 16
+/// leave < 1e-6 of the volume, unit test).
 pub fn volume_within_radius_m3(d: &Droplet, rho_m: f64) -> f64 {
     let o = d.mesh.outline();
     let n = o.points.len();
-    let g = [
-        (-0.774_596_669_241_483_4, 5.0 / 9.0),
-        (0.0, 8.0 / 9.0),
-        (0.774_596_669_241_483_4, 5.0 / 9.0),
-    ];
-    let mut v = 0.0;
-    for i in 0..n {
-        let (a, m, b) = (o.points[i], o.midpoints[i], o.points[(i + 1) % n]);
-        for k in 0..CLIP_SUBINTERVALS {
-            let (lo, hi) = (
-                -1.0 + 2.0 * k as f64 / CLIP_SUBINTERVALS as f64,
-                -1.0 + 2.0 * (k + 1) as f64 / CLIP_SUBINTERVALS as f64,
-            );
-            for (x, w) in g {
-                let xi = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x;
-                let sh = [0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)];
-                let dsh = [xi - 0.5, -2.0 * xi, xi + 0.5];
-                let r = sh[0] * a[0] + sh[1] * m[0] + sh[2] * b[0];
-                let dz = dsh[0] * a[1] + dsh[1] * m[1] + dsh[2] * b[1];
-                let rc = r.min(rho_m);
-                v += w * 0.5 * (hi - lo) * rc * rc * dz;
-            }
-        }
-    }
-    std::f64::consts::PI * v
+    (0..n)
+        .map(|i| {
+            let (a, m, b) = (o.points[i], o.midpoints[i], o.points[(i + 1) % n]);
+            crate::mesh::revolved_segment_within(a, m, b, rho_m, CLIP_SUBINTERVALS)
+        })
+        .sum()
 }
 
 /// Gauss pieces per boundary edge of [`volume_within_radius_m3`].
