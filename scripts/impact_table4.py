@@ -26,7 +26,7 @@ Usage (from the repository root, after `cargo build --release`):
                                              # and the solid viscosity (~3 min)
   scripts/impact_table4.py --rim-jet OUT     # the 36 % particles' outer rim: two-layer under
                                              # Coulomb c_f 0 / 0.2 / 0.4 (Table II) and a 3800 K
-                                             # shell; inverse flight at c_f 0.2, both laws (~5 min)
+                                             # shell; inverse flight at c_f 0.2, both laws (~7 min)
 """
 import json, os, statistics, subprocess, sys
 
