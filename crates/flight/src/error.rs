@@ -1,11 +1,17 @@
 //! Errors of the flight stage and the exit codes the binaries map them to.
 //!
+//! The one table of exit codes of `flight`, `impact` and `pipeline` (README, "Exit codes"; each
+//! row is tested for each binary in its crate's `tests/exit_codes.rs`):
+//!
 //! | code | meaning |
 //! |------|---------|
 //! | 0 | success |
-//! | 1 | I/O failure (file not found, write failed) |
-//! | 2 | invalid input: a field out of range, a malformed file, an unknown key |
-//! | 3 | numerical failure: the solver could not continue (no convergence, NaN) |
+//! | 1 | I/O failure: an input file missing or unreadable (or a directory), an output that cannot be written |
+//! | 2 | invalid input: a field out of range, a malformed file, an unknown key; nothing is written |
+//! | 3 | numerical failure: the solver could not continue (no convergence, NaN, step budget); the last good state is reported |
+//! | 130 | interrupted (SIGINT, SIGTERM): every line and file written is complete |
+//!
+//! It also holds the accepted ranges that the binaries share for the same quantity.
 
 use std::fmt;
 
@@ -15,6 +21,23 @@ pub const EXIT_INPUT: i32 = 2;
 pub const EXIT_NUMERICS: i32 = 3;
 /// Exit code for an I/O failure.
 pub const EXIT_IO: i32 = 1;
+/// Exit code after SIGINT or SIGTERM (128 + SIGINT).
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// The exit-code table as the binaries' `--help` shows it.
+pub const EXIT_CODES_HELP: &str = "Exit codes (the same for flight, impact and pipeline):
+  0    success
+  1    I/O failure: an input file missing or unreadable (or a directory), an output that cannot be written
+  2    invalid input: a field out of range, a malformed file, an unknown key; nothing is written
+  3    numerical failure: the solver could not continue; the last good state is reported
+  130  interrupted (SIGINT, SIGTERM): every line and file written is complete";
+
+/// Lowest temperature any input may have (K): injection, surroundings, gas, substrate, particle.
+/// Below it a slip of unit is the likelier cause (25 given in °C, for 298 K); the coldest
+/// surroundings of a spray booth are well above it.
+pub const MIN_TEMPERATURE_K: f64 = 200.0;
+/// Highest temperature of a gas or of the surroundings (K): the hottest plasma jets' cores.
+pub const MAX_GAS_TEMPERATURE_K: f64 = 2e4;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {

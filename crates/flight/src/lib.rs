@@ -12,6 +12,7 @@ pub mod analytical;
 pub mod error;
 pub mod grid;
 pub mod history;
+pub mod interrupt;
 pub mod inverse;
 pub mod jet;
 pub mod lumped;

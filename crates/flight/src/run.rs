@@ -112,15 +112,15 @@ impl Case {
             source,
             "initial_temperature_K",
             self.initial_temperature_K,
-            1.0,
+            crate::error::MIN_TEMPERATURE_K,
             self.material.boiling_K,
         )?;
         check_range(
             source,
             "ambient_temperature_K",
             self.ambient_temperature_K,
-            1.0,
-            1e4,
+            crate::error::MIN_TEMPERATURE_K,
+            crate::error::MAX_GAS_TEMPERATURE_K,
         )?;
         self.settings.validate(source)?;
         check_range(source, "tolerance", self.tolerance, 0.0, 1.0)?;
@@ -505,9 +505,47 @@ pub struct Overrides {
 
 /// The particles of a scene (every diameter × every offset), with the flags' overrides, each
 /// validated, and the resolved inputs of each for provenance.
+///
+/// A value out of range is blamed on the source that gave it: the scene file when the scene
+/// alone has the same fault, else the command line (and the field's flag is named).
 pub fn build_cases(
     scene_path: Option<&Path>,
     o: &Overrides,
+) -> Result<(Vec<Case>, Vec<serde_json::Value>)> {
+    const COMMAND_LINE: &str = "command line";
+    let scene_source = scene_path.map(|p| p.display().to_string());
+    match resolve_cases(scene_path, o, COMMAND_LINE) {
+        Err(Error::Field {
+            source,
+            field,
+            found,
+            accepted,
+        }) if source == COMMAND_LINE => {
+            if let Some(scene_source) = &scene_source {
+                if let Err(e @ Error::Field { .. }) =
+                    resolve_cases(scene_path, &Overrides::default(), scene_source)
+                {
+                    if matches!(&e, Error::Field { field: f, .. } if *f == field) {
+                        return Err(e);
+                    }
+                }
+            }
+            Err(Error::Field {
+                source: format!("{COMMAND_LINE} (--{})", field.replace('_', "-")),
+                field,
+                found,
+                accepted,
+            })
+        }
+        other => other,
+    }
+}
+
+/// `build_cases` with `source` naming the inputs in a range error.
+fn resolve_cases(
+    scene_path: Option<&Path>,
+    o: &Overrides,
+    source: &str,
 ) -> Result<(Vec<Case>, Vec<serde_json::Value>)> {
     let (scene, dir) = match scene_path {
         Some(p) => Scene::from_file(p)?,
@@ -649,8 +687,7 @@ pub fn build_cases(
             let mut c = case.clone();
             c.diameter_m = *d;
             c.gas = g.clone();
-            let source = scene_path.map_or("arguments".into(), |p| p.display().to_string());
-            c.validate(&source)?;
+            c.validate(source)?;
             inputs.push(serde_json::json!({
                 "scene": scene_path.map(|p| p.display().to_string()),
                 "gas": gi,

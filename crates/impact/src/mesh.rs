@@ -317,6 +317,21 @@ impl Mesh {
         worst
     }
 
+    /// Largest bulge of a boundary edge: the distance of its midside node from the chord's
+    /// midpoint over the chord. A circular arc of the element size has ≈ h/(8R); a midside node
+    /// that has run away along the surface (the contact line's, squeezed along the substrate)
+    /// has several chords. Such an edge has no vertex angle to flag it.
+    pub fn max_boundary_bulge(&self) -> f64 {
+        let mut worst = 0.0f64;
+        for ([a, m, b], _) in &self.boundary {
+            let (pa, pm, pb) = (self.x[*a], self.x[*m], self.x[*b]);
+            let chord = (pb[0] - pa[0]).hypot(pb[1] - pa[1]);
+            let offset = (pm[0] - 0.5 * (pa[0] + pb[0])).hypot(pm[1] - 0.5 * (pa[1] + pb[1]));
+            worst = worst.max(offset / chord);
+        }
+        worst
+    }
+
     /// Shortest vertex-edge length (m).
     pub fn min_edge(&self) -> f64 {
         let mut h = f64::INFINITY;
@@ -365,5 +380,24 @@ mod tests {
         let m = Mesh::from_outline(&o, 1e-6).unwrap();
         assert!(m.min_angle_deg() > 20.0, "{}", m.min_angle_deg());
         assert!(m.tri.len() > 100);
+    }
+
+    #[test]
+    fn circular_arc_edges_bulge_by_an_eighth_of_chord_over_radius() {
+        // a chord c of a circle of radius R has its arc midpoint c²/(8R) off the chord's
+        // midpoint (to O(c⁴/R³)): bulge/chord = c/(8R). The sphere's arc edges are ~1 µm on
+        // R = 10 µm (1/80); the axis edges are straight (0)
+        let r = 10e-6;
+        let m = Mesh::from_outline(&Outline::sphere(r, 0.0, |_, _| 1e-6), 1e-6).unwrap();
+        let mut longest = 0.0f64;
+        for ([a, _, b], _) in &m.boundary {
+            longest = longest.max((m.x[*b][0] - m.x[*a][0]).hypot(m.x[*b][1] - m.x[*a][1]));
+        }
+        let expected = longest / (8.0 * r);
+        let bulge = m.max_boundary_bulge();
+        assert!(
+            (bulge - expected).abs() < 0.02 * expected,
+            "{bulge} vs {expected}"
+        );
     }
 }

@@ -363,6 +363,7 @@ pub fn simulate(
                 "factorizations": o.factorizations,
                 "warnings": o.warnings,
                 "min_angle_deg": o.min_angle_deg,
+                "max_boundary_bulge": o.max_boundary_bulge,
                 "max_solve_error_estimate": o.max_solve_error_estimate,
                 "max_contact_violation": o.max_contact_violation,
                 "wall_s": start.elapsed().as_secs_f64(),

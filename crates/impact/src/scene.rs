@@ -7,6 +7,7 @@
 
 use crate::model::{Physics, Wall};
 use crate::solver::Numerics;
+use flight::error::{MAX_GAS_TEMPERATURE_K, MIN_TEMPERATURE_K};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 pub const SCENE_SCHEMA: &str = "splat.impact-scene/1";
@@ -19,6 +20,7 @@ pub struct Settings {
     /// Free text (what the scene is).
     pub description: Option<String>,
     /// Uniform initial temperature (K); without it the run reads flight profiles.
+    #[serde(alias = "initial_temperature_K")]
     pub uniform_temperature_K: Option<f64>,
     /// With `uniform_temperature_K`: the paper's two-layer particle (Section 4.3, Fig. 15): a
     /// molten shell of this volume fraction at `uniform_temperature_K` over a solid core …
@@ -36,6 +38,7 @@ pub struct Settings {
     pub tolerance: f64,
     pub substrate_temperature_K: f64,
     pub alpha_c_W_m2K: f64,
+    #[serde(alias = "ambient_temperature_K")]
     pub gas_temperature_K: f64,
     /// `"heat-sink"` (default: the splat loses α_c (T − T_∞)), or a conducting substrate under
     /// the contact resistance 1/α_c: `"zirconia"` (λ = 2 W/mK) or `"steel"` (18 W/mK), the
@@ -53,6 +56,9 @@ pub struct Settings {
     pub mushy_viscosity: String,
     pub surface_tension_N_m: f64,
     pub mesh_size_over_d: Option<f64>,
+    /// Remesh when a boundary edge's midside node lies this many chords off the chord's
+    /// midpoint (`Numerics::remesh_bulge`, default 3).
+    pub remesh_bulge: Option<f64>,
     pub max_steps: Option<usize>,
     /// Snapshots added to the result line.
     pub frames: usize,
@@ -88,6 +94,7 @@ impl Default for Settings {
             mushy_viscosity: "paper".into(),
             surface_tension_N_m: 0.5,
             mesh_size_over_d: None,
+            remesh_bulge: None,
             max_steps: None,
             frames: 0,
             sheet: "detach".into(),
@@ -150,25 +157,27 @@ fn flag(field: &str) -> String {
 impl Settings {
     /// Reads a scene file: JSON object with the keys of `Settings` (unknown keys refused),
     /// `schema` required.
-    pub fn load(path: &std::path::Path) -> Result<Settings, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read ({e})", path.display()))?;
-        let value: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not JSON ({e})", path.display()))?;
+    pub fn load(path: &std::path::Path) -> Result<Settings, flight::error::Error> {
+        use flight::error::Error;
+        let source = path.display().to_string();
+        let invalid = |message: String| Error::Parse {
+            source: source.clone(),
+            message,
+        };
+        let text = flight::run::read_text(path)?;
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| invalid(format!("not JSON ({e})")))?;
         match value.get("schema").and_then(|s| s.as_str()) {
             Some(SCENE_SCHEMA) => {}
             other => {
-                return Err(format!(
-                    "{}: field `schema` = {}: accepted \"{SCENE_SCHEMA}\"",
-                    path.display(),
+                return Err(invalid(format!(
+                    "field `schema` = {}: accepted \"{SCENE_SCHEMA}\"",
                     other.map_or("missing".into(), |s| format!("\"{s}\""))
-                ))
+                )))
             }
         }
-        let s: Settings =
-            serde_json::from_value(value).map_err(|e| format!("{}: {e}", path.display()))?;
-        s.validate()
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let s: Settings = serde_json::from_value(value).map_err(|e| invalid(e.to_string()))?;
+        s.validate().map_err(invalid)?;
         Ok(s)
     }
 
@@ -179,7 +188,7 @@ impl Settings {
             .map_err(|e| format!("field `model` (--model) = {e}"))?;
         check("tolerance", self.tolerance, 0.0, 1.0)?;
         if let Some(t) = self.uniform_temperature_K {
-            check("uniform_temperature_K", t, 300.0, 5000.0)?;
+            check("uniform_temperature_K", t, MIN_TEMPERATURE_K, 5000.0)?;
         }
         match (self.melted_fraction, self.core_temperature_K) {
             (None, None) => {}
@@ -188,7 +197,12 @@ impl Settings {
                     return Err("fields `melted_fraction` (--melted-fraction) and `core_temperature_K` (--core-temperature-K) need `uniform_temperature_K` (--uniform-temperature-K), the shell's temperature".into());
                 }
                 check("melted_fraction", a, 1e-3, 1.0)?;
-                check("core_temperature_K", t_core, 300.0, Physics::default().solidus_K - 1.0)?;
+                check(
+                    "core_temperature_K",
+                    t_core,
+                    MIN_TEMPERATURE_K,
+                    Physics::default().solidus_K - 1.0,
+                )?;
             }
             _ => {
                 return Err("fields `melted_fraction` (--melted-fraction) and `core_temperature_K` (--core-temperature-K) go together".into())
@@ -203,11 +217,16 @@ impl Settings {
         check(
             "substrate_temperature_K",
             self.substrate_temperature_K,
-            200.0,
+            MIN_TEMPERATURE_K,
             3000.0,
         )?;
         check("alpha_c_W_m2K", self.alpha_c_W_m2K, 0.0, 1e9)?;
-        check("gas_temperature_K", self.gas_temperature_K, 200.0, 20000.0)?;
+        check(
+            "gas_temperature_K",
+            self.gas_temperature_K,
+            MIN_TEMPERATURE_K,
+            MAX_GAS_TEMPERATURE_K,
+        )?;
         check("viscosity_A_mPa_s", self.viscosity_A_mPa_s, 1e-3, 1e3)?;
         check("solid_viscosity_Pa_s", self.solid_viscosity_Pa_s, 1e-2, 1e6)?;
         crate::model::MushyViscosity::parse(&self.mushy_viscosity)
@@ -215,6 +234,9 @@ impl Settings {
         check("surface_tension_N_m", self.surface_tension_N_m, 0.0, 10.0)?;
         if let Some(h) = self.mesh_size_over_d {
             check("mesh_size_over_d", h, 1e-3, 0.25)?;
+        }
+        if let Some(b) = self.remesh_bulge {
+            check("remesh_bulge", b, 0.5, 1e9)?;
         }
         if let Some(n) = self.max_steps {
             check("max_steps", n as f64, 1.0, 1e9)?;
@@ -260,6 +282,9 @@ impl Settings {
         let mut num = Numerics::default();
         if let Some(h) = self.mesh_size_over_d {
             num.mesh_size_over_d = h;
+        }
+        if let Some(b) = self.remesh_bulge {
+            num.remesh_bulge = b;
         }
         if let Some(n) = self.max_steps {
             num.max_steps = n;

@@ -79,6 +79,13 @@ pub struct Numerics {
     pub kinetic_stop: f64,
     /// Remesh when the minimum angle falls below this (degrees).
     pub remesh_angle_deg: f64,
+    /// Remesh when a boundary edge's midside node lies farther than this many chords from the
+    /// chord's midpoint (`Mesh::max_boundary_bulge`): the contact line's midside node can run
+    /// along the substrate with no vertex angle falling. Chosen by
+    /// `scripts/remesh_bulge_study.sh` (README, "Remeshing at a runaway midside node"): fluid
+    /// runs never reach 3 (n = 1 isothermal: 1.88), so they are unchanged; stiff-shell runs
+    /// tangle at the contact line beyond ~5.
+    pub remesh_bulge: f64,
     pub max_steps: usize,
     /// Give up after this physical time (s).
     pub t_max_s: f64,
@@ -133,6 +140,7 @@ impl Default for Numerics {
             dt_min_s: 1e-14,
             kinetic_stop: 1e-4,
             remesh_angle_deg: 15.0,
+            remesh_bulge: 3.0,
             max_steps: 200_000,
             t_max_s: 20e-6,
             max_contact_iterations: 2,
@@ -330,6 +338,8 @@ pub struct Outcome {
     pub warnings: Vec<String>,
     /// Smallest element angle of an accepted step's mesh (degrees).
     pub min_angle_deg: f64,
+    /// Largest boundary-edge bulge of an accepted step's mesh (see `Numerics::remesh_bulge`).
+    pub max_boundary_bulge: f64,
     /// Largest forward-error estimate of the accepted flow solves (see `Numerics::max_solve_error`).
     pub max_solve_error_estimate: f64,
     /// Largest contact-condition miss of an accepted step (see `Numerics::max_contact_violation`).
@@ -1531,6 +1541,7 @@ fn run_recording(
     let mut kinetic_history = vec![];
     let (mut max_solve_error, mut max_contact_violation) = (0.0f64, 0.0f64);
     let mut worst_angle = d.mesh.min_angle_deg();
+    let mut worst_bulge = d.mesh.max_boundary_bulge();
     let mut flat_steps = 0usize;
     while ke > num.kinetic_stop * ke0 {
         kinetic_history.push([d.t, ke]);
@@ -1709,7 +1720,9 @@ fn run_recording(
                 if angle < LAX_REMESH_ANGLE_DEG {
                     flat_steps += 1;
                 }
-                if touched_down || angle < num.remesh_angle_deg {
+                let bulge = d.mesh.max_boundary_bulge();
+                worst_bulge = worst_bulge.max(bulge);
+                if touched_down || angle < num.remesh_angle_deg || bulge > num.remesh_bulge {
                     (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
                         .map_err(|m| fail(m, &d))?;
                     last_contact_vertices =
@@ -1802,6 +1815,7 @@ fn run_recording(
     }
     Ok(Outcome {
         min_angle_deg: worst_angle,
+        max_boundary_bulge: worst_bulge,
         warnings,
         xi,
         xi_contact,

@@ -18,6 +18,7 @@ use crate::plot::{
     write_chart, write_field, write_mesh, write_mesh_snapshots, Chart, Series, Style,
 };
 use crate::vtk::{write_series, Frame, Run};
+use flight::error::{EXIT_INPUT, EXIT_IO, EXIT_NUMERICS};
 use flight::plasma::PlasmaTable;
 use flight::run::{build_cases, run_case, Case, Gas, Overrides};
 use impact::particle::{simulate, Particle};
@@ -51,7 +52,8 @@ pub struct Scene {
     pub reference: Option<serde_json::Value>,
 }
 
-/// Error of a bad scene (exit code 2) or of a failed run (exit code 3).
+/// Error of a file that cannot be read or written (exit code 1), a bad scene (2) or a failed
+/// run (3): the workspace's exit codes (`flight::error`).
 #[derive(Debug, Clone)]
 pub struct Failure {
     pub message: String,
@@ -59,7 +61,40 @@ pub struct Failure {
 }
 
 fn bad(message: String) -> Failure {
-    Failure { message, code: 2 }
+    Failure {
+        message,
+        code: EXIT_INPUT,
+    }
+}
+
+/// A file that cannot be read or written.
+pub fn io_failure(message: String) -> Failure {
+    Failure {
+        message,
+        code: EXIT_IO,
+    }
+}
+
+/// A flight or impact-scene error under `context`, with its own exit code (I/O or input).
+fn nested(context: String, e: flight::error::Error) -> Failure {
+    Failure {
+        message: format!("{context}: {e}"),
+        code: e.exit_code(),
+    }
+}
+
+/// Makes the output directory, or says why it cannot be one (exit code 1), before any work:
+/// a path that is a file, or a directory that cannot be created or written into.
+pub fn prepare_out_dir(dir: &Path) -> Result<(), Failure> {
+    let refuse = |why: String| io_failure(format!("--out {}: {why}", dir.display()));
+    if dir.exists() && !dir.is_dir() {
+        return Err(refuse("exists and is not a directory".into()));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| refuse(format!("cannot create it ({e})")))?;
+    let probe = dir.join(format!(".splat-write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|e| refuse(format!("cannot write into it ({e})")))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 impl Scene {
@@ -68,7 +103,7 @@ impl Scene {
     pub fn load(path: &Path) -> Result<Scene, Failure> {
         let where_ = path.display().to_string();
         let text = std::fs::read_to_string(path)
-            .map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
+            .map_err(|e| io_failure(format!("{where_}: cannot read ({e})")))?;
         let value: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: not JSON ({e})")))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -98,7 +133,7 @@ impl Scene {
             Some(p) => {
                 let fp = dir.join(p);
                 let (mut cases, mut inputs) = build_cases(Some(&fp), &Overrides::default())
-                    .map_err(|e| bad(format!("{where_}: field `flight`: {e}")))?;
+                    .map_err(|e| nested(format!("{where_}: field `flight`"), e))?;
                 if cases.len() != 1 {
                     return Err(bad(format!(
                         "{where_}: field `flight` = {p}: {} particles; accepted a flight scene of exactly one (one diameter, one offset)",
@@ -112,14 +147,14 @@ impl Scene {
         let mut impact = match &f.impact {
             None => Settings::default(),
             Some(serde_json::Value::String(p)) => {
-                Settings::load(&dir.join(p)).map_err(|e| bad(format!("{where_}: field `impact`: {e}")))?
+                Settings::load(&dir.join(p)).map_err(|e| nested(format!("{where_}: field `impact`"), e))?
             }
             Some(serde_json::Value::Object(m)) => {
                 let mut m = m.clone();
                 // `"scene": PATH` starts from that impact scene; the other keys override it
                 if let Some(serde_json::Value::String(p)) = m.remove("scene") {
                     let base = Settings::load(&dir.join(&p))
-                        .map_err(|e| bad(format!("{where_}: field `impact.scene`: {e}")))?;
+                        .map_err(|e| nested(format!("{where_}: field `impact.scene`"), e))?;
                     let mut full = match serde_json::to_value(base).expect("settings serialise") {
                         serde_json::Value::Object(b) => b,
                         _ => unreachable!("settings are an object"),
@@ -199,7 +234,7 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     let command: Vec<String> = std::env::args().collect();
     let fail = |m: String| Failure {
         message: m,
-        code: 3,
+        code: EXIT_NUMERICS,
     };
     let (particle, profile) = match &scene.flight {
         Some((case, inputs)) => {
@@ -216,7 +251,7 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
                 scene.impact.diameter_m,
                 &format!("flight of scene {}", scene.name),
             )
-            .map_err(fail)?;
+            .map_err(bad)?;
             (p, Some(profile))
         }
         None => {
@@ -229,12 +264,12 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     progress("writing");
     // an interruption waits until this scene's files are all written (`interrupt`)
     let _writing = crate::interrupt::writing();
-    std::fs::create_dir_all(dir).map_err(|e| fail(format!("{}: {e}", dir.display())))?;
+    std::fs::create_dir_all(dir).map_err(|e| io_failure(format!("{}: {e}", dir.display())))?;
     let mut files = vec![];
     // the finite-element models' views (the closed-form models have no frames)
     let mut frames_written = 0;
     if line["frames"].as_array().is_some_and(|f| !f.is_empty()) {
-        let (views, frames) = write_impact_views(&line, scene, dir).map_err(fail)?;
+        let (views, frames) = write_impact_views(&line, scene, dir).map_err(io_failure)?;
         files.extend(views);
         frames_written = frames;
     }
@@ -280,7 +315,7 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
                 },
             ],
         };
-        write_chart(&chart, &dir.join("temperature-at-impact")).map_err(fail)?;
+        write_chart(&chart, &dir.join("temperature-at-impact")).map_err(io_failure)?;
         files.extend([
             dir.join("temperature-at-impact.png"),
             dir.join("temperature-at-impact.svg"),
@@ -314,7 +349,7 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
                     style: Style::Line,
                 }],
             };
-            write_chart(&chart, &dir.join("gas-history")).map_err(fail)?;
+            write_chart(&chart, &dir.join("gas-history")).map_err(io_failure)?;
             files.extend([dir.join("gas-history.png"), dir.join("gas-history.svg")]);
         }
     }
@@ -337,7 +372,7 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
         "frames_written": frames_written,
         "files": files.iter().map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned())).collect::<Vec<_>>(),
     });
-    write_json(&summary, &dir.join("summary.json")).map_err(fail)?;
+    write_json(&summary, &dir.join("summary.json")).map_err(io_failure)?;
     files.push(dir.join("summary.json"));
     Ok(Outcome {
         summary,

@@ -43,7 +43,10 @@ struct SweepFile {
 }
 
 fn bad(message: String) -> Failure {
-    Failure { message, code: 2 }
+    Failure {
+        message,
+        code: flight::error::EXIT_INPUT,
+    }
 }
 
 /// Sets `path` (dotted) in `v` to `x`, creating objects on the way.
@@ -71,8 +74,8 @@ fn set_path(v: &mut serde_json::Value, path: &str, x: serde_json::Value) -> Resu
 /// Reads a sweep file into its scenes, in order, each checked.
 pub fn load(path: &Path) -> Result<Vec<(Scene, serde_json::Value)>, Failure> {
     let where_ = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| bad(format!("{where_}: cannot read ({e})")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| crate::run::io_failure(format!("{where_}: cannot read ({e})")))?;
     let f: SweepFile = serde_json::from_str(&text).map_err(|e| bad(format!("{where_}: {e}")))?;
     if f.schema != SWEEP_SCHEMA {
         return Err(bad(format!(

@@ -23,51 +23,57 @@ use std::path::{Path, PathBuf};
     version,
     about = "Heating and melting of a plasma-sprayed particle; prints its radial profile at impact as one JSON line per particle",
     args_conflicts_with_subcommands = true
+,
+    after_help = flight::error::EXIT_CODES_HELP
 )]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
-    /// Scene file with all inputs (flags given as well override it).
+    /// Scene file with all inputs, schema splat.flight-scene/1 (flags given as well override
+    /// it) [default none: the flags and their defaults].
     #[arg(long)]
     scene: Option<PathBuf>,
-    /// Gas history CSV: t_s,T_gas_K[,h_W_m2K][,u_rel_m_s].
+    /// Gas history CSV: t_s,T_gas_K[,h_W_m2K][,u_rel_m_s] [default none: the jet].
     #[arg(long, conflicts_with = "jet")]
     history: Option<PathBuf>,
-    /// Jet description (JSON); default the shipped 13,000 K jet.
+    /// Jet description (JSON) [default the shipped 13,000 K jet, data/jets/ar-h2-13000K.json].
     #[arg(long)]
     jet: Option<PathBuf>,
-    /// Distance of the path from the jet axis (m); a comma list runs several particles.
+    /// Distance of the path from the jet axis (m); a comma list runs several particles
+    /// [default 0].
     #[arg(long = "offset-m", value_delimiter = ',', allow_hyphen_values = true)]
     offset_m: Vec<f64>,
     /// Inverse flight: search the path offset (between the jet's axis and its edge) at which the
-    /// particle arrives with this melted fraction (volume above the solidus), to within 0.005.
+    /// particle arrives with this melted fraction (volume above the solidus), to within 0.005
+    /// [default none].
     #[arg(long = "target-melted-fraction", conflicts_with_all = ["offset_m", "history"])]
     target_melted_fraction: Option<f64>,
-    /// Material JSON; default the paper's zirconia (Table I).
+    /// Material JSON [default the paper's zirconia, Table I].
     #[arg(long)]
     material: Option<PathBuf>,
-    /// Particle diameter (m); a comma list runs several particles.
+    /// Particle diameter (m); a comma list runs several particles [default 40e-6].
     #[arg(long = "diameter-m", value_delimiter = ',', allow_hyphen_values = true)]
     diameter_m: Vec<f64>,
-    /// Initial (injection) temperature (K).
+    /// Initial (injection) temperature (K), at least 200 [default 300].
     #[arg(long = "initial-temperature-K")]
     initial_temperature_k: Option<f64>,
-    /// Surface emissivity (overrides the material's).
+    /// Surface emissivity (overrides the material's) [default the material's: 0.4 for
+    /// zirconia].
     #[arg(long)]
     emissivity: Option<f64>,
-    /// Temperature of the surroundings for radiation (K).
+    /// Temperature of the surroundings for radiation (K), at least 200 [default 300].
     #[arg(long = "ambient-temperature-K")]
     ambient_temperature_k: Option<f64>,
-    /// Latent-heat method.
+    /// Latent-heat method [default enthalpy].
     #[arg(long, value_parser = ["enthalpy", "apparent-capacity"])]
     method: Option<String>,
-    /// Radial intervals.
+    /// Radial intervals [default 40].
     #[arg(long)]
     cells: Option<usize>,
-    /// Local error tolerance per step (K).
+    /// Local error tolerance per step (K) [default 2].
     #[arg(long = "tolerance-K")]
     tolerance_k: Option<f64>,
-    /// θ of the time scheme (1 = backward Euler, 0.5 = Crank–Nicolson).
+    /// θ of the time scheme (1 = backward Euler, 0.5 = Crank–Nicolson) [default 1].
     #[arg(long)]
     theta: Option<f64>,
     /// Heating model: `auto` [default] (the lumped particle when its error bound 1.5 Bi is
@@ -77,7 +83,7 @@ struct Cli {
     /// Relative error `--model auto` may accept [default 0.01].
     #[arg(long)]
     tolerance: Option<f64>,
-    /// Write the gas history the particle sees to this CSV (one particle only).
+    /// Write the gas history the particle sees to this CSV (one particle only) [default none].
     #[arg(long = "write-history")]
     write_history: Option<PathBuf>,
 }
@@ -97,6 +103,7 @@ enum Command {
 
 fn main() {
     let cli = Cli::parse();
+    flight::interrupt::install("flight: interrupted; every line written is complete");
     let code = match real_main(cli) {
         Ok(()) => 0,
         Err(e) => {
@@ -153,6 +160,7 @@ fn real_main(cli: Cli) -> Result<(), Error> {
     for r in results {
         match r {
             Ok(p) => {
+                let _whole_line = flight::interrupt::writing();
                 if let Err(e) = writeln!(out, "{}", p.to_json_line()).and_then(|_| out.flush()) {
                     if e.kind() == std::io::ErrorKind::BrokenPipe {
                         return Ok(()); // the reader closed (`| head -1`): stop quietly

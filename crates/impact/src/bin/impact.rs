@@ -9,6 +9,7 @@
 //! flow, then heat alone to complete solidification (`model` `fem-thermal`).
 
 use clap::Parser;
+use flight::error::{EXIT_INPUT, EXIT_IO, EXIT_NUMERICS};
 use impact::model::Wall;
 use impact::particle::Particle;
 use impact::scene::Settings;
@@ -18,15 +19,21 @@ use std::io::{BufRead, Write};
 #[command(
     name = "impact",
     version,
-    about = "Axisymmetric Lagrangian finite elements of a droplet hitting a rigid substrate; one JSON line per particle"
+    about = "Axisymmetric Lagrangian finite elements of a droplet hitting a rigid substrate; one JSON line per particle",
+    after_help = flight::error::EXIT_CODES_HELP
 )]
 struct Cli {
     /// Settings as JSON (schema splat.impact-scene/1, the keys of these flags with
     /// underscores); flags given here override the file's values.
     #[arg(long)]
     scene: Option<std::path::PathBuf>,
-    /// Uniform initial temperature (K); without it, flight profile lines are read on stdin.
-    #[arg(long = "uniform-temperature-K", allow_hyphen_values = true)]
+    /// Uniform initial temperature (K) [default none: flight profile lines are read on stdin];
+    /// alias --initial-temperature-K, flight's name for a particle's initial temperature.
+    #[arg(
+        long = "uniform-temperature-K",
+        visible_alias = "initial-temperature-K",
+        allow_hyphen_values = true
+    )]
     uniform_temperature_k: Option<f64>,
     /// With --uniform-temperature-K (then the shell's temperature): a two-layer particle, a
     /// molten shell of this volume fraction over a solid core (needs --core-temperature-K).
@@ -59,8 +66,13 @@ struct Cli {
     /// α_c (T − T_∞)).
     #[arg(long = "alpha-c-W-m2K", allow_hyphen_values = true)]
     alpha_c: Option<f64>,
-    /// Gas temperature T_G (K) [default 1800] (radiation of the free surface).
-    #[arg(long = "gas-temperature-K", allow_hyphen_values = true)]
+    /// Gas temperature T_G (K) [default 1800] (radiation of the free surface); alias
+    /// --ambient-temperature-K, flight's name for the surroundings' temperature.
+    #[arg(
+        long = "gas-temperature-K",
+        visible_alias = "ambient-temperature-K",
+        allow_hyphen_values = true
+    )]
     gas_temperature_k: Option<f64>,
     /// Substrate: `heat-sink` [default] (the splat loses α_c (T − T_∞)), or a conducting
     /// `zirconia` or `steel` substrate under the contact resistance 1/α_c (Fig. 11).
@@ -71,8 +83,12 @@ struct Cli {
     /// see the README on why a resolved mesh needs no-slip).
     #[arg(long, value_parser = Wall::parse)]
     friction: Option<Wall>,
-    /// A of eq. (37) (mPa s) [default 9.70].
-    #[arg(long = "viscosity-A", allow_hyphen_values = true)]
+    /// A of eq. (37) (mPa s) [default 9.70]; old name --viscosity-A.
+    #[arg(
+        long = "viscosity-A-mPa-s",
+        alias = "viscosity-A",
+        allow_hyphen_values = true
+    )]
     viscosity_a: Option<f64>,
     /// Viscosity at the solidus (Pa s) [default 1e3]: μ rises exponentially from μ(T_L) of
     /// eq. (37) to it between the liquidus and the solidus.
@@ -89,6 +105,10 @@ struct Cli {
     /// Initial element size as a fraction of the diameter [default 1/24].
     #[arg(long = "mesh-size-over-d", allow_hyphen_values = true)]
     mesh_size_over_d: Option<f64>,
+    /// Remesh when a boundary edge's midside node lies this many chords off the chord's
+    /// midpoint (a contact-line node running along the substrate) [default 3; 1e9 disables].
+    #[arg(long = "remesh-bulge", allow_hyphen_values = true)]
+    remesh_bulge: Option<f64>,
     /// Step budget: a run that has not finished spreading after this many steps stops with
     /// exit code 3 and its last good state.
     #[arg(long = "max-steps")]
@@ -106,7 +126,7 @@ struct Cli {
 /// Defaults, overlaid by the scene file, overlaid by the flags given.
 fn settings(cli: &Cli) -> Settings {
     let mut s = match &cli.scene {
-        Some(path) => Settings::load(path).unwrap_or_else(|e| fail(&e, 2)),
+        Some(path) => Settings::load(path).unwrap_or_else(|e| fail(&e.to_string(), e.exit_code())),
         None => Settings::default(),
     };
     if cli.uniform_temperature_k.is_some() {
@@ -147,6 +167,9 @@ fn settings(cli: &Cli) -> Settings {
     if cli.mesh_size_over_d.is_some() {
         s.mesh_size_over_d = cli.mesh_size_over_d;
     }
+    if cli.remesh_bulge.is_some() {
+        s.remesh_bulge = cli.remesh_bulge;
+    }
     if cli.max_steps.is_some() {
         s.max_steps = cli.max_steps;
     }
@@ -154,11 +177,10 @@ fn settings(cli: &Cli) -> Settings {
     if let Some(v) = &cli.sheet {
         s.sheet = v.clone();
     }
-    let origin = cli.scene.as_ref().map_or("arguments".to_string(), |p| {
-        format!("{} with arguments", p.display())
-    });
+    // the scene alone passed its checks (`Settings::load`): a value out of range now came from
+    // a flag
     s.validate()
-        .unwrap_or_else(|e| fail(&format!("{origin}: {e}"), 2));
+        .unwrap_or_else(|e| fail(&format!("command line: {e}"), EXIT_INPUT));
     s
 }
 
@@ -174,22 +196,22 @@ fn particles(cli: &Settings) -> Vec<Particle> {
     let stdin = std::io::stdin();
     let mut out = vec![];
     for (k, line) in stdin.lock().lines().enumerate() {
-        let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), 1));
+        let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), EXIT_IO));
         if line.trim().is_empty() {
             continue;
         }
         let what = format!("stdin line {}", k + 1);
         let p: flight::profile::Profile = serde_json::from_str(&line)
-            .unwrap_or_else(|e| fail(&format!("{what}: not a flight profile ({e})"), 2));
+            .unwrap_or_else(|e| fail(&format!("{what}: not a flight profile ({e})"), EXIT_INPUT));
         out.push(
             Particle::from_profile(&p, cli.velocity_m_s, cli.diameter_m, &what)
-                .unwrap_or_else(|e| fail(&e, 2)),
+                .unwrap_or_else(|e| fail(&e, EXIT_INPUT)),
         );
     }
     if out.is_empty() {
         fail(
             "no --uniform-temperature-K and no profile lines on stdin",
-            2,
+            EXIT_INPUT,
         );
     }
     out
@@ -197,6 +219,7 @@ fn particles(cli: &Settings) -> Vec<Particle> {
 
 fn main() {
     let cli = settings(&Cli::parse());
+    flight::interrupt::install("impact: interrupted; every line written is complete");
     let command: Vec<String> = std::env::args().collect();
     let mut code = 0;
     let stdout = std::io::stdout();
@@ -204,8 +227,9 @@ fn main() {
         let (line, failed) = impact::particle::simulate(&p, &cli, &command);
         if let Some(why) = failed {
             eprintln!("impact: {why}");
-            code = 3;
+            code = EXIT_NUMERICS;
         }
+        let _whole_line = flight::interrupt::writing();
         let mut out = stdout.lock();
         if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
             std::process::exit(0); // reader closed the pipe

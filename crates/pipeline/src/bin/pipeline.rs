@@ -6,10 +6,11 @@
 //! impact --uniform-temperature-K 3400 --isothermal --frames 40 | pipeline vtk --out DIR
 //! ```
 //!
-//! Exit codes: 0 success; 2 bad input (nothing written); 3 a solver failed (its frames up to the
-//! failure and its last good state are written, `summary.json` says so, stderr too).
+//! Exit codes: `flight::error` (the workspace's one table). On 3 a scene's frames up to the
+//! failure and its last good state are written, and `summary.json` says so.
 
 use clap::{Parser, Subcommand};
+use flight::error::{EXIT_INPUT, EXIT_IO, EXIT_NUMERICS};
 use std::io::BufRead;
 use std::path::PathBuf;
 
@@ -18,6 +19,8 @@ use std::path::PathBuf;
     name = "pipeline",
     version,
     about = "Scenes, VTK output and plots for flight and impact"
+,
+    after_help = flight::error::EXIT_CODES_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -38,15 +41,24 @@ enum Command {
     /// Runs one scene (schema splat.scene/1) through flight and impact and writes
     /// summary.json, the VTK series and the charts into DIR.
     Run {
+        /// Scene file (schema splat.scene/1; `pipeline example scene` prints a documented one).
         scene: PathBuf,
+        /// Output directory (created if missing; refused before any work if it is a file or
+        /// cannot be written).
         #[arg(long)]
         out: PathBuf,
+        /// Print the whole summary (summary.json's document) on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
     },
     /// Runs the scenes of a sweep file (schema splat.sweep/1: a list and/or a grid) on all
     /// cores, each into OUT/NAME/, one JSON line per scene on stdout; skips scenes whose
     /// summary.json exists (resumable); `--shard i/N` runs every N-th scene from the i-th.
     Sweep {
+        /// Sweep file (schema splat.sweep/1; `pipeline example sweep` prints a documented one).
         file: PathBuf,
+        /// Output directory: one subdirectory per scene (created if missing; refused before
+        /// any work if it is a file or cannot be written).
         #[arg(long)]
         out: PathBuf,
         /// This machine's share: scenes k with k mod N = i.
@@ -112,6 +124,70 @@ fn cell(v: &serde_json::Value, digits: usize) -> String {
     v.as_f64().map_or("-".into(), |x| format!("{x:.digits$}"))
 }
 
+/// The short result table on stdout (`--json` prints the whole summary instead).
+fn print_table_header() {
+    println!(
+        "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {}",
+        "scene",
+        "melted",
+        "liquid",
+        "paper",
+        "xi",
+        "xi_bulk",
+        "paper",
+        "eq. (40)",
+        "t_s (us)",
+        "t_es (us)",
+        "status / model"
+    );
+}
+
+/// One scene's row; returns its exit code (0, or the failure's).
+fn print_table_row(name: &str, r: &Result<pipeline::run::Outcome, pipeline::run::Failure>) -> i32 {
+    match r {
+        Ok(o) => {
+            let s = &o.summary;
+            let melted = if s["flight"].is_null() {
+                &s["impact"]["melted_fraction_initial"]
+            } else {
+                &s["flight"]["melted_fraction"]
+            };
+            let us = |v: &serde_json::Value| {
+                v.as_f64().map_or("-".into(), |t| format!("{:.3}", t * 1e6))
+            };
+            let liquid = if s["flight"].is_null() {
+                &s["impact"]["model_reason"]["regime"]["liquid_fraction"]
+            } else {
+                &s["flight"]["volume_fraction_above_liquidus"]
+            };
+            println!(
+                "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {} / {}",
+                name,
+                cell(melted, 3),
+                cell(liquid, 3),
+                cell(&s["reference"]["melted_fraction"], 2),
+                cell(&s["impact"]["xi"], 3),
+                cell(&s["impact"]["xi_bulk"], 3),
+                cell(&s["reference"]["xi"], 2),
+                cell(&s["impact"]["decoupled_model"]["xi"], 2),
+                us(&s["impact"]["t_spread_s"]),
+                us(&s["impact"]["t_solid_end_s"]),
+                s["status"].as_str().unwrap_or("?"),
+                s["model"]["impact"].as_str().unwrap_or("?"),
+            );
+            if o.failed.is_some() {
+                EXIT_NUMERICS
+            } else {
+                0
+            }
+        }
+        Err(e) => {
+            println!("{name:<24} failed: {}", e.message);
+            e.code
+        }
+    }
+}
+
 fn main() {
     let cli = Cli::parse();
     pipeline::interrupt::install();
@@ -122,12 +198,13 @@ fn main() {
                 if !(1e-3..=0.25).contains(&h) {
                     fail(
                         &format!("--mesh-size-over-d {h}: accepted 0.001 to 0.25"),
-                        2,
+                        EXIT_INPUT,
                     );
                 }
             }
             let scenes = pipeline::run::default_study(cli.mesh_size_over_d)
                 .unwrap_or_else(|e| fail(&e.message, e.code));
+            pipeline::run::prepare_out_dir(&cli.out).unwrap_or_else(|e| fail(&e.message, e.code));
             // the scenes on both cores, results in scene order
             let next = std::sync::atomic::AtomicUsize::new(0);
             let results = std::sync::Mutex::new(vec![None; scenes.len()]);
@@ -146,72 +223,30 @@ fn main() {
                 }
             });
             let mut code = 0;
-            println!(
-                "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {}",
-                "scene",
-                "melted",
-                "liquid",
-                "paper",
-                "xi",
-                "xi_bulk",
-                "paper",
-                "eq. (40)",
-                "t_s (us)",
-                "t_es (us)",
-                "status / model"
-            );
+            print_table_header();
             for (scene, r) in scenes.iter().zip(results.into_inner().unwrap()) {
-                match r.expect("every scene ran") {
-                    Ok(o) => {
-                        let s = &o.summary;
-                        let melted = if s["flight"].is_null() {
-                            &s["impact"]["melted_fraction_initial"]
-                        } else {
-                            &s["flight"]["melted_fraction"]
-                        };
-                        let us = |v: &serde_json::Value| {
-                            v.as_f64().map_or("-".into(), |t| format!("{:.3}", t * 1e6))
-                        };
-                        let liquid = if s["flight"].is_null() {
-                            &s["impact"]["model_reason"]["regime"]["liquid_fraction"]
-                        } else {
-                            &s["flight"]["volume_fraction_above_liquidus"]
-                        };
-                        println!(
-                            "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {} / {}",
-                            scene.name,
-                            cell(melted, 3),
-                            cell(liquid, 3),
-                            cell(&s["reference"]["melted_fraction"], 2),
-                            cell(&s["impact"]["xi"], 3),
-                            cell(&s["impact"]["xi_bulk"], 3),
-                            cell(&s["reference"]["xi"], 2),
-                            cell(&s["impact"]["decoupled_model"]["xi"], 2),
-                            us(&s["impact"]["t_spread_s"]),
-                            us(&s["impact"]["t_solid_end_s"]),
-                            s["status"].as_str().unwrap_or("?"),
-                            s["model"]["impact"].as_str().unwrap_or("?"),
-                        );
-                        if o.failed.is_some() {
-                            code = 3;
-                        }
-                    }
-                    Err(e) => {
-                        println!("{:<24} failed: {}", scene.name, e.message);
-                        code = code.max(e.code);
-                    }
-                }
+                code = code.max(print_table_row(&scene.name, &r.expect("every scene ran")));
             }
             println!("written to {}/", cli.out.display());
             std::process::exit(code);
         }
-        Some(Command::Run { scene, out }) => {
+        Some(Command::Run { scene, out, json }) => {
             let s = pipeline::run::Scene::load(&scene).unwrap_or_else(|e| fail(&e.message, e.code));
+            pipeline::run::prepare_out_dir(&out).unwrap_or_else(|e| fail(&e.message, e.code));
             let result = pipeline::run::execute(&s, &out, &|stage| progress(&s.name, stage));
             progress(&s.name, "done");
             match result {
                 Ok(o) => {
-                    println!("{}", serde_json::to_string(&o.summary).expect("JSON"));
+                    if json {
+                        println!("{}", serde_json::to_string(&o.summary).expect("JSON"));
+                    } else {
+                        print_table_header();
+                        print_table_row(&s.name, &Ok(o.clone()));
+                        println!(
+                            "written to {}/ (summary.json: the whole result)",
+                            out.display()
+                        );
+                    }
                     if let Some(why) = o.failed {
                         fail(
                             &format!(
@@ -219,7 +254,7 @@ fn main() {
                                 s.name,
                                 out.display()
                             ),
-                            3,
+                            EXIT_NUMERICS,
                         );
                     }
                 }
@@ -233,14 +268,16 @@ fn main() {
             jobs,
         }) => {
             let scenes = pipeline::sweep::load(&file).unwrap_or_else(|e| fail(&e.message, e.code));
+            pipeline::run::prepare_out_dir(&out).unwrap_or_else(|e| fail(&e.message, e.code));
             let jobs =
                 jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if !(1..=1024).contains(&jobs) {
-                fail(&format!("--jobs {jobs}: accepted 1 to 1024"), 2);
+                fail(&format!("--jobs {jobs}: accepted 1 to 1024"), EXIT_INPUT);
             }
             let stdout = std::sync::Mutex::new(std::io::stdout());
             let emit = |line: serde_json::Value| {
                 use std::io::Write;
+                let _whole_line = pipeline::interrupt::writing();
                 let mut out = stdout.lock().unwrap();
                 if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
                     std::process::exit(0); // reader closed the pipe
@@ -260,7 +297,7 @@ fn main() {
             if failed > 0 {
                 fail(
                     &format!("{failed} scene(s) failed; the others finished (see their lines)"),
-                    3,
+                    EXIT_NUMERICS,
                 );
             }
         }
@@ -272,23 +309,24 @@ fn main() {
             if !(3..=720).contains(&segments) {
                 fail(
                     &format!("--segments {segments} is out of range: accepted 3 to 720"),
-                    2,
+                    EXIT_INPUT,
                 );
             }
+            pipeline::run::prepare_out_dir(&out).unwrap_or_else(|e| fail(&e.message, e.code));
             let mut runs = vec![];
             for (k, line) in std::io::stdin().lock().lines().enumerate() {
-                let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), 2));
+                let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), EXIT_IO));
                 if line.trim().is_empty() {
                     continue;
                 }
                 let run = pipeline::vtk::Run::from_result_line(&line)
-                    .unwrap_or_else(|e| fail(&format!("stdin line {}: {e}", k + 1), 2));
+                    .unwrap_or_else(|e| fail(&format!("stdin line {}: {e}", k + 1), EXIT_INPUT));
                 runs.push(run);
             }
             if runs.is_empty() {
                 fail(
                     "no impact result lines on stdin (pipe `impact --frames N` into it)",
-                    2,
+                    EXIT_INPUT,
                 );
             }
             let several = runs.len() > 1;
@@ -302,14 +340,14 @@ fn main() {
                 let written = {
                     let _writing = pipeline::interrupt::writing();
                     pipeline::vtk::write_series(&run.frames, segments, &out, &series)
-                        .unwrap_or_else(|e| fail(&e, 2))
+                        .unwrap_or_else(|e| fail(&e, EXIT_IO))
                 };
                 if let Some(why) = &run.failed {
                     eprintln!(
                         "pipeline: {series}: the impact run failed ({why}); {} frames up to the failure written, the last is its last good state",
                         run.frames.len()
                     );
-                    code = 3;
+                    code = EXIT_NUMERICS;
                 }
                 println!(
                     "{}",

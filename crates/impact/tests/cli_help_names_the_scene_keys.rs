@@ -1,0 +1,102 @@
+//! # `impact --help`: every flag is a scene key with underscores, and flight's names are aliases
+//!
+//! The help says a scene's keys are the flags with underscores; this holds for every flag
+//! (`viscosity_A_mPa_s` once was `--viscosity-A`). The same quantity has the same name as in
+//! `flight`: `--initial-temperature-K` and `--ambient-temperature-K` are accepted (flags and
+//! keys), and give the same result line as `--uniform-temperature-K` / `--gas-temperature-K`.
+
+use std::process::{Command, Stdio};
+
+fn impact(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_impact"))
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn every_flag_is_a_scene_key() {
+    let (code, help, _) = impact(&["--help"]);
+    assert_eq!(code, 0);
+    let keys = serde_json::to_value(impact::scene::Settings::default()).unwrap();
+    let keys = keys.as_object().unwrap();
+    let mut flags = 0;
+    for line in help.lines().filter(|l| l.starts_with("      --")) {
+        let flag = line
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .trim_start_matches("--");
+        if ["help", "version", "scene"].contains(&flag) {
+            continue;
+        }
+        let key = flag.replace('-', "_");
+        assert!(keys.contains_key(&key), "--{flag}: no scene key `{key}`");
+        flags += 1;
+    }
+    assert!(flags >= 20, "{flags} flags read from the help");
+}
+
+#[test]
+fn flights_names_are_aliases_with_the_same_result() {
+    let base = ["--model", "energy-balance"];
+    let (c1, a, e1) = impact(
+        &[
+            &base[..],
+            &[
+                "--uniform-temperature-K",
+                "3300",
+                "--gas-temperature-K",
+                "1500",
+            ],
+        ]
+        .concat(),
+    );
+    let (c2, b, e2) = impact(
+        &[
+            &base[..],
+            &[
+                "--initial-temperature-K",
+                "3300",
+                "--ambient-temperature-K",
+                "1500",
+            ],
+        ]
+        .concat(),
+    );
+    assert_eq!((c1, c2), (0, 0), "{e1} {e2}");
+    let strip = |s: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(s.trim()).unwrap();
+        v.as_object_mut().unwrap().remove("provenance");
+        v.as_object_mut().unwrap().remove("wall_s");
+        v
+    };
+    assert_eq!(strip(&a), strip(&b));
+    // the old flag name of A stays accepted
+    let (c3, _, e3) = impact(
+        &[
+            &base[..],
+            &["--uniform-temperature-K", "3400", "--viscosity-A", "9.7"],
+        ]
+        .concat(),
+    );
+    assert_eq!(c3, 0, "{e3}");
+    // and the keys: a scene with flight's names
+    let dir = std::env::temp_dir().join(format!("impact-alias-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("alias.json");
+    std::fs::write(
+        &scene,
+        r#"{"schema": "splat.impact-scene/1", "initial_temperature_K": 3300, "ambient_temperature_K": 1500, "model": "energy-balance"}"#,
+    )
+    .unwrap();
+    let (c4, d, e4) = impact(&["--scene", scene.to_str().unwrap()]);
+    assert_eq!(c4, 0, "{e4}");
+    assert_eq!(strip(&d)["xi"], strip(&a)["xi"]);
+}
