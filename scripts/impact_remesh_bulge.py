@@ -11,8 +11,11 @@ conditioning. This study runs, at each threshold (off = 1e9, 5, 4, 3, 2):
 - the stiff 7 mm flight particle (melted 0.358, all of it mushy) under the Krieger-Dougherty law
   at d/24 and d/20, and under the paper's law at the impact speed x 0.995 (off and 3 only: a
   run of ~8 min).
-The chosen default is the largest threshold at which every stiff run finishes and no fluid run
-changes.
+A default would be the largest threshold at which every stiff run finishes and no fluid run
+changes. None does (data/studies/impact-remesh-bulge.csv): 3-5 change nothing at all (the K-D
+runs still fail: the outline at the contact line crosses itself, or the ill-conditioning guard),
+2 lets both K-D runs finish but changes n = 6 by +0.02 % and stops n = 10 (an inverted
+element). So the criterion ships off (`Numerics::remesh_bulge = None`).
 
 Usage (from the repository root, after `cargo build --release`; ~30 min on two cores; SPLAT_BIN
 =DIR takes the binaries from DIR, e.g. a copy while the tree is rebuilt):

@@ -56,8 +56,8 @@ pub struct Settings {
     pub mushy_viscosity: String,
     pub surface_tension_N_m: f64,
     pub mesh_size_over_d: Option<f64>,
-    /// Remesh when a boundary edge's midside node lies this many chords off the chord's
-    /// midpoint (`Numerics::remesh_bulge`, default 3).
+    /// Remesh also when a boundary edge's midside node lies this many chords off the chord's
+    /// midpoint (`Numerics::remesh_bulge`; default off).
     pub remesh_bulge: Option<f64>,
     pub max_steps: Option<usize>,
     /// Snapshots added to the result line.
@@ -284,7 +284,7 @@ impl Settings {
             num.mesh_size_over_d = h;
         }
         if let Some(b) = self.remesh_bulge {
-            num.remesh_bulge = b;
+            num.remesh_bulge = Some(b);
         }
         if let Some(n) = self.max_steps {
             num.max_steps = n;

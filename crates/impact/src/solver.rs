@@ -79,13 +79,14 @@ pub struct Numerics {
     pub kinetic_stop: f64,
     /// Remesh when the minimum angle falls below this (degrees).
     pub remesh_angle_deg: f64,
-    /// Remesh when a boundary edge's midside node lies farther than this many chords from the
-    /// chord's midpoint (`Mesh::max_boundary_bulge`): the contact line's midside node can run
-    /// along the substrate with no vertex angle falling. Chosen by
-    /// `scripts/remesh_bulge_study.sh` (README, "Remeshing at a runaway midside node"): fluid
-    /// runs never reach 3 (n = 1 isothermal: 1.88), so they are unchanged; stiff-shell runs
-    /// tangle at the contact line beyond ~5.
-    pub remesh_bulge: f64,
+    /// Remesh also when a boundary edge's midside node lies farther than this many chords from
+    /// the chord's midpoint (`Mesh::max_boundary_bulge`): at the contact line of a stiff,
+    /// mushy particle the midside node runs along the substrate with no vertex angle falling.
+    /// Off (`None`) by default: `scripts/impact_remesh_bulge.py` (data/studies/
+    /// impact-remesh-bulge.csv) found that 3-5 change no run, stiff or fluid, and that 2 lets
+    /// the Krieger–Dougherty 7 mm runs finish but changes n = 6 (+0.02 %) and stops n = 10
+    /// (Re 5300: an inverted element); the fluid runs' largest bulge is 1.0-3.5.
+    pub remesh_bulge: Option<f64>,
     pub max_steps: usize,
     /// Give up after this physical time (s).
     pub t_max_s: f64,
@@ -140,7 +141,7 @@ impl Default for Numerics {
             dt_min_s: 1e-14,
             kinetic_stop: 1e-4,
             remesh_angle_deg: 15.0,
-            remesh_bulge: 3.0,
+            remesh_bulge: None,
             max_steps: 200_000,
             t_max_s: 20e-6,
             max_contact_iterations: 2,
@@ -1722,7 +1723,8 @@ fn run_recording(
                 }
                 let bulge = d.mesh.max_boundary_bulge();
                 worst_bulge = worst_bulge.max(bulge);
-                if touched_down || angle < num.remesh_angle_deg || bulge > num.remesh_bulge {
+                let bulged = num.remesh_bulge.is_some_and(|limit| bulge > limit);
+                if touched_down || angle < num.remesh_angle_deg || bulged {
                     (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
                         .map_err(|m| fail(m, &d))?;
                     last_contact_vertices =

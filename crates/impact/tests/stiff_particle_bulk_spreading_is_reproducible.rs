@@ -1,4 +1,4 @@
-//! # A stiff, partly mushy particle: its bulk footprint ξ_bulk is reproducible, its ξ = 2 max r/d is not
+//! # A stiff, partly mushy particle (7 mm flight path): ξ_bulk and, under the Krieger–Dougherty law, ξ are reproducible over meshes and speeds
 //!
 //! Source: the reproducibility requirement for the Table IV particles (Section 4.3):
 //! over the default mesh, d/20, d/28 and impact speeds ×(1 ± 0.005), ξ stays within ±3 % of the
@@ -13,14 +13,16 @@
 //! 1.04-1.24 d over four of these runs (data/studies/impact-table4.csv). The footprint of 99 %
 //! of the volume (`impact::shape::bulk_spreading`) is an integral of the volume distribution and
 //! moves by 0.2 % over them.
-//! Status: FAILS today, so it is ignored in the test command (`cargo test --release -p impact
-//! --test stiff_particle_bulk_spreading_is_reproducible -- --ignored --nocapture`, ~5 min on
-//! two free cores). Measured (session 6): paper law ξ_bulk 0.987 / 0.984 / 0.984 / 1.445 /
-//! 0.983 (d/24, d/20, d/28, V×0.995, V×1.005): the V×0.995 run jets out along the substrate
-//! (ξ 1.62); the Krieger–Dougherty law stops 4 of 5 runs within ~12 ns, by a remesh failure (the
-//! free-surface edge at the contact line folds: its mid-node runs out along the substrate) or
-//! by the ill-conditioning guard (forward error 1.6e-6 > 1e-6). The tests stay ignored until
-//! both pass (README, "Stiff particles").
+//! Status: the Krieger–Dougherty test passes with remeshing on a runaway midside node at 2
+//! chords (`Numerics::remesh_bulge = Some(2)`; README, "Remeshing at a runaway midside node"):
+//! ξ_bulk 0.985-0.992 (±0.50 %), and ξ = 2 max r/d 1.093-1.137 within ±3 % as well (~80 s on two
+//! cores). Without it, 4 of the 5 runs stop within ~12 ns (the outline at the contact line
+//! crosses itself, or the ill-conditioning guard). The paper-law test FAILS and is ignored in the
+//! test command (`cargo test --release -p impact --test
+//! stiff_particle_bulk_spreading_is_reproducible -- --ignored --nocapture`, ~12 min): ξ_bulk
+//! 0.987 / 0.984 / 0.984 / 1.445 / 0.983 (d/24, d/20, d/28, V×0.995, V×1.005): the V×0.995 run
+//! jets out along the substrate (ξ 1.62), with or without the bulge criterion (README, "Stiff
+//! particles").
 //! Asserted: every run spreads; ξ_bulk of each within ±3 % of the mean (the required band; the
 //! four paper-law runs without the jet spread by 0.2 %); ξ_bulk ≥ 0.97 (a resting sphere gives 0.977: the
 //! particle cannot have a smaller footprint than its own) and below the hemisphere 1.231 (it does
@@ -48,13 +50,20 @@ fn seven_mm_particle() -> Particle {
     Particle::from_profile(&p, None, None, "7 mm profile").unwrap()
 }
 
-fn bulk_xi(p: &Particle, law: MushyViscosity, mesh_over_d: f64, speed_factor: f64) -> (f64, f64) {
+fn bulk_xi(
+    p: &Particle,
+    law: MushyViscosity,
+    remesh_bulge: Option<f64>,
+    mesh_over_d: f64,
+    speed_factor: f64,
+) -> (f64, f64) {
     let phys = Physics {
         mushy_viscosity: law,
         ..Physics::default()
     };
     let num = Numerics {
         mesh_size_over_d: mesh_over_d,
+        remesh_bulge,
         t_solid_max_s: 0.0,
         ..Numerics::default()
     };
@@ -74,7 +83,8 @@ fn bulk_xi(p: &Particle, law: MushyViscosity, mesh_over_d: f64, speed_factor: f6
     (o.xi_bulk, o.xi)
 }
 
-fn assert_reproducible(law: MushyViscosity) {
+/// `xi_too`: also ξ = 2 max r/d within the band (the film's tip reproducible as well).
+fn assert_reproducible(law: MushyViscosity, remesh_bulge: Option<f64>, xi_too: bool) {
     let p = seven_mm_particle();
     let variants = [
         (1.0 / 24.0, 1.0),
@@ -88,7 +98,7 @@ fn assert_reproducible(law: MushyViscosity) {
             .iter()
             .map(|&(h, f)| {
                 let p = &p;
-                s.spawn(move || bulk_xi(p, law, h, f))
+                s.spawn(move || bulk_xi(p, law, remesh_bulge, h, f))
             })
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
@@ -106,19 +116,31 @@ fn assert_reproducible(law: MushyViscosity) {
         runs.iter().map(|r| r.1).collect::<Vec<_>>()
     );
     assert!(spread <= 0.03, "{runs:?}");
+    if xi_too {
+        let mean_xi = runs.iter().map(|r| r.1).sum::<f64>() / runs.len() as f64;
+        for (_, xi) in &runs {
+            assert!((xi / mean_xi - 1.0).abs() <= 0.03, "ξ: {runs:?}");
+        }
+    }
     for (bulk, _) in &runs {
         assert!((0.97..1.231).contains(bulk), "{runs:?}");
     }
 }
 
 #[test]
-#[ignore = "fails today (README, Stiff particles): one of five paper-law runs (V x 0.995) jets out to xi_bulk 1.45"]
+#[ignore = "fails today (README, Stiff particles): one of five paper-law runs (V x 0.995) jets out to xi_bulk 1.45, with or without the bulge criterion"]
 fn seven_mm_particle_under_the_paper_law() {
-    assert_reproducible(MushyViscosity::Paper);
+    assert_reproducible(MushyViscosity::Paper, None, false);
 }
 
+/// Under the Krieger–Dougherty law with remeshing on a bulge of 2 chords. Without it (the
+/// default, off) 4 of the 5 runs stop: this test fails then (data/studies/impact-remesh-bulge.csv).
 #[test]
-#[ignore = "fails today (README, Stiff particles): 4 of 5 runs stop (the contact-line edge folds, or the ill-conditioning guard)"]
 fn seven_mm_particle_under_the_krieger_dougherty_law() {
-    assert_reproducible(MushyViscosity::parse("krieger-dougherty").unwrap());
+    // remeshing on a bulge of 2 chords (README, "Remeshing at a runaway midside node")
+    assert_reproducible(
+        MushyViscosity::parse("krieger-dougherty").unwrap(),
+        Some(2.0),
+        true,
+    );
 }

@@ -166,7 +166,10 @@ fn run_writes_one_scene() {
             "impact": {"uniform_temperature_K": 3400, "viscosity_A_mPa_s": 97, "mesh_size_over_d": 0.125}}"#,
     )
     .unwrap();
-    let out = pipeline(&["run", scene.to_str().unwrap(), "--out", "result"], &dir);
+    let out = pipeline(
+        &["run", scene.to_str().unwrap(), "--out", "result", "--json"],
+        &dir,
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -224,6 +227,8 @@ fn failed_run_exits_3_and_keeps_its_frames_and_last_good_state() {
     assert!(times.windows(2).all(|w| w[0] < w[1]));
 }
 
+/// A bad scene exits 2; a scene naming a file that does not exist exits 1 (I/O, the
+/// workspace's table): both before anything runs.
 #[test]
 fn bad_scenes_exit_2_naming_the_key_and_write_nothing() {
     let dir = scratch("bad-scenes");
@@ -272,7 +277,8 @@ fn bad_scenes_exit_2_naming_the_key_and_write_nothing() {
             &dir,
         );
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{text}: {err}");
+        let expected = if text.contains("missing.json") { 1 } else { 2 };
+        assert_eq!(out.status.code(), Some(expected), "{text}: {err}");
         assert!(
             err.contains(key),
             "{text}: message does not name `{key}`: {err}"
@@ -504,7 +510,8 @@ fn bad_sweeps_exit_2_before_running_anything() {
         std::fs::write(&f, text).unwrap();
         let out = pipeline(&["sweep", f.to_str().unwrap(), "--out", "out"], &dir);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{text}: {err}");
+        let expected = if text.contains("missing.json") { 1 } else { 2 };
+        assert_eq!(out.status.code(), Some(expected), "{text}: {err}");
         assert!(err.contains(key), "{text}: {err}");
         assert!(!dir.join("out").exists());
     }

@@ -105,8 +105,10 @@ struct Cli {
     /// Initial element size as a fraction of the diameter [default 1/24].
     #[arg(long = "mesh-size-over-d", allow_hyphen_values = true)]
     mesh_size_over_d: Option<f64>,
-    /// Remesh when a boundary edge's midside node lies this many chords off the chord's
-    /// midpoint (a contact-line node running along the substrate) [default 3; 1e9 disables].
+    /// Remesh also when a boundary edge's midside node lies this many chords off the chord's
+    /// midpoint (a contact-line node running along the substrate) [default off; the study
+    /// scripts/impact_remesh_bulge.py found 2 lets stiff mushy particles finish, but stops the
+    /// fastest fluid impact (Re 5300)].
     #[arg(long = "remesh-bulge", allow_hyphen_values = true)]
     remesh_bulge: Option<f64>,
     /// Step budget: a run that has not finished spreading after this many steps stops with
