@@ -5,20 +5,8 @@
 //! `flight`: `--initial-temperature-K` and `--ambient-temperature-K` are accepted (flags and
 //! keys), and give the same result line as `--uniform-temperature-K` / `--gas-temperature-K`.
 
-use std::process::{Command, Stdio};
-
-fn impact(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_impact"))
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::impact_binary as impact;
 
 #[test]
 fn every_flag_is_a_scene_key() {

@@ -3,21 +3,9 @@
 //! 0 success, 1 an input that cannot be read, 2 a value out of range (named with the source
 //! that gave it), 3 a solver that cannot continue, 130 an interruption (no partial line).
 
+mod common;
+use common::impact_binary as impact;
 use std::process::{Command, Stdio};
-
-fn impact(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_impact"))
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
 
 #[test]
 fn success_exits_0_with_one_line() {
