@@ -10,12 +10,13 @@ use std::sync::{RwLock, RwLockReadGuard};
 
 static WRITING: RwLock<()> = RwLock::new(());
 
-/// Installs the handler (once per process; later calls are ignored). `message` goes to stderr
-/// on interruption, after every write in progress has finished.
-pub fn install(message: &'static str) {
+/// Installs the handler (once per process; later calls are ignored). `message()` goes to
+/// stderr on interruption, after every write in progress has finished (so it can say what was
+/// written). `writing()` must not be taken twice by one thread (the lock is not re-entrant).
+pub fn install(message: fn() -> String) {
     let _ = ctrlc::set_handler(move || {
         let _all_written = WRITING.write();
-        eprintln!("{message}");
+        eprintln!("{}", message());
         std::process::exit(crate::error::EXIT_INTERRUPTED);
     });
 }

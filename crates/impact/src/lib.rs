@@ -6,6 +6,7 @@
 
 pub mod fem;
 pub mod flow;
+pub mod frames;
 pub mod heat;
 pub mod linsys;
 pub mod mesh;

@@ -4,7 +4,7 @@
 
 use crate::reduced::Model;
 use crate::scene::Settings;
-use crate::solver::{frame_json, initial_droplet, run, spreading};
+use crate::solver::{frame_json, initial_droplet, spreading};
 use flight::profile::{Profile, PROFILE_SCHEMA};
 
 /// Schema of a result line.
@@ -197,6 +197,16 @@ pub fn simulate(
     settings: &Settings,
     command: &[String],
 ) -> (serde_json::Value, Option<String>) {
+    simulate_with_progress(p, settings, command, &|_| {})
+}
+
+/// `simulate`, telling `progress` where a finite-element run stands after every step.
+pub fn simulate_with_progress(
+    p: &Particle,
+    settings: &Settings,
+    command: &[String],
+    progress: &dyn Fn(&crate::solver::Progress),
+) -> (serde_json::Value, Option<String>) {
     let phys = settings.physics();
     let num = settings.numerics();
     let start = std::time::Instant::now();
@@ -293,7 +303,15 @@ pub fn simulate(
             serde_json::Value::Null
         }
     };
-    match run(drop, p.diameter, &phys, &num, isothermal, settings.frames) {
+    match crate::solver::run_with_progress(
+        drop,
+        p.diameter,
+        &phys,
+        &num,
+        isothermal,
+        settings.frames,
+        progress,
+    ) {
         Ok(o) => {
             // a run stopped by the sheet criterion has not finished spreading: no ξ
             let xi = |v: f64| {
@@ -370,6 +388,7 @@ pub fn simulate(
                 "elements": o.droplet.mesh.tri.len(),
                 "initial_elements": elements,
                 "frames": frames_json(&o.frames),
+                "frames_spacing": (settings.frames > 0).then_some(crate::frames::SPACING),
                 "provenance": provenance(serde_json::json!({"settings": settings, "physics": phys, "numerics": num})),
                 "reference": settings.reference,
             });

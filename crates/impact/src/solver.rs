@@ -39,6 +39,7 @@ use crate::flow::{
     divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
     ElementMatrix,
 };
+use crate::frames::Frames;
 use crate::heat::{self, Face};
 use crate::linsys::{Assembler, CholeskySolver, DofMap};
 use crate::mesh::{Mesh, Outline, Side};
@@ -1383,8 +1384,12 @@ fn solidify(
     solver: &mut CholeskySolver,
     budget: &mut HeatBudget,
     out: &mut Solidification,
+    frames: &mut Frames,
+    progress: &dyn Fn(f64, f64),
 ) -> Result<(), String> {
     let zero = vec![0.0; d.mesh.x.len()];
+    let hottest = |d: &Droplet| d.temperature.iter().copied().fold(f64::MIN, f64::max);
+    let start_max_K = hottest(d);
     let mut tau = tau_s.max(1e-12);
     d.v.iter_mut().for_each(|v| *v = [0.0, 0.0]);
     loop {
@@ -1416,6 +1421,9 @@ fn solidify(
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
                 *d = nd;
+                frames.offer(d);
+                let way = (start_max_K - phys.solidus_K).max(1e-9);
+                progress(d.t, ((start_max_K - hottest(d)) / way).clamp(0.0, 1.0));
                 out.heat_only_steps += 1;
                 if out.t_solid_start_s.is_none()
                     && solid_fraction(d, phys) > out.initial_solid_fraction + 1e-3
@@ -1448,9 +1456,24 @@ fn first_node_solidified_s(d: &Droplet) -> Option<f64> {
         .reduce(f64::min)
 }
 
-/// Runs the impact to the end of spreading. With `frames` > 0, about that many snapshots are
-/// kept over the time the droplet takes to travel two diameters (and the final state); a
-/// failure keeps those taken before it.
+/// Where a run stands, told after every accepted step (`run_with_progress`).
+#[derive(Debug, Clone, Copy)]
+pub struct Progress {
+    /// `"spreading"` or `"solidifying"` (the heat-only phase).
+    pub phase: &'static str,
+    pub t_s: f64,
+    pub xi: f64,
+    pub steps: usize,
+    /// Estimated fraction of the phase done, in [0, 1]: spreading ends when the kinetic energy
+    /// has fallen to `kinetic_stop` of the initial, so ln(KE₀/KE)/ln(1/kinetic_stop);
+    /// solidification when the hottest node reaches the solidus, so its fall from the phase's
+    /// start over the way to the solidus.
+    pub fraction: f64,
+}
+
+/// Runs the impact to the end of spreading (and, thermal, of solidification). With `frames` >
+/// 0, that many snapshots at most are kept, spread evenly in time over the run's phases
+/// (`crate::frames`); a failure keeps those taken before it.
 pub fn run(
     d: Droplet,
     diameter: f64,
@@ -1459,9 +1482,26 @@ pub fn run(
     isothermal: Option<f64>,
     frames: usize,
 ) -> Result<Outcome, Failure> {
-    let mut out_frames = vec![];
-    run_recording(d, diameter, phys, num, isothermal, frames, &mut out_frames).map_err(|mut f| {
-        f.frames = out_frames;
+    run_with_progress(d, diameter, phys, num, isothermal, frames, &|_| {})
+}
+
+/// `run`, telling `progress` where it stands after every accepted step.
+pub fn run_with_progress(
+    d: Droplet,
+    diameter: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    frames: usize,
+    progress: &dyn Fn(&Progress),
+) -> Result<Outcome, Failure> {
+    // the first spacing: a quarter frame if spreading lasted the two diameters' travel time
+    // (it doubles as long as spreading goes on)
+    let speed0 = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+    let first_spacing_s = 2.0 * diameter / speed0.max(1e-9) / (4 * frames.max(1)) as f64;
+    let mut rec = Frames::new(frames, isothermal.is_none(), first_spacing_s);
+    run_recording(d, diameter, phys, num, isothermal, &mut rec, progress).map_err(|mut f| {
+        f.frames = rec.finish(None);
         f
     })
 }
@@ -1472,8 +1512,8 @@ fn run_recording(
     phys: &Physics,
     num: &Numerics,
     isothermal: Option<f64>,
-    frames: usize,
-    out_frames: &mut Vec<Droplet>,
+    rec: &mut Frames,
+    progress: &dyn Fn(&Progress),
 ) -> Result<Outcome, Failure> {
     let fail = |m: String, d: &Droplet| Failure {
         message: m,
@@ -1489,12 +1529,6 @@ fn run_recording(
         ..Default::default()
     };
     let speed0 = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
-    let t_frame = if frames > 0 {
-        2.0 * diameter / speed0.max(1e-9) / frames as f64
-    } else {
-        f64::INFINITY
-    };
-    let mut next_frame = 0.0;
     let (mut steps, mut rejected) = (0, 0);
     let thermal = isothermal.is_none();
     d.unmelted = d.temperature.iter().map(|&t| t < phys.solidus_K).collect();
@@ -1558,10 +1592,7 @@ fn run_recording(
             };
             return Err(fail(format!("spreading did not end within the step budget, {} steps / {:.2e} s (t = {:.3e} s, kinetic energy {:.2e} of the initial, ξ = {:.3}); {cause}", num.max_steps, num.t_max_s, d.t, ke / ke0, spreading(&d, diameter).0), &d));
         }
-        if d.t >= next_frame {
-            out_frames.push(d.clone());
-            next_frame += t_frame;
-        }
+        rec.offer(&d);
         let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(1e-12, f64::max);
         let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * tau_factor;
         // stall: a step that stays far below the first one means an unresolved thin feature
@@ -1673,6 +1704,14 @@ fn run_recording(
                         &d,
                     ));
                 }
+                progress(&Progress {
+                    phase: "spreading",
+                    t_s: d.t,
+                    xi: spreading(&d, diameter).0,
+                    steps,
+                    fraction: ((ke0 / ke.max(1e-300)).ln() / (1.0 / num.kinetic_stop).ln())
+                        .clamp(0.0, 1.0),
+                });
                 history.push([d.t, spreading(&d, diameter).0]);
                 if thermal {
                     solidification
@@ -1768,6 +1807,7 @@ fn run_recording(
             .len()
             .checked_sub(2)
             .map_or(num.dt_max_s, |k| d.t - history[k][0]);
+        rec.end_spreading(&d, tau_last);
         solidify(
             &mut d,
             phys,
@@ -1776,9 +1816,18 @@ fn run_recording(
             &mut heat_solver,
             &mut heat_budget,
             &mut solidification,
+            rec,
+            &|t_s, fraction| {
+                progress(&Progress {
+                    phase: "solidifying",
+                    t_s,
+                    xi,
+                    steps,
+                    fraction,
+                })
+            },
         )
         .map_err(|m| fail(m, &d))?;
-        out_frames.push(d.clone());
     }
     if thermal {
         heat_budget.enthalpy_J = droplet_enthalpy(&d, phys);
@@ -1794,7 +1843,6 @@ fn run_recording(
     budget.kinetic_J = ke;
     budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
     let vol = volume(&d.mesh);
-    out_frames.push(d.clone());
     let mut warnings = vec![];
     if steps >= 50 && 2 * remesh_log.count > steps {
         // remesh-angle study (`convergence remesh-angle`): 15° remeshes every 8th step; from 30°
@@ -1839,7 +1887,7 @@ fn run_recording(
         factorizations: solver.numeric_count,
         max_solve_error_estimate: max_solve_error,
         max_contact_violation,
-        frames: std::mem::take(out_frames),
+        frames: std::mem::replace(rec, Frames::new(0, false, 1.0)).finish(Some(&d)),
         droplet: d,
         sheet: attached_sheet.or(sheet),
         stopped_by_sheet: attached_sheet.is_some()

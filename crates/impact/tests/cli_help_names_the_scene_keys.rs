@@ -21,7 +21,8 @@ fn every_flag_is_a_scene_key() {
             .next()
             .unwrap()
             .trim_start_matches("--");
-        if ["help", "version", "scene"].contains(&flag) {
+        // not settings: the file itself, and what is shown on the terminal
+        if ["help", "version", "scene", "quiet"].contains(&flag) {
             continue;
         }
         let key = flag.replace('-', "_");

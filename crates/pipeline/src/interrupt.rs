@@ -1,11 +1,24 @@
 //! Interruption (SIGINT, SIGTERM) without truncated output: `flight::interrupt`, with the
-//! pipeline's message. A scene's files are written while `writing()` is held, so an abrupt stop
-//! cannot leave a scene directory half written (some frames, no summary).
+//! pipeline's message. A scene's files and its line on stdout are written while `writing()` is
+//! held (`run::execute_announcing`), so an abrupt stop cannot leave a scene half written, nor
+//! a finished scene without its line; the message counts the scenes finished.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub use flight::error::EXIT_INTERRUPTED as INTERRUPTED;
 pub use flight::interrupt::writing;
 
+static FINISHED: AtomicUsize = AtomicUsize::new(0);
+
+/// Counts a scene whose files (and line) are all written; called while `writing()` is held.
+pub fn scene_finished() {
+    FINISHED.fetch_add(1, Ordering::SeqCst);
+}
+
 /// Installs the handler (once per process; later calls are ignored).
 pub fn install() {
-    flight::interrupt::install("pipeline: interrupted; every file and line written is complete");
+    flight::interrupt::install(|| {
+        let n = FINISHED.load(Ordering::SeqCst);
+        format!("pipeline: interrupted; {n} scene(s) finished in this run, each with all its files (and its line); a scene in progress left nothing")
+    });
 }

@@ -2,6 +2,7 @@
 //! VTK time series for ParaView/pyvista (`vtk`) and charts (`plot`).
 #![allow(non_snake_case)]
 
+pub mod example;
 pub mod interrupt;
 pub mod plot;
 pub mod run;

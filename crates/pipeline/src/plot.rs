@@ -222,6 +222,28 @@ pub fn write_chart(c: &Chart, base: &Path) -> Result<(), String> {
 /// Micrometres per metre: the section charts' unit.
 const UM: f64 = 1e6;
 
+/// Pixels of `section_axes` outside its plot area: margins, label areas and the caption.
+const SECTION_MARGIN_PX: u32 = 2 * 12;
+const SECTION_X_LABEL_PX: u32 = 44;
+const SECTION_Y_LABEL_PX: u32 = 56;
+const SECTION_CAPTION_PX: u32 = 30;
+/// Panel heights of a stacked section drawing: below the lower, a flat splat is stretched.
+const SECTION_PANEL_PX: (u32, u32) = (200, 1200);
+
+/// The height of a `section_axes` panel `w` pixels wide over `ext` (µm) at which r and z have
+/// the same scale, and the stretch of z left when that height falls outside
+/// `SECTION_PANEL_PX` (1 = equal scale).
+fn section_panel_height(w: u32, (rmax, zmax): (f64, f64)) -> (u32, f64) {
+    let plot_w = (w - SECTION_MARGIN_PX - SECTION_Y_LABEL_PX) as f64;
+    // the axes' ranges as `section_axes` pads them
+    let (r_range, z_range) = (rmax * 1.03, zmax * 1.08);
+    let plot_h = plot_w * z_range / r_range.max(1e-300);
+    let outside = SECTION_MARGIN_PX + SECTION_X_LABEL_PX + SECTION_CAPTION_PX;
+    let h = (plot_h.round() as u32 + outside).clamp(SECTION_PANEL_PX.0, SECTION_PANEL_PX.1);
+    let stretch = (h - outside) as f64 / plot_h;
+    (h, stretch)
+}
+
 /// Largest r and z (µm) over the frames.
 fn extent<'a>(frames: impl IntoIterator<Item = &'a Frame>) -> (f64, f64) {
     frames.into_iter().fold((0.0f64, 0.0f64), |(r, z), f| {
@@ -329,14 +351,22 @@ pub fn write_mesh(f: &Frame, base: &Path, title: &str) -> Result<(), String> {
 }
 
 /// Sections of several frames stacked top to bottom on common axes (the extent of all of them),
-/// each titled with its time, as `base.png` and `base.svg`.
+/// each titled with its time, as `base.png` and `base.svg`. Drawn to equal scale in r and z
+/// (`section_panel_height`); a splat too flat for that is stretched, and the title says so.
 pub fn write_mesh_snapshots(frames: &[&Frame], base: &Path, title: &str) -> Result<(), String> {
     register_font();
     if frames.is_empty() {
         return Err(format!("{}: no frames to draw", base.display()));
     }
     let ext = extent(frames.iter().copied());
-    let (w, h) = (1000u32, 300 * frames.len() as u32);
+    let w = 1000u32;
+    let (panel_h, stretch) = section_panel_height(w, ext);
+    let h = panel_h * frames.len() as u32;
+    let title = if stretch > 1.05 {
+        format!("{title} (z stretched ×{stretch:.1})")
+    } else {
+        title.to_string()
+    };
     let (png_tmp, svg_tmp) = temp_names(base);
     let panel_title = |f: &Frame| format!("{title}, t = {:.3} µs", f.t_s * 1e6);
     {
@@ -355,6 +385,9 @@ pub fn write_mesh_snapshots(frames: &[&Frame], base: &Path, title: &str) -> Resu
     }
     publish(base, png_tmp, svg_tmp)
 }
+
+/// Ticks of a colour bar, its ends included.
+const COLOUR_BAR_TICKS: usize = 5;
 
 /// Viridis-like colour of s ∈ [0, 1] (five stops, linear between them).
 fn colormap(s: f64) -> RGBColor {
@@ -415,22 +448,32 @@ where
             })
         }))
         .map_err(e)?;
-    // colour bar with its range
+    // colour bar: the field's name above it, COLOUR_BAR_TICKS ticks with their values
     let bar = bar.margin(60, 60, 10, 30);
     let (w, h) = bar.dim_in_pixel();
+    let top = 30i32;
+    let bar_h = h as i32 - top;
     let rows = 100;
     for k in 0..rows {
-        let y0 = (h as f64 * k as f64 / rows as f64) as i32;
-        let y1 = (h as f64 * (k + 1) as f64 / rows as f64) as i32;
+        let y0 = top + (bar_h as f64 * k as f64 / rows as f64) as i32;
+        let y1 = top + (bar_h as f64 * (k + 1) as f64 / rows as f64) as i32;
         let col = colormap(1.0 - k as f64 / (rows - 1) as f64);
         bar.draw(&Rectangle::new([(0, y0), (20, y1)], col.filled()))
             .map_err(e)?;
     }
-    let text = |s: String, y: i32| Text::new(s, (26, y), (FONT, 14));
-    bar.draw(&text(sig3(hi), 0)).map_err(e)?;
-    bar.draw(&text(sig3(lo), h as i32 - 14)).map_err(e)?;
-    bar.draw(&text(label.to_string(), h as i32 / 2))
+    bar.draw(&Text::new(label.to_string(), (0, 0), (FONT, 14)))
         .map_err(e)?;
+    for k in 0..COLOUR_BAR_TICKS {
+        let s = k as f64 / (COLOUR_BAR_TICKS - 1) as f64;
+        let y = top + ((1.0 - s) * bar_h as f64).round() as i32;
+        bar.draw(&PathElement::new(
+            vec![(20, y), (26, y)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(e)?;
+        bar.draw(&Text::new(sig3(lo + s * span), (29, y - 7), (FONT, 14)))
+            .map_err(e)?;
+    }
     let _ = w;
     root.present().map_err(e)?;
     Ok(())
@@ -462,4 +505,79 @@ pub fn write_field(
         label,
     )?;
     publish(base, png_tmp, svg_tmp)
+}
+
+#[cfg(test)]
+mod section_scale_tests {
+    use super::*;
+
+    /// Equal scale: pixels per µm of the plot area the same in r and z, for a resting sphere's
+    /// and a splat together (r 20, z 20 µm) and a wider splat (r 35, z 20 µm); a film (r 40, z 0.5 µm) cannot be
+    /// drawn at equal scale above the smallest panel and reports its stretch.
+    #[test]
+    fn sections_are_drawn_to_equal_scale_or_say_their_stretch() {
+        let w = 1000;
+        let plot_w = (w - SECTION_MARGIN_PX - SECTION_Y_LABEL_PX) as f64;
+        for ext in [(20.0, 20.0), (35.0, 20.0)] {
+            let (h, stretch) = section_panel_height(w, ext);
+            let plot_h = (h - SECTION_MARGIN_PX - SECTION_X_LABEL_PX - SECTION_CAPTION_PX) as f64;
+            let px_per_um_r = plot_w / (ext.0 * 1.03);
+            let px_per_um_z = plot_h / (ext.1 * 1.08);
+            assert!(
+                (px_per_um_z / px_per_um_r - 1.0).abs() < 0.01,
+                "{ext:?}: {h}"
+            );
+            assert!((stretch - 1.0).abs() < 0.01, "{stretch}");
+        }
+        let (h, stretch) = section_panel_height(w, (40.0, 0.5));
+        assert_eq!(h, SECTION_PANEL_PX.0);
+        assert!(stretch > 5.0, "{stretch}");
+    }
+}
+
+#[cfg(test)]
+mod colour_bar_tests {
+    use super::*;
+
+    /// A field from 0 to 8 on one P2 triangle: the SVG's colour bar labels the ends and the
+    /// three ticks between them (2, 4, 6), not only the ends.
+    #[test]
+    fn the_colour_bar_has_ticks_between_its_ends() {
+        let frame = Frame {
+            t_s: 0.0,
+            nodes_m: vec![
+                [0.0, 0.0],
+                [1e-5, 0.0],
+                [0.0, 1e-5],
+                [5e-6, 0.0],
+                [5e-6, 5e-6],
+                [0.0, 5e-6],
+            ],
+            triangles_p2: vec![[0, 1, 2, 3, 4, 5]],
+            velocity_m_s: vec![[0.0, 0.0]; 6],
+            temperature_k: vec![3000.0; 6],
+            in_contact: vec![false; 6],
+            viscosity_Pa_s: vec![1.0],
+            solidus_K: 2880.0,
+            liquidus_K: 2980.0,
+            unmelted: None,
+            solidification_time_s: None,
+        };
+        let values = [0.0, 8.0, 4.0, 4.0, 6.0, 2.0];
+        let dir = std::env::temp_dir().join(format!("plot-ticks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        write_field(&frame, &values, &dir.join("field"), "ticks", "v").unwrap();
+        let svg = std::fs::read_to_string(dir.join("field.svg")).unwrap();
+        // the texts of the drawing (plotters writes each on its own line inside <text>)
+        let texts: Vec<&str> = svg
+            .split("<text")
+            .skip(1)
+            .filter_map(|t| t.split_once('>').map(|(_, rest)| rest))
+            .filter_map(|t| t.split("</text>").next())
+            .map(str::trim)
+            .collect();
+        for label in ["0", "2", "4", "6", "8"] {
+            assert!(texts.contains(&label), "no tick label {label}: {texts:?}");
+        }
+    }
 }

@@ -21,7 +21,7 @@ use crate::vtk::{write_series, Frame, Run};
 use flight::error::{EXIT_INPUT, EXIT_IO, EXIT_NUMERICS};
 use flight::plasma::PlasmaTable;
 use flight::run::{build_cases, run_case, Case, Gas, Overrides};
-use impact::particle::{simulate, Particle};
+use impact::particle::{simulate_with_progress, Particle};
 use impact::scene::Settings;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -231,6 +231,18 @@ fn write_json(v: &serde_json::Value, path: &Path) -> Result<(), String> {
 /// runs), and for a flight particle
 /// `temperature-at-impact.png|svg` and `gas-history.png|svg`. `progress` is told each stage.
 pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Outcome, Failure> {
+    execute_announcing(scene, dir, progress, &|_| {})
+}
+
+/// `execute`, calling `announce` with the outcome once its files are written and while an
+/// interruption still waits (`interrupt::writing`): a sweep prints the scene's line there, so a
+/// scene never has its files without its line. `announce` must not take `writing()`.
+pub fn execute_announcing(
+    scene: &Scene,
+    dir: &Path,
+    progress: &dyn Fn(&str),
+    announce: &dyn Fn(&Outcome),
+) -> Result<Outcome, Failure> {
     let command: Vec<String> = std::env::args().collect();
     let fail = |m: String| Failure {
         message: m,
@@ -260,7 +272,15 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
         }
     };
     progress("impact");
-    let (line, failed) = simulate(&particle, &scene.impact, &command);
+    let (line, failed) = simulate_with_progress(&particle, &scene.impact, &command, &|s| {
+        progress(&format!(
+            "impact, {} {:.0} % (t = {:.3} µs, ξ = {:.2})",
+            s.phase,
+            100.0 * s.fraction,
+            s.t_s * 1e6,
+            s.xi
+        ))
+    });
     progress("writing");
     // an interruption waits until this scene's files are all written (`interrupt`)
     let _writing = crate::interrupt::writing();
@@ -374,11 +394,14 @@ pub fn execute(scene: &Scene, dir: &Path, progress: &dyn Fn(&str)) -> Result<Out
     });
     write_json(&summary, &dir.join("summary.json")).map_err(io_failure)?;
     files.push(dir.join("summary.json"));
-    Ok(Outcome {
+    let outcome = Outcome {
         summary,
         files,
         failed,
-    })
+    };
+    announce(&outcome);
+    crate::interrupt::scene_finished();
+    Ok(outcome)
 }
 
 /// The VTK series and the impact charts of a finite-element result line with frames: `xi`,

@@ -21,7 +21,7 @@
 //! paper's fit.
 
 use crate::plot::{write_chart, Chart, Series, Style};
-use crate::run::{execute, Failure, Scene};
+use crate::run::{execute_announcing, Failure, Scene};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -229,20 +229,27 @@ pub fn run(
                     .ok()
                     .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
                 if let Some(summary) = existing {
+                    let _whole_line = crate::interrupt::writing();
                     emit(line(&scene.name, point, &summary, true, &dir));
                     continue;
                 }
-                let result = execute(scene, &dir, &|stage| progress(&scene.name, stage));
+                // the line is printed while the scene's files are still guarded
+                let result = execute_announcing(
+                    scene,
+                    &dir,
+                    &|stage| progress(&scene.name, stage),
+                    &|o| emit(line(&scene.name, point, &o.summary, false, &dir)),
+                );
                 progress(&scene.name, "done");
                 match result {
                     Ok(o) => {
                         if o.failed.is_some() {
                             failed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                         }
-                        emit(line(&scene.name, point, &o.summary, false, &dir));
                     }
                     Err(e) => {
                         failed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                        let _whole_line = crate::interrupt::writing();
                         emit(serde_json::json!({"schema": "splat.sweep-line/1", "name": scene.name,
                             "grid_point": point, "status": "failed", "failed": e.message, "skipped": false}));
                     }

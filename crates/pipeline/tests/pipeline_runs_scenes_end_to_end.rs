@@ -398,7 +398,8 @@ fn sweep_results_are_identical_on_one_and_two_threads() {
 
 /// SIGINT at several moments of a sweep (while computing, while writing): exit code 130 (or 0
 /// if it had finished), and every file present is complete: no temporary file left, each
-/// summary parses and lists only files that exist, each VTK file is closed XML.
+/// summary parses and lists only files that exist, each VTK file is closed XML. Every scene
+/// with a summary has its line on stdout and no other has one, and the message counts them.
 #[test]
 fn interrupted_sweep_leaves_only_complete_files() {
     let mut interrupted = 0;
@@ -406,18 +407,49 @@ fn interrupted_sweep_leaves_only_complete_files() {
         let dir = scratch(&format!("sweep-interrupted-{k}"));
         std::fs::create_dir_all(&dir).unwrap();
         viscous_sweep(&dir, 8, "100, 120, 140, 160, 180, 200");
-        let mut child = Command::new(env!("CARGO_BIN_EXE_pipeline"))
+        let child = Command::new(env!("CARGO_BIN_EXE_pipeline"))
             .args(["sweep", "sweep.json", "--out", "out", "--jobs", "2"])
             .current_dir(&dir)
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
             .spawn()
             .unwrap();
         std::thread::sleep(std::time::Duration::from_millis(delay_ms));
         let _ = Command::new("kill")
             .args(["-INT", &child.id().to_string()])
             .status();
-        let code = child.wait().unwrap().code();
+        let done = child.wait_with_output().unwrap();
+        let code = done.status.code();
+        let stdout = String::from_utf8_lossy(&done.stdout);
+        let mut announced: Vec<String> = stdout
+            .lines()
+            .map(|l| {
+                let v: serde_json::Value = serde_json::from_str(l).expect("whole lines");
+                v["name"].as_str().unwrap().to_string()
+            })
+            .collect();
+        announced.sort();
+        let mut finished: Vec<String> = std::fs::read_dir(dir.join("out"))
+            .map(|entries| {
+                entries
+                    .flatten()
+                    .filter(|e| e.path().join("summary.json").is_file())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        finished.sort();
+        assert_eq!(
+            announced, finished,
+            "lines and summaries after {delay_ms} ms"
+        );
+        if code == Some(130) {
+            let err = String::from_utf8_lossy(&done.stderr);
+            assert!(
+                err.contains(&format!("{} scene(s) finished", finished.len())),
+                "{err}"
+            );
+        }
         assert!(
             matches!(code, Some(130) | Some(0)),
             "exit {code:?} after {delay_ms} ms"

@@ -103,7 +103,7 @@ enum Command {
 
 fn main() {
     let cli = Cli::parse();
-    flight::interrupt::install("flight: interrupted; every line written is complete");
+    flight::interrupt::install(|| "flight: interrupted; every line written is complete".into());
     let code = match real_main(cli) {
         Ok(()) => 0,
         Err(e) => {

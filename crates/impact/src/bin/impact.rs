@@ -115,7 +115,9 @@ struct Cli {
     /// exit code 3 and its last good state.
     #[arg(long = "max-steps")]
     max_steps: Option<usize>,
-    /// Snapshots (nodes, elements, fields) to add to the output line.
+    /// Snapshots (nodes, elements, fields) to add to the output line [default 0]: at most N,
+    /// evenly spaced in time within each phase, ceil(N/2) over spreading and floor(N/2) over
+    /// solidification (all N over spreading when isothermal), none twice (`frames_spacing`).
     #[arg(long)]
     frames: Option<usize>,
     /// On a lamella sheet (film thinner than 100 nm running faster than capillarity can hold
@@ -123,6 +125,9 @@ struct Cli {
     /// goes on; `stop` ends the run at the first sheet without ξ; `continue` follows it.
     #[arg(long, value_parser = ["detach", "stop", "continue"])]
     sheet: Option<String>,
+    /// No progress line on stderr (it is also off when stderr is not a terminal).
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Defaults, overlaid by the scene file, overlaid by the flags given.
@@ -219,14 +224,47 @@ fn particles(cli: &Settings) -> Vec<Particle> {
     out
 }
 
+/// A progress bar on stderr when it is a terminal and not `--quiet` (indicatif draws nothing
+/// to a hidden target): the phase, its estimated fraction done (`solver::Progress`), t, ξ and
+/// the steps, at most ten redraws a second.
+fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal;
+    let target = if !quiet && std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr_with_hz(10)
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(1000), target);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix:>11} [{bar:30}] {percent:>3}% {msg} ({elapsed})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
 fn main() {
-    let cli = settings(&Cli::parse());
-    flight::interrupt::install("impact: interrupted; every line written is complete");
+    let parsed = Cli::parse();
+    let quiet = parsed.quiet;
+    let cli = settings(&parsed);
+    flight::interrupt::install(|| "impact: interrupted; every line written is complete".into());
     let command: Vec<String> = std::env::args().collect();
     let mut code = 0;
     let stdout = std::io::stdout();
     for p in particles(&cli) {
-        let (line, failed) = impact::particle::simulate(&p, &cli, &command);
+        let bar = progress_bar(quiet);
+        let (line, failed) = impact::particle::simulate_with_progress(&p, &cli, &command, &|s| {
+            bar.set_prefix(s.phase);
+            bar.set_position((1000.0 * s.fraction) as u64);
+            bar.set_message(format!(
+                "t = {:.3} µs, ξ = {:.3}, {} steps",
+                s.t_s * 1e6,
+                s.xi,
+                s.steps
+            ));
+        });
+        bar.finish_and_clear();
         if let Some(why) = failed {
             eprintln!("impact: {why}");
             code = EXIT_NUMERICS;

@@ -68,6 +68,14 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Prints a runnable example file on stdout and what each of its keys means on stderr:
+    /// `pipeline example scene > my-scene.json`.
+    Example {
+        /// Which file: `scene` (schema splat.scene/1, for `pipeline run`) or `sweep` (schema
+        /// splat.sweep/1, for `pipeline sweep`).
+        #[arg(value_parser = ["scene", "sweep"])]
+        what: String,
+    },
     /// Converts `impact --frames N` result lines on stdin into VTK time series in DIR: per line,
     /// NAME-section-XXXX.vtu (r-z section, quadratic triangles at y = 0), NAME-revolved-XXXX.vtu
     /// (3D view revolved about the z axis) and a .pvd collection of each with the times.
@@ -116,6 +124,36 @@ fn reporter(quiet: bool) -> impl Fn(&str, &str) + Sync {
             bar.finish_with_message("done");
         } else {
             bar.set_message(stage.to_string());
+        }
+    }
+}
+
+/// Progress of a sweep on stderr (terminal only, not `--quiet`): one bar over the shard's
+/// `total` scenes with the time left, and the latest scene's stage as its message.
+fn sweep_reporter(quiet: bool, total: usize) -> impl Fn(&str, &str) + Sync {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal;
+    let target = if !quiet && std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr_with_hz(5)
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(total as u64), target);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "[{elapsed_precise}] [{bar:30}] {pos}/{len} scenes, {eta} left  {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    move |scene: &str, stage: &str| {
+        if stage == "done" {
+            bar.inc(1);
+            if bar.position() >= total as u64 {
+                bar.finish_and_clear();
+            }
+        } else {
+            bar.set_message(format!("{scene}: {stage}"));
         }
     }
 }
@@ -277,20 +315,16 @@ fn main() {
             let stdout = std::sync::Mutex::new(std::io::stdout());
             let emit = |line: serde_json::Value| {
                 use std::io::Write;
-                let _whole_line = pipeline::interrupt::writing();
+                // `sweep::run` holds `interrupt::writing()` while it emits
                 let mut out = stdout.lock().unwrap();
                 if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
                     std::process::exit(0); // reader closed the pipe
                 }
             };
-            let failed = pipeline::sweep::run(
-                &scenes,
-                &out,
-                shard.unwrap_or((0, 1)),
-                jobs,
-                &emit,
-                &progress,
-            );
+            let (i, n) = shard.unwrap_or((0, 1));
+            let total = (0..scenes.len()).filter(|k| k % n == i).count();
+            let progress = sweep_reporter(cli.quiet, total);
+            let failed = pipeline::sweep::run(&scenes, &out, (i, n), jobs, &emit, &progress);
             if let Err(e) = pipeline::sweep::write_xi_re(&out) {
                 eprintln!("pipeline: ξ-Re chart not written: {e}");
             }
@@ -300,6 +334,15 @@ fn main() {
                     EXIT_NUMERICS,
                 );
             }
+        }
+        Some(Command::Example { what }) => {
+            let (file, keys) = if what == "scene" {
+                (pipeline::example::SCENE, pipeline::example::SCENE_KEYS)
+            } else {
+                (pipeline::example::SWEEP, pipeline::example::SWEEP_KEYS)
+            };
+            eprintln!("{keys}");
+            println!("{file}");
         }
         Some(Command::Vtk {
             out,

@@ -1,0 +1,108 @@
+//! `pipeline example scene|sweep`: a runnable example file on stdout and what each of its keys
+//! means on stderr, so that `pipeline example scene > my-scene.json` starts a new scene.
+
+/// An example scene (`splat.scene/1`): the 7 mm flight particle through impact.
+pub const SCENE: &str = r#"{
+  "schema": "splat.scene/1",
+  "name": "my-scene",
+  "description": "40 µm zirconia 7 mm off the axis of the 13,000 K jet, through impact",
+  "flight": "data/scenes/flight-offset-7mm.json",
+  "impact": {
+    "mushy_viscosity": "krieger-dougherty",
+    "friction": "no-slip",
+    "mesh_size_over_d": 0.041666666666666664
+  },
+  "frames": 20,
+  "reference": { "xi": 2.7, "source": "Bertagnolli et al. 1997, Table IV" }
+}"#;
+
+/// What each key of a scene means.
+pub const SCENE_KEYS: &str = "\
+splat.scene/1 keys (pipeline run SCENE --out DIR):
+  schema       \"splat.scene/1\" (required)
+  name         the scene's name: file and series names [default the file's stem]
+  description  free text, kept in summary.json
+  flight       path of a flight scene of exactly one particle (splat.flight-scene/1; `flight
+               --help` lists its keys), relative to this file; without it the particle is
+               uniform: give impact.uniform_temperature_K
+  impact       the impact settings: an object with the keys of `impact --scene` (`impact
+               --help`: every flag with underscores; \"scene\": PATH starts from that impact
+               scene), or the path of an impact scene (splat.impact-scene/1)
+  frames       snapshots for the VTK series and charts [default 40]; see impact --frames
+  reference    any JSON (the paper's values), copied to summary.json and the table
+Paths are relative to the scene file; unknown keys are refused (exit code 2).";
+
+/// An example sweep (`splat.sweep/1`): a grid of speeds and diameters over a base scene.
+pub const SWEEP: &str = r#"{
+  "schema": "splat.sweep/1",
+  "name": "my-sweep",
+  "scenes": ["data/scenes/pipeline-table3-n1.json"],
+  "base": {
+    "schema": "splat.scene/1",
+    "name": "vd",
+    "impact": { "uniform_temperature_K": 3400, "isothermal": true },
+    "frames": 10
+  },
+  "grid": {
+    "impact.diameter_m": [2e-05, 4e-05],
+    "impact.velocity_m_s": [120, 180]
+  }
+}"#;
+
+/// What each key of a sweep means.
+pub const SWEEP_KEYS: &str = "\
+splat.sweep/1 keys (pipeline sweep FILE --out OUT):
+  schema   \"splat.sweep/1\" (required)
+  name     the sweep's name [default the file's stem]
+  scenes   scene files (paths relative to this file) or inline scene objects, run as they are
+  base     a scene object the grid varies
+  grid     dotted keys of the base scene, each with a list of values: their Cartesian
+           product runs as BASE-0000, BASE-0001, ... (keys in alphabetical order, the last
+           varying fastest)
+Each scene runs into OUT/NAME/ (skipped if its summary.json exists: a sweep resumes) and
+prints one JSON line; --shard i/N runs the scenes k with k mod N = i.";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn root() -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    }
+
+    /// The printed examples are valid: they load as a scene and as a sweep (from the
+    /// repository root, where their paths point), and every key they use is documented.
+    #[test]
+    fn the_examples_load_and_their_keys_are_documented() {
+        let value: serde_json::Value = serde_json::from_str(SCENE).unwrap();
+        let scene = crate::run::Scene::from_value(value.clone(), &root(), "example", "example")
+            .unwrap_or_else(|e| panic!("{}", e.message));
+        assert_eq!(scene.name, "my-scene");
+        for key in value.as_object().unwrap().keys() {
+            assert!(
+                SCENE_KEYS.contains(&format!("  {key} ")),
+                "{key} undocumented"
+            );
+        }
+        let dir = std::env::temp_dir().join(format!("pipeline-example-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let sweep = dir.join("sweep.json");
+        let scenes_dir = root().join("data/scenes/");
+        std::fs::write(
+            &sweep,
+            SWEEP.replace("data/scenes/", scenes_dir.to_str().unwrap()),
+        )
+        .unwrap();
+        let loaded = crate::sweep::load(&sweep);
+        let scenes = loaded.unwrap_or_else(|e| panic!("{}", e.message));
+        assert_eq!(scenes.len(), 1 + 4);
+        let value: serde_json::Value = serde_json::from_str(SWEEP).unwrap();
+        for key in value.as_object().unwrap().keys() {
+            assert!(
+                SWEEP_KEYS.contains(&format!("  {key} ")),
+                "{key} undocumented"
+            );
+        }
+    }
+}
