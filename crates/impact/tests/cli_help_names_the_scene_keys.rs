@@ -89,3 +89,19 @@ fn flights_names_are_aliases_with_the_same_result() {
     assert_eq!(c4, 0, "{e4}");
     assert_eq!(strip(&d)["xi"], strip(&a)["xi"]);
 }
+
+/// Every flag has a description with its default or its meaning (`--help`'s long form).
+#[test]
+fn every_flag_is_described() {
+    let (_, help, _) = impact(&["--help"]);
+    let lines: Vec<&str> = help.lines().collect();
+    for (k, line) in lines.iter().enumerate() {
+        if line.starts_with("      --") {
+            let next = lines.get(k + 1).copied().unwrap_or("");
+            assert!(
+                next.starts_with("          ") && next.trim().len() > 10,
+                "`{line}` has no description"
+            );
+        }
+    }
+}

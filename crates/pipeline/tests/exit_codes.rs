@@ -141,3 +141,30 @@ fn sigint_exits_130() {
     assert_eq!(done.status.code(), Some(130));
     assert!(String::from_utf8_lossy(&done.stdout).is_empty());
 }
+
+/// Every argument of every subcommand has a description (inline, or on the next line).
+#[test]
+fn every_argument_of_every_subcommand_is_described() {
+    for sub in [
+        vec![],
+        vec!["run"],
+        vec!["sweep"],
+        vec!["vtk"],
+        vec!["example"],
+    ] {
+        let (code, help, _) = pipeline(&[sub.clone(), vec!["--help"]].concat());
+        assert_eq!(code, 0);
+        let lines: Vec<&str> = help.lines().collect();
+        for (k, line) in lines.iter().enumerate() {
+            let t = line.trim_start();
+            if !(line.starts_with("  ") && (t.starts_with('-') || t.starts_with('<'))) {
+                continue;
+            }
+            let inline = t.split("  ").filter(|p| !p.trim().is_empty()).count() > 1;
+            let below = lines
+                .get(k + 1)
+                .is_some_and(|n| n.starts_with("          ") && !n.trim().is_empty());
+            assert!(inline || below, "{sub:?}: `{line}` has no description");
+        }
+    }
+}

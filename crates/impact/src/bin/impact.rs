@@ -36,19 +36,23 @@ struct Cli {
     )]
     uniform_temperature_k: Option<f64>,
     /// With --uniform-temperature-K (then the shell's temperature): a two-layer particle, a
-    /// molten shell of this volume fraction over a solid core (needs --core-temperature-K).
+    /// molten shell of this volume fraction over a solid core (needs --core-temperature-K)
+    /// [default none].
     #[arg(long = "melted-fraction", allow_hyphen_values = true)]
     melted_fraction: Option<f64>,
-    /// Temperature (K) of the two-layer particle's solid core, below the solidus.
+    /// Temperature (K) of the two-layer particle's solid core, below the solidus [default none:
+    /// a uniform particle].
     #[arg(long = "core-temperature-K", allow_hyphen_values = true)]
     core_temperature_k: Option<f64>,
-    /// Droplet diameter (m) (overrides the profile's).
+    /// Droplet diameter (m) (overrides the profile's) [default the profile's; 20e-6 for a
+    /// uniform particle].
     #[arg(long = "diameter-m", allow_hyphen_values = true)]
     diameter_m: Option<f64>,
-    /// Impact velocity (m/s) (overrides the profile's).
+    /// Impact velocity (m/s) (overrides the profile's) [default the profile's; 180 for a
+    /// uniform particle].
     #[arg(long = "velocity-m-s", allow_hyphen_values = true)]
     velocity_m_s: Option<f64>,
-    /// Viscosity μ(T_0) everywhere (the model fem-isothermal).
+    /// Viscosity μ(T_0) everywhere (the model fem-isothermal) [default off: thermal].
     #[arg(long)]
     isothermal: bool,
     /// Spreading model: `auto` [default] (the cheapest whose validity covers the particle and
@@ -112,7 +116,7 @@ struct Cli {
     #[arg(long = "remesh-bulge", allow_hyphen_values = true)]
     remesh_bulge: Option<f64>,
     /// Step budget: a run that has not finished spreading after this many steps stops with
-    /// exit code 3 and its last good state.
+    /// exit code 3 and its last good state [default 200000].
     #[arg(long = "max-steps")]
     max_steps: Option<usize>,
     /// Snapshots (nodes, elements, fields) to add to the output line [default 0]: at most N,
