@@ -1,9 +1,9 @@
 //! Snapshots for `--frames N`: N states spread evenly in time over the whole run.
 //!
 //! A thermal run has two phases of very different length, spreading (t ∈ [0, t_s], ~1 µs) and
-//! the heat-only solidification after it (t ∈ (t_s, t_es], 10-200 µs); an isothermal run has
-//! spreading only. Spreading gets ⌈N/2⌉ frames and solidification ⌊N/2⌋ (all N when
-//! isothermal), each phase's frames evenly spaced from its start to its end, so solidification
+//! the heat-only solidification after it (t ∈ (t_s, t_es], 10-200 µs); an isothermal run (or
+//! a thermal one ended by a sheet) has spreading only. Spreading gets ⌈N/2⌉ frames and
+//! solidification ⌊N/2⌋ (all N when there is no solidification phase), each phase's frames evenly spaced from its start to its end, so solidification
 //! can be animated and spreading is not drawn in ten times more frames than it needs.
 //!
 //! Neither phase's end is known in advance, so each phase keeps the accepted states at a
@@ -98,6 +98,7 @@ impl Phase {
 /// The frames of one run: spreading, then (thermal runs) solidification.
 #[derive(Debug, Clone)]
 pub struct Frames {
+    total: usize,
     spreading: Phase,
     solidification: Phase,
     picked_spreading: Option<Vec<Droplet>>,
@@ -113,6 +114,7 @@ impl Frames {
             (total, 0)
         };
         Frames {
+            total,
             spreading: Phase::new(spread, spreading_spacing_s),
             solidification: Phase::new(solid, f64::INFINITY),
             picked_spreading: None,
@@ -142,7 +144,13 @@ impl Frames {
     /// the failure's last good state is reported apart).
     pub fn finish(mut self, last: Option<&Droplet>) -> Vec<Droplet> {
         match self.picked_spreading.take() {
-            None => self.spreading.pick(last),
+            // no solidification phase (an isothermal run, or a thermal one ended by a sheet):
+            // all the frames go to spreading (its states are kept at ≥ 2 per frame of the
+            // two-phase share, so most of the N are distinct)
+            None => {
+                self.spreading.target = self.total.max(self.spreading.target);
+                self.spreading.pick(last)
+            }
             Some(mut spread) => {
                 let end_t = spread.last().map_or(f64::NEG_INFINITY, |f| f.t);
                 let solid = self.solidification.pick(last.filter(|l| l.t > end_t));
@@ -154,7 +162,7 @@ impl Frames {
 }
 
 /// How the frames are spaced, as the result line states it (`frames_spacing`).
-pub const SPACING: &str = "at most N frames, evenly spaced in time within each phase: ceil(N/2) over spreading (t = 0 to t_s) and floor(N/2) over solidification (after t_s to t_es) in a thermal run, all N over spreading in an isothermal one; each is the accepted state nearest its target time, none twice";
+pub const SPACING: &str = "at most N frames, evenly spaced in time within each phase: ceil(N/2) over spreading (t = 0 to t_s) and floor(N/2) over solidification (after t_s to t_es) in a thermal run that solidifies, all N over spreading otherwise (isothermal, or ended by a sheet); each is the accepted state nearest its target time, none twice";
 
 #[cfg(test)]
 mod tests {
@@ -214,6 +222,20 @@ mod tests {
         }
         let t = times(&rec.finish(Some(&state(4e-9))));
         assert_eq!(t, (0..5).map(|k| k as f64 * 1e-9).collect::<Vec<_>>());
+    }
+
+    /// A thermal run that never reaches its solidification phase (ended by a sheet) still
+    /// gets N frames over spreading.
+    #[test]
+    fn a_thermal_run_without_solidification_gives_all_n_to_spreading() {
+        let n = 10;
+        let mut rec = Frames::new(n, true, 1e-9);
+        for k in 0..1000 {
+            rec.offer(&state(k as f64 * 1e-9));
+        }
+        let t = times(&rec.finish(Some(&state(1000e-9))));
+        assert_eq!(t.len(), n, "{t:?}");
+        assert!(t.windows(2).all(|w| w[0] < w[1]), "{t:?}");
     }
 
     /// Thermal: ⌈N/2⌉ over spreading ending at t_s, ⌊N/2⌋ over solidification after it ending
