@@ -1390,10 +1390,12 @@ fn solidify(
     let zero = vec![0.0; d.mesh.x.len()];
     let hottest = |d: &Droplet| d.temperature.iter().copied().fold(f64::MIN, f64::max);
     let start_max_K = hottest(d);
+    let way_K = (start_max_K - phys.solidus_K).max(1e-9);
     let mut tau = tau_s.max(1e-12);
     d.v.iter_mut().for_each(|v| *v = [0.0, 0.0]);
     loop {
-        let max_t = d.temperature.iter().copied().fold(f64::MIN, f64::max);
+        let max_t = hottest(d);
+        progress(d.t, ((start_max_K - max_t) / way_K).clamp(0.0, 1.0));
         if max_t < phys.solidus_K {
             out.t_solid_end_s = Some(d.t);
             return Ok(());
@@ -1422,8 +1424,6 @@ fn solidify(
                     .fold(0.0, f64::max);
                 *d = nd;
                 frames.offer(d);
-                let way = (start_max_K - phys.solidus_K).max(1e-9);
-                progress(d.t, ((start_max_K - hottest(d)) / way).clamp(0.0, 1.0));
                 out.heat_only_steps += 1;
                 if out.t_solid_start_s.is_none()
                     && solid_fraction(d, phys) > out.initial_solid_fraction + 1e-3
@@ -1704,15 +1704,16 @@ fn run_recording(
                         &d,
                     ));
                 }
+                let xi_now = spreading(&d, diameter).0;
                 progress(&Progress {
                     phase: "spreading",
                     t_s: d.t,
-                    xi: spreading(&d, diameter).0,
+                    xi: xi_now,
                     steps,
                     fraction: ((ke0 / ke.max(1e-300)).ln() / (1.0 / num.kinetic_stop).ln())
                         .clamp(0.0, 1.0),
                 });
-                history.push([d.t, spreading(&d, diameter).0]);
+                history.push([d.t, xi_now]);
                 if thermal {
                     solidification
                         .surface_temperature_history
