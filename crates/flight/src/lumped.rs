@@ -2,15 +2,16 @@
 //!
 //! ```text
 //! m dH/dt = A q_s(t, T(H))          m = ρ (4/3)πR³, A = 4πR², V/A = R/3
-//! H^{n+1} − H^n = τ (A/m) q_s(t^{n+1}, T(H^{n+1}))       backward Euler, Newton on H
+//! per steradian, as an operator:   C = ρ R³/3,   F(H, t) = R² q_s(t, T(H))
 //! Bi = h_s (R/3) / k,   h_s = −∂(q_conv + q_rad)/∂T_s     (the surface conductance)
 //! ```
 //!
 //! q_s is the surface flux of `surface` (convection, radiation, evaporation sink) with the
 //! particle's one temperature as the surface temperature; H(T) and T(H) are the material's
 //! enthalpy law, so latent heat is taken up exactly (the melting plateau of a pure material
-//! included). The step follows a local error estimate: the difference between the implicit step
-//! and the explicit predictor from the previous rate, `|T − T_pred| / 2 ≤ tolerance_K`.
+//! included). The particle is a one-node [`ImplicitOperator`], integrated by the same schemes and
+//! step controller as radial conduction ([`crate::time_scheme`]), so its tolerance means the
+//! same: the error allowed over the run, in kelvin.
 //!
 //! Validity: inside a sphere heated through its surface in the regular regime, T(r) = T_c +
 //! q_s r²/(2kR), so the centre lags the surface by q_s R/(2k) = 1.5 Bi (T_g − T_s): the lumped
@@ -21,8 +22,10 @@
 use crate::error::{Error, Result};
 use crate::grid::SphereGrid;
 use crate::material::Material;
-use crate::solver::{HeatBudget, Settings, Solution, Stats};
+use crate::operator::{ImplicitOperator, Stage, StageFailure, SurfaceHeat};
+use crate::solver::{HeatBudget, Settings, Solution};
 use crate::surface::SurfaceModel;
+use crate::time_scheme::integrate;
 use std::f64::consts::PI;
 
 /// A lumped run: the solution on a two-interval grid with one temperature at every node, and
@@ -35,16 +38,10 @@ pub struct LumpedRun {
     pub internal_spread_K: f64,
 }
 
-/// The local error per step the lumped particle is held to, as a fraction of the conduction
-/// solver's `tolerance_K`: with the same 2 K its global error at impact was 24 K (predictor
-/// differences accumulate over the heating); at 1 % (0.02 K, ~500 steps, well under a
-/// millisecond) it is ~3 K of a 4000 K rise.
-pub const STEP_TOLERANCE_FRACTION: f64 = 0.01;
-
 /// Surface conductance h_s = −∂(q_conv + q_rad)/∂T_s (W/m²K) at time `t`, temperature `ts`.
 pub fn surface_conductance(surface: &SurfaceModel, t: f64, ts: f64) -> f64 {
     let gas = surface.history.at(t);
-    let (_, d_conv) = surface.convective_flux(gas.t_gas_k, gas.h_w_m2k, gas.u_rel_m_s, ts, ts);
+    let (_, d_conv) = surface.convective_flux(gas.t_gas_k, gas.h_w_m2k, gas.u_rel_m_s, ts);
     let (_, d_rad) = crate::surface::radiative_flux(surface.emissivity, ts, surface.ambient_K);
     (-(d_conv + d_rad)).max(0.0)
 }
@@ -54,10 +51,111 @@ pub fn biot(h_s: f64, radius_m: f64, m: &Material) -> f64 {
     h_s * radius_m / (3.0 * m.conductivity_W_mK)
 }
 
-/// Integrates the lumped particle from `initial_K` over [t_start_s, t_end_s], its local step
-/// error held to `step_tolerance_fraction` × `settings.tolerance_K` (the accurate run:
-/// [`STEP_TOLERANCE_FRACTION`]; 1 for the coarse pass that only decides `auto`).
-#[allow(clippy::too_many_arguments)]
+/// The lumped particle as a one-node operator, X = H.
+pub struct LumpedParticle<'a> {
+    pub material: &'a Material,
+    pub surface: &'a SurfaceModel,
+    pub radius_m: f64,
+    newton_tol_K: f64,
+    max_iterations: usize,
+    /// ∂F/∂H at the last evaluation.
+    jacobian: f64,
+}
+
+impl<'a> LumpedParticle<'a> {
+    pub fn new(
+        material: &'a Material,
+        surface: &'a SurfaceModel,
+        radius_m: f64,
+        settings: &Settings,
+    ) -> LumpedParticle<'a> {
+        LumpedParticle {
+            material,
+            surface,
+            radius_m,
+            newton_tol_K: settings.newton_tol_K,
+            max_iterations: settings.max_iterations,
+            jacobian: 0.0,
+        }
+    }
+
+    /// F = R² q_s and the surface heat at enthalpy `h`, with ∂F/∂H stored.
+    fn evaluate(&mut self, time_s: f64, h: f64) -> (f64, SurfaceHeat) {
+        let (t, dtdh) = self.material.temperature_of_enthalpy(h);
+        let f = self.surface.flux(time_s, t);
+        let area = self.radius_m * self.radius_m;
+        self.jacobian = area * f.derivative * dtdh;
+        let whole = 4.0 * PI * area;
+        (
+            area * f.total(),
+            SurfaceHeat {
+                convection_W: whole * f.convection,
+                radiation_W: whole * f.radiation,
+                evaporation_W: whole * f.evaporation,
+                total_W: whole * f.total(),
+            },
+        )
+    }
+}
+
+impl ImplicitOperator for LumpedParticle<'_> {
+    fn size(&self) -> usize {
+        1
+    }
+
+    fn capacity(&self, _x: &[f64], capacity: &mut [f64]) {
+        capacity[0] = self.material.density_kg_m3 * self.radius_m.powi(3) / 3.0;
+    }
+
+    fn rate(&mut self, time_s: f64, x: &[f64], rate: &mut [f64]) -> SurfaceHeat {
+        let (f, heat) = self.evaluate(time_s, x[0]);
+        rate[0] = f;
+        heat
+    }
+
+    fn solve_stage(
+        &mut self,
+        stage: Stage<'_>,
+        z: &mut [f64],
+        rate: &mut [f64],
+    ) -> std::result::Result<(SurfaceHeat, usize), StageFailure> {
+        let c = stage.capacity[0];
+        let gt = stage.gamma_tau_s;
+        for iteration in 1..=self.max_iterations {
+            let (f, heat) = self.evaluate(stage.time_s, z[0]);
+            rate[0] = f;
+            let residual = c * (z[0] - stage.z_star[0]) - gt * f;
+            let norm_K = residual.abs() / (c * self.material.specific_heat_J_kgK);
+            if !norm_K.is_finite() {
+                break;
+            }
+            if norm_K < self.newton_tol_K {
+                return Ok((heat, iteration));
+            }
+            let dh = -residual / (c - gt * self.jacobian);
+            z[0] = self.material.kink_limited_enthalpy(z[0], dh);
+        }
+        Err(StageFailure {
+            iterations: self.max_iterations,
+            reason: "lumped Newton iteration did not converge".into(),
+        })
+    }
+
+    fn filter_error(&mut self, gamma_tau_s: f64, capacity: &[f64], e: &mut [f64]) {
+        e[0] *= capacity[0] / (capacity[0] - gamma_tau_s * self.jacobian);
+    }
+
+    fn error_K(&self, e: &[f64]) -> f64 {
+        e[0].abs() / self.material.specific_heat_J_kgK
+    }
+
+    fn describe(&self, x: &[f64]) -> String {
+        format!("T = {:.1} K", self.material.temperature_of_enthalpy(x[0]).0)
+    }
+}
+
+/// Integrates the lumped particle from `initial_K` over [t_start_s, t_end_s] with `settings`'
+/// scheme and tolerance.
 pub fn run(
     m: &Material,
     radius_m: f64,
@@ -66,120 +164,55 @@ pub fn run(
     initial_K: f64,
     t_start_s: f64,
     t_end_s: f64,
-    step_tolerance_fraction: f64,
 ) -> Result<LumpedRun> {
+    settings.validate("settings")?;
     let mass = m.density_kg_m3 * 4.0 / 3.0 * PI * radius_m.powi(3);
-    let area = 4.0 * PI * radius_m.powi(2);
-    let mut h = m.enthalpy_J_kg(initial_K);
-    let h_start = h;
-    let (mut temp, _) = m.temperature_of_enthalpy(h);
-    let mut t = t_start_s;
-    let mut tau = settings
-        .fixed_step_s
-        .unwrap_or(settings.dt_initial_s)
-        .min(settings.dt_max_s);
-    let mut rate = 0.0; // dT/dt of the last step, for the predictor
-    let mut budget = HeatBudget::default();
-    let mut stats = Stats::default();
-    let mut biot_max = biot(surface_conductance(surface, t, temp), radius_m, m);
-    let mut max_ts = temp;
+    let h_start = m.enthalpy_J_kg(initial_K);
+    let mut biot_max = biot(
+        surface_conductance(surface, t_start_s, initial_K),
+        radius_m,
+        m,
+    );
+    let mut max_ts = initial_K;
     let mut spread = 0.0f64;
-    let tolerance_K = step_tolerance_fraction * settings.tolerance_K;
-    let mut evaporated = 0.0;
-    let eps_end = 1e-12 * (t_end_s - t_start_s).abs().max(1e-300);
-    while t < t_end_s - eps_end {
-        let step = tau.min(t_end_s - t);
-        let t_new = t + step;
-        // Newton on H for m (H − H^n) = τ A q_s(T(H))
-        let mut h_new = h;
-        let mut converged = false;
-        for _ in 0..settings.max_iterations {
-            stats.iterations += 1;
-            let (tn, dtdh) = m.temperature_of_enthalpy(h_new);
-            let f = surface.flux(t_new, tn, temp);
-            let residual = mass * (h_new - h) - step * area * f.total();
-            let slope = mass - step * area * f.derivative * dtdh;
-            let dh = -residual / slope;
-            if !dh.is_finite() {
-                break;
-            }
-            h_new = m.kink_limited_enthalpy(h_new, dh);
-            // the update in kelvin of sensible heat (dT/dH is 0 on a pure material's plateau,
-            // where the enthalpy still has to converge)
-            if (dh / m.specific_heat_J_kgK).abs() < settings.newton_tol_K
-                || dh.abs() < 1e-15 * h_new.abs().max(1.0)
-            {
-                converged = true;
-                break;
-            }
-        }
-        let (t_lumped, _) = m.temperature_of_enthalpy(h_new);
-        let error = 0.5 * (t_lumped - (temp + step * rate)).abs();
-        let fixed = settings.fixed_step_s.is_some();
-        if !fixed && (!converged || error > tolerance_K) {
-            stats.rejected_steps += 1;
-            tau = step
-                * if converged {
-                    (0.9 * (tolerance_K / error).sqrt()).clamp(0.2, 0.9)
-                } else {
-                    0.25
-                };
-            if tau < settings.dt_min_s {
-                return Err(Error::Numerics {
-                    message: format!(
-                        "lumped step fell below dt_min_s = {:e} s at t = {t:.4e} s (T = {temp:.1} K)",
-                        settings.dt_min_s
-                    ),
-                });
-            }
-            continue;
-        }
-        if !converged {
-            return Err(Error::Numerics {
-                message: format!(
-                    "lumped Newton iteration did not converge at t = {t:.4e} s with the fixed step {step:e} s"
-                ),
-            });
-        }
-        let f = surface.flux(t_new, t_lumped, temp);
-        // the balance books exactly what the step put in: m ΔH = τ A q_s
-        budget.convection_J += step * area * f.convection;
-        budget.radiation_J += step * area * f.radiation;
-        budget.evaporation_J += step * area * f.evaporation;
-        budget.surface_gross_J += step * area * f.total().abs();
-        evaporated -= step * area * f.evaporation / m.vaporisation_heat_J_kg;
-        rate = (t_lumped - temp) / step;
-        h = h_new;
-        temp = t_lumped;
-        t = t_new;
-        max_ts = max_ts.max(temp);
-        spread = spread.max(f.total().abs() * radius_m / (2.0 * m.conductivity_W_mK));
-        stats.steps += 1;
-        biot_max = biot_max.max(biot(surface_conductance(surface, t, temp), radius_m, m));
-        if !fixed {
-            let grow = if error > 0.0 {
-                (0.9 * (tolerance_K / error).sqrt()).clamp(0.2, 2.0)
-            } else {
-                2.0
-            };
-            tau = (step * grow).min(settings.dt_max_s);
-        }
-    }
-    budget.surface_total_J = budget.convection_J + budget.radiation_J + budget.evaporation_J;
-    budget.enthalpy_change_J = mass * (h - h_start);
-    budget.enthalpy_scale_J = mass * h_start.abs();
+    let mut op = LumpedParticle::new(m, surface, radius_m, settings);
+    let tableau = settings.scheme.tableau(settings.theta);
+    let run = integrate(
+        &mut op,
+        &tableau,
+        settings,
+        vec![h_start],
+        t_start_s,
+        t_end_s,
+        |_, t, x, heat| {
+            let temp = m.temperature_of_enthalpy(x[0]).0;
+            max_ts = max_ts.max(temp);
+            let q = heat.total_W / (4.0 * PI * radius_m * radius_m);
+            spread = spread.max(q.abs() * radius_m / (2.0 * m.conductivity_W_mK));
+            biot_max = biot_max.max(biot(surface_conductance(surface, t, temp), radius_m, m));
+        },
+    )
+    .map_err(|e| match e {
+        Error::Numerics { message } => Error::Numerics {
+            message: format!("lumped particle: {message}"),
+        },
+        other => other,
+    })?;
+    let h = run.x[0];
+    let temp = m.temperature_of_enthalpy(h).0;
     let grid = SphereGrid::new(radius_m, 2, 1.0);
     let nodes = grid.nodes();
+    let budget = HeatBudget::from_booked(&run.heat, &[h], &[h_start], &[mass]);
     Ok(LumpedRun {
         solution: Solution {
             grid,
-            time_s: t,
+            time_s: run.time_s,
             temperature_K: vec![temp; nodes],
             enthalpy_J_kg: vec![h; nodes],
             budget,
-            stats,
+            stats: run.stats,
             max_surface_temperature_K: max_ts,
-            evaporated_mass_kg: evaporated,
+            evaporated_mass_kg: -run.heat.evaporation_J / m.vaporisation_heat_J_kg,
         },
         biot_max,
         internal_spread_K: spread,
@@ -191,6 +224,7 @@ mod tests {
     use super::*;
     use crate::history::GasHistory;
     use crate::surface::Convection;
+    use crate::time_scheme::Scheme;
 
     /// A solid particle in a gas of constant h, no radiation, far below melting:
     /// T(t) = T_g − (T_g − T_0) exp(−t/t_c), t_c = ρ c R/(3h).
@@ -208,28 +242,36 @@ mod tests {
         (m, surface, 10e-6)
     }
 
-    #[test]
-    fn newtons_law_of_cooling_first_order_in_the_fixed_step() {
+    /// Errors of the lumped temperature at t = t_c against Newton's law, fixed steps t_c/n.
+    fn newton_cooling_errors(scheme: Scheme) -> Vec<f64> {
         let (m, surface, r) = newton_cooling_case(1e4);
         let tc = m.density_kg_m3 * m.specific_heat_J_kgK * r / (3.0 * 1e4);
-        let t_end = tc;
         let exact = 1500.0 - (1500.0 - 300.0) * (-1.0f64).exp();
-        let errors: Vec<f64> = [40, 80, 160]
+        [40, 80, 160]
             .iter()
             .map(|&n| {
                 let s = Settings {
-                    fixed_step_s: Some(t_end / n as f64),
+                    scheme,
+                    fixed_step_s: Some(tc / n as f64),
                     dt_max_s: 1.0,
                     ..Settings::default()
                 };
-                let run = run(&m, r, &surface, &s, 300.0, 0.0, t_end, 1.0).unwrap();
+                let run = run(&m, r, &surface, &s, 300.0, 0.0, tc).unwrap();
                 (run.solution.temperature_K[0] - exact).abs()
             })
-            .collect();
-        // backward Euler: error ∝ τ, ratio 2 per halving (1.9-2.1 allows the O(τ²) term)
-        for w in errors.windows(2) {
-            let ratio = w[0] / w[1];
-            assert!((1.9..2.1).contains(&ratio), "errors {errors:?}");
+            .collect()
+    }
+
+    #[test]
+    fn newtons_law_of_cooling_first_order_by_backward_euler_second_by_tr_bdf2() {
+        // error ratio per halving: 2 (first order) and 4 (second); ±5 % allows the next term
+        let be = newton_cooling_errors(Scheme::Theta);
+        for w in be.windows(2) {
+            assert!((1.9..2.1).contains(&(w[0] / w[1])), "BE errors {be:?}");
+        }
+        let tr = newton_cooling_errors(Scheme::TrBdf2);
+        for w in tr.windows(2) {
+            assert!((3.8..4.2).contains(&(w[0] / w[1])), "TR-BDF2 errors {tr:?}");
         }
     }
 
@@ -241,17 +283,7 @@ mod tests {
         m.liquidus_K = m.solidus_K;
         surface.history = GasHistory::constant(6000.0, Some(1e5), 2e-3);
         let settings = Settings::default();
-        let run = run(
-            &m,
-            r,
-            &surface,
-            &settings,
-            300.0,
-            0.0,
-            2e-3,
-            STEP_TOLERANCE_FRACTION,
-        )
-        .unwrap();
+        let run = run(&m, r, &surface, &settings, 300.0, 0.0, 2e-3).unwrap();
         let b = run.solution.budget;
         assert!(b.relative_error() < 1e-9, "balance {}", b.relative_error());
         let mass = m.density_kg_m3 * 4.0 / 3.0 * PI * r.powi(3);

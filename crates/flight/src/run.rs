@@ -14,6 +14,7 @@ use crate::plasma::PlasmaTable;
 use crate::profile::{Profile, Provenance, PROFILE_SCHEMA};
 use crate::solver::{Method, Problem, Settings};
 use crate::surface::{Convection, SurfaceCondition, SurfaceModel};
+use crate::time_scheme::Scheme;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -66,8 +67,9 @@ pub struct ModelReason {
     /// The lumped temperature at impact is farther than the spread from the melting band
     /// [T_S, T_L], so the melted fraction (0 or 1) is the conduction model's too.
     pub melted_fraction_decided: bool,
-    /// The relative tolerance the choice was made for.
-    pub tolerance: f64,
+    /// The relative tolerance the choice was made for (`--model-tolerance`).
+    #[serde(alias = "tolerance")]
+    pub model_tolerance: f64,
 }
 
 /// Everything one particle run needs.
@@ -82,7 +84,7 @@ pub struct Case {
     pub gas: Gas,
     pub model: FlightModel,
     /// Relative error the `auto` model choice may accept.
-    pub tolerance: f64,
+    pub model_tolerance: f64,
     /// Inverse flight ([`crate::inverse`]): find the jet path offset at which the particle
     /// arrives with this melted fraction (the jet's `offset_m` is then ignored).
     pub target_melted_fraction: Option<f64>,
@@ -100,7 +102,7 @@ impl Case {
             settings: Settings::default(),
             gas,
             model: FlightModel::Auto,
-            tolerance: 0.01,
+            model_tolerance: 0.01,
             target_melted_fraction: None,
         }
     }
@@ -123,7 +125,7 @@ impl Case {
             crate::error::MAX_GAS_TEMPERATURE_K,
         )?;
         self.settings.validate(source)?;
-        check_range(source, "tolerance", self.tolerance, 0.0, 1.0)?;
+        check_range(source, "model_tolerance", self.model_tolerance, 0.0, 1.0)?;
         self.method.check_material(&self.material, source)?;
         if let Gas::Jet { jet, offset_m } = &self.gas {
             jet.validate(source)?;
@@ -242,32 +244,22 @@ fn run_fixed(
         let t = l.solution.temperature_K[0];
         t + l.internal_spread_K < m.solidus_K || t - l.internal_spread_K > m.liquidus_K
     };
-    let accepted = |l: &crate::lumped::LumpedRun| 1.5 * l.biot_max <= case.tolerance && decided(l);
-    let lumped_run = |sm: &SurfaceModel, fraction: f64| {
-        crate::lumped::run(
-            m,
-            0.5 * case.diameter_m,
-            sm,
-            &case.settings,
-            case.initial_temperature_K,
-            t0,
-            t1,
-            fraction,
-        )
-    };
-    let fine = crate::lumped::STEP_TOLERANCE_FRACTION;
-    // under `auto`, a coarse lumped pass at the conduction solver's step tolerance (~80 steps,
-    // ~5 % of a conduction run) decides; an accepted particle is rerun at the fine step
-    // tolerance and decided again on those numbers
+    let accepted =
+        |l: &crate::lumped::LumpedRun| 1.5 * l.biot_max <= case.model_tolerance && decided(l);
+    // under `auto`, one lumped run (~5 % of a conduction run) decides; its tolerance bounds
+    // its error over the run as the conduction solver's does, so an accepted particle needs no
+    // second, finer pass
     let lumped = match (&surface, case.model) {
-        (SurfaceCondition::Flux(sm), FlightModel::Lumped) => Some(lumped_run(sm, fine)?),
-        (SurfaceCondition::Flux(sm), FlightModel::Auto) => {
-            let coarse = lumped_run(sm, 1.0)?;
-            Some(if accepted(&coarse) {
-                lumped_run(sm, fine)?
-            } else {
-                coarse
-            })
+        (SurfaceCondition::Flux(sm), FlightModel::Lumped | FlightModel::Auto) => {
+            Some(crate::lumped::run(
+                m,
+                0.5 * case.diameter_m,
+                sm,
+                &case.settings,
+                case.initial_temperature_K,
+                t0,
+                t1,
+            )?)
         }
         _ => None,
     };
@@ -279,9 +271,9 @@ fn run_fixed(
     let model_reason = lumped.as_ref().map(|l| {
         let b = 1.5 * l.biot_max;
         let (name, reason) = match (case.model, use_lumped) {
-            (FlightModel::Auto, true) => ("lumped", format!("auto: Bi_max = {:.3e}, error bound 1.5 Bi = {b:.2e} within the tolerance {}, and the lumped {:.0} K lies more than the internal spread {:.0} K from the melting band", l.biot_max, case.tolerance, l.solution.temperature_K[0], l.internal_spread_K)),
-            (FlightModel::Auto, false) if b <= case.tolerance => ("conduction-1d", format!("auto: Bi_max = {:.3e} (error bound {b:.2e} within the tolerance {}), but the lumped {:.0} K lies within the internal spread {:.0} K of the melting band: the melted fraction needs the radial profile", l.biot_max, case.tolerance, l.solution.temperature_K[0], l.internal_spread_K)),
-            (FlightModel::Auto, false) => ("conduction-1d", format!("auto: Bi_max = {:.3e}, the lumped error bound 1.5 Bi = {b:.2e} exceeds the tolerance {}", l.biot_max, case.tolerance)),
+            (FlightModel::Auto, true) => ("lumped", format!("auto: Bi_max = {:.3e}, error bound 1.5 Bi = {b:.2e} within the tolerance {}, and the lumped {:.0} K lies more than the internal spread {:.0} K from the melting band", l.biot_max, case.model_tolerance, l.solution.temperature_K[0], l.internal_spread_K)),
+            (FlightModel::Auto, false) if b <= case.model_tolerance => ("conduction-1d", format!("auto: Bi_max = {:.3e} (error bound {b:.2e} within the tolerance {}), but the lumped {:.0} K lies within the internal spread {:.0} K of the melting band: the melted fraction needs the radial profile", l.biot_max, case.model_tolerance, l.solution.temperature_K[0], l.internal_spread_K)),
+            (FlightModel::Auto, false) => ("conduction-1d", format!("auto: Bi_max = {:.3e}, the lumped error bound 1.5 Bi = {b:.2e} exceeds the tolerance {}", l.biot_max, case.model_tolerance)),
             (_, true) => ("lumped", format!("forced by --model lumped (Bi_max = {:.3e}: error bound {b:.2e}{})", l.biot_max, if b > 0.15 { ", outside its validity Bi < 0.1" } else { "" })),
             (_, false) => ("conduction-1d", "forced".to_string()),
         };
@@ -292,7 +284,7 @@ fn run_fixed(
             lumped_error_bound: b,
             internal_spread_K: l.internal_spread_K,
             melted_fraction_decided: decided(l),
-            tolerance: case.tolerance,
+            model_tolerance: case.model_tolerance,
         }
     });
     let sol = match (use_lumped, lumped) {
@@ -402,8 +394,9 @@ pub struct Scene {
     pub settings: Option<Settings>,
     /// `auto` (default), `lumped` or `conduction-1d`.
     pub model: Option<FlightModel>,
-    /// Relative error `auto` may accept (default 0.01).
-    pub tolerance: Option<f64>,
+    /// Relative error `auto` may accept (default 0.01; `tolerance` is the old spelling).
+    #[serde(alias = "tolerance")]
+    pub model_tolerance: Option<f64>,
     pub history: Option<String>,
     pub jet: Option<PathOr<Jet>>,
     pub offset_m: Option<OneOrMany>,
@@ -495,11 +488,14 @@ pub struct Overrides {
     /// `enthalpy` or `apparent-capacity`.
     pub method: Option<String>,
     pub cells: Option<usize>,
-    pub tolerance_k: Option<f64>,
+    pub step_tolerance_k: Option<f64>,
+    /// `tr-bdf2` or `theta`.
+    pub scheme: Option<String>,
+    /// θ of the θ-scheme; given without `scheme`, it selects the θ-scheme.
     pub theta: Option<f64>,
     /// `auto`, `lumped` or `conduction-1d`.
     pub model: Option<String>,
-    pub tolerance: Option<f64>,
+    pub model_tolerance: Option<f64>,
     pub target_melted_fraction: Option<f64>,
 }
 
@@ -589,11 +585,16 @@ fn resolve_cases(
     if let Some(n) = o.cells.or(scene.cells) {
         case.settings.cells = n;
     }
-    if let Some(t) = o.tolerance_k {
-        case.settings.tolerance_K = t;
+    if let Some(t) = o.step_tolerance_k {
+        case.settings.step_tolerance_K = t;
     }
     if let Some(t) = o.theta {
         case.settings.theta = t;
+        case.settings.scheme = Scheme::Theta;
+    }
+    if let Some(s) = o.scheme.as_deref() {
+        case.settings.scheme = Scheme::parse(s)
+            .ok_or_else(|| Error::field("--scheme", "scheme", s, "tr-bdf2 or theta"))?;
     }
     if let Some(m) = o.model.as_deref() {
         case.model = FlightModel::parse(m)
@@ -601,8 +602,8 @@ fn resolve_cases(
     } else if let Some(m) = scene.model {
         case.model = m;
     }
-    if let Some(t) = o.tolerance.or(scene.tolerance) {
-        case.tolerance = t;
+    if let Some(t) = o.model_tolerance.or(scene.model_tolerance) {
+        case.model_tolerance = t;
     }
     let diameters = if !o.diameter_m.is_empty() {
         o.diameter_m.clone()
@@ -696,7 +697,7 @@ fn resolve_cases(
                 "ambient_temperature_K": c.ambient_temperature_K,
                 "settings": c.settings,
                 "model": c.model,
-                "tolerance": c.tolerance,
+                "model_tolerance": c.model_tolerance,
                 "target_melted_fraction": c.target_melted_fraction,
                 "reference": scene.reference,
             }));

@@ -102,7 +102,7 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
     } else {
         &[8.0, 4.0, 2.0, 1.0, 0.5, 0.125]
     };
-    let mut wp = String::from("case,method,cells,tolerance_K,cpu_s,melted_fraction,melted_error_pp,profile_error_K,steps,rejected_steps,energy_balance_rel_error\n");
+    let mut wp = String::from("case,method,cells,step_tolerance_K,cpu_s,melted_fraction,melted_error_pp,profile_error_K,steps,rejected_steps,energy_balance_rel_error\n");
     let mut json_rows = vec![];
     for (name, offset) in [("offset-3.5mm", 0.0035), ("offset-7mm", 0.007)] {
         let history = paper_history(offset)?;
@@ -111,7 +111,7 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
         case.model = crate::run::FlightModel::Conduction1d;
         case.settings = Settings {
             cells: 640,
-            tolerance_K: 0.02,
+            step_tolerance_K: 0.02,
             ..Settings::default()
         };
         let (reference, _) = timed(&case, &table, 1)?;
@@ -121,7 +121,7 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
                     case.method = method;
                     case.settings = Settings {
                         cells: n,
-                        tolerance_K: tol,
+                        step_tolerance_K: tol,
                         ..Settings::default()
                     };
                     let row = match timed(&case, &table, repeats) {
@@ -130,7 +130,7 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
                                 100.0 * (p.melted_fraction - reference.melted_fraction).abs();
                             let e_t = profile_error_K(&p, &reference);
                             wp.push_str(&format!("{name},{},{n},{tol},{cpu:.6e},{:.6},{e_mf:.4},{e_t:.3},{},{},{:.3e}\n", method.name(), p.melted_fraction, p.stats.steps, p.stats.rejected_steps, p.energy_balance_rel_error));
-                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "tolerance_K": tol, "cpu_s": cpu, "melted_fraction": p.melted_fraction, "melted_error_pp": e_mf, "profile_error_K": e_t, "steps": p.stats.steps, "energy_balance_rel_error": p.energy_balance_rel_error})
+                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "step_tolerance_K": tol, "cpu_s": cpu, "melted_fraction": p.melted_fraction, "melted_error_pp": e_mf, "profile_error_K": e_t, "steps": p.stats.steps, "energy_balance_rel_error": p.energy_balance_rel_error})
                         }
                         Err(e) => {
                             wp.push_str(&format!(
@@ -138,14 +138,14 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
                                 method.name(),
                                 e.to_string().replace(',', ";")
                             ));
-                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "tolerance_K": tol, "failed": e.to_string()})
+                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "step_tolerance_K": tol, "failed": e.to_string()})
                         }
                     };
                     json_rows.push(row);
                 }
             }
         }
-        json_rows.push(serde_json::json!({"case": name, "reference": {"method": "enthalpy", "cells": 640, "tolerance_K": 0.02, "melted_fraction": reference.melted_fraction}}));
+        json_rows.push(serde_json::json!({"case": name, "reference": {"method": "enthalpy", "cells": 640, "step_tolerance_K": 0.02, "melted_fraction": reference.melted_fraction}}));
     }
     // --- apparent capacity as the mushy band narrows and the step grows
     let history = paper_history(0.0035)?;
@@ -172,7 +172,7 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
         case.material = material;
         case.settings = Settings {
             cells: 160,
-            tolerance_K: 0.05,
+            step_tolerance_K: 0.05,
             ..Settings::default()
         };
         let (reference, _) = timed(&case, &table, 1)?;
@@ -256,7 +256,7 @@ pub fn compare_lumped(
     let (lumped, cpu_lumped_s) = timed(&c, table, repeats)?;
     c.model = crate::run::FlightModel::Conduction1d;
     c.settings.cells = 160;
-    c.settings.tolerance_K = 0.5;
+    c.settings.step_tolerance_K = 0.5;
     let (conduction, cpu_conduction_s) = timed(&c, table, repeats)?;
     let rise = (conduction.mean_temperature_K - case.initial_temperature_K)
         .abs()

@@ -10,8 +10,10 @@
 //!
 //! The evaporation sink is a smooth stiff penalty (k_v = 1e8 W/m²K, δ = 2 K): it holds the surface
 //! within a few kelvin of the boiling point T_b for any plasma flux; the heat it removes, divided
-//! by the latent heat of vaporisation, is the mass lost. Factors that depend on T_s only through
-//! film properties (Nu, f_Kn) are evaluated at the surface temperature of the start of the step.
+//! by the latent heat of vaporisation, is the mass lost. The film factor f_Kn Nu depends on T_s
+//! through the film temperature (T_g + T_s)/2; the flux is a function of (t, T_s) alone, so a time
+//! scheme sees one right-hand side, and its derivative includes the film factor's (a forward
+//! difference over [`FILM_DERIVATIVE_STEP_K`], the tables being piecewise linear).
 
 use crate::history::GasHistory;
 use crate::plasma::{heat_transfer_factor, PlasmaTable};
@@ -20,6 +22,9 @@ use crate::plasma::{heat_transfer_factor, PlasmaTable};
 pub const SIGMA_SB: f64 = 5.670_374_419e-8;
 const EVAPORATION_STIFFNESS_W_M2K: f64 = 1e8;
 const EVAPORATION_WIDTH_K: f64 = 2.0;
+/// Step of the forward difference of the film factor in T_s (K): far below the plasma table's
+/// spacing, far above round-off of T_s.
+pub const FILM_DERIVATIVE_STEP_K: f64 = 1e-3;
 
 /// How the gas transfers heat by convection.
 #[derive(Debug, Clone)]
@@ -66,11 +71,10 @@ impl SurfaceFlux {
 }
 
 impl SurfaceModel {
-    /// All terms at time `t`, surface temperature `ts`; `ts_lag` fixes the film properties.
-    pub fn flux(&self, t: f64, ts: f64, ts_lag: f64) -> SurfaceFlux {
+    /// All terms at time `t`, surface temperature `ts`.
+    pub fn flux(&self, t: f64, ts: f64) -> SurfaceFlux {
         let gas = self.history.at(t);
-        let (convection, dconv) =
-            self.convective_flux(gas.t_gas_k, gas.h_w_m2k, gas.u_rel_m_s, ts, ts_lag);
+        let (convection, dconv) = self.convective_flux(gas.t_gas_k, gas.h_w_m2k, gas.u_rel_m_s, ts);
         let (radiation, drad) = radiative_flux(self.emissivity, ts, self.ambient_K);
         let (evaporation, devap) = evaporation_sink(ts, self.boiling_K);
         SurfaceFlux {
@@ -82,27 +86,21 @@ impl SurfaceModel {
     }
 
     /// Convective flux and its derivative in T_s.
-    pub fn convective_flux(
-        &self,
-        t_gas: f64,
-        h: Option<f64>,
-        u_rel: f64,
-        ts: f64,
-        ts_lag: f64,
-    ) -> (f64, f64) {
+    pub fn convective_flux(&self, t_gas: f64, h: Option<f64>, u_rel: f64, ts: f64) -> (f64, f64) {
         match (&self.convection, h) {
             (Convection::Coefficient, h) | (Convection::Plasma { .. }, h @ Some(_)) => {
                 let h = h.unwrap_or(0.0);
                 (h * (t_gas - ts), -h)
             }
             (Convection::Plasma { table, knudsen }, None) => {
-                let f =
-                    heat_transfer_factor(table, t_gas, ts_lag, u_rel, self.diameter_m, *knudsen)
-                        / self.diameter_m;
-                (
-                    f * (table.kirchhoff(t_gas) - table.kirchhoff(ts)),
-                    -f * table.conductivity(ts),
-                )
+                let factor = |ts: f64| {
+                    heat_transfer_factor(table, t_gas, ts, u_rel, self.diameter_m, *knudsen)
+                        / self.diameter_m
+                };
+                let f = factor(ts);
+                let df = (factor(ts + FILM_DERIVATIVE_STEP_K) - f) / FILM_DERIVATIVE_STEP_K;
+                let potential = table.kirchhoff(t_gas) - table.kirchhoff(ts);
+                (f * potential, df * potential - f * table.conductivity(ts))
             }
         }
     }

@@ -108,6 +108,8 @@ fn a_reader_that_closes_early_ends_the_run_cleanly() {
 
 #[test]
 fn model_tolerance_out_of_range_is_refused() {
-    assert_refused(&["--tolerance", "2"], "tolerance");
-    assert_refused(&["--tolerance=-0.1"], "tolerance");
+    assert_refused(&["--model-tolerance", "2"], "model_tolerance");
+    // the old spelling is an alias
+    assert_refused(&["--tolerance=-0.1"], "model_tolerance");
+    assert_refused(&["--step-tolerance-K", "0"], "step_tolerance_K");
 }

@@ -33,7 +33,8 @@ fn help_defaults_are_the_codes_defaults() {
     let s = flight::Settings::default();
     for (flag, value) in [
         ("--cells", s.cells.to_string()),
-        ("--tolerance-K", format!("{}", s.tolerance_K)),
+        ("--step-tolerance-K", format!("{}", s.step_tolerance_K)),
+        ("--scheme", s.scheme.name().to_string()),
         ("--theta", format!("{}", s.theta)),
         (
             "--diameter-m",
@@ -48,7 +49,7 @@ fn help_defaults_are_the_codes_defaults() {
             format!("{}", case.ambient_temperature_K),
         ),
         ("--method", case.method.name().to_string()),
-        ("--tolerance", format!("{}", case.tolerance)),
+        ("--model-tolerance", format!("{}", case.model_tolerance)),
         (
             "--emissivity",
             format!("{}", flight::Material::zirconia().emissivity),

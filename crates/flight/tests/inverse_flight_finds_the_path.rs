@@ -66,12 +66,19 @@ fn the_forward_run_at_the_offset_found_is_the_same_particle() {
 
 #[test]
 fn an_unreachable_target_is_refused_naming_the_reachable_range() {
-    // 100 µm reaches 0.67 on the axis at most
+    // 100 µm reaches 0.67 on the axis at most (0.6683 by backward Euler at 2 K, 0.6708 by
+    // TR-BDF2: the bracket allows the time scheme's and the grid's error, not a different jet)
     let (code, out, err) = flight(&["--diameter-m", "100e-6", "--target-melted-fraction", "0.8"]);
     assert_eq!(code, 2, "{err}");
     assert!(out.is_empty());
+    let upper: f64 = err
+        .split("[0.0000, ")
+        .nth(1)
+        .and_then(|s| s.split(']').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no reachable range in `{err}`"));
     assert!(
-        err.contains("target_melted_fraction") && err.contains("[0.0000, 0.66"),
+        err.contains("target_melted_fraction") && (0.66..0.68).contains(&upper),
         "{err}"
     );
     // the target with an offset, or with a history, is refused too

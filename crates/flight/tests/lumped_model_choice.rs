@@ -61,7 +61,7 @@ fn auto_picks_the_lumped_particle_only_where_its_bound_holds() {
     );
 
     let mut small = case(10e-6, 0.0, 25.0);
-    small.tolerance = 0.05;
+    small.model_tolerance = 0.05;
     let p = run_case(&small, &table, &[], serde_json::Value::Null).unwrap();
     assert_eq!(p.model, "lumped", "{:?}", p.model_reason);
     let why = p.model_reason.unwrap();
@@ -84,7 +84,7 @@ fn auto_refuses_a_lumped_particle_inside_the_melting_band() {
     // within its internal spread, so the melted fraction (0 or 1 when lumped) is undecided
     let table = PlasmaTable::ar_h2();
     let mut c = case(40e-6, 7e-3, 25.0);
-    c.tolerance = 0.5;
+    c.model_tolerance = 0.5;
     let p = run_case(&c, &table, &[], serde_json::Value::Null).unwrap();
     let why = p.model_reason.unwrap();
     assert_eq!(p.model, "conduction-1d", "{why:?}");

@@ -70,19 +70,26 @@ struct Cli {
     /// Radial intervals [default 40].
     #[arg(long)]
     cells: Option<usize>,
-    /// Local error tolerance per step (K) [default 2].
-    #[arg(long = "tolerance-K")]
-    tolerance_k: Option<f64>,
-    /// θ of the time scheme (1 = backward Euler, 0.5 = Crank–Nicolson) [default 1].
+    /// Local error each time step may make, in kelvin at any node (the step control's bound;
+    /// the error at impact stays below it) [default 1]. Old spelling: --tolerance-K.
+    #[arg(long = "step-tolerance-K", alias = "tolerance-K")]
+    step_tolerance_k: Option<f64>,
+    /// Time scheme: `tr-bdf2` (second order, L-stable) or `theta` (the θ-scheme, see --theta)
+    /// [default tr-bdf2].
+    #[arg(long, value_parser = ["tr-bdf2", "theta"])]
+    scheme: Option<String>,
+    /// θ of the θ-scheme (1 = backward Euler, 0.5 = Crank–Nicolson); given without --scheme it
+    /// selects the θ-scheme [default 1].
     #[arg(long)]
     theta: Option<f64>,
     /// Heating model: `auto` [default] (the lumped particle when its error bound 1.5 Bi is
-    /// within --tolerance, else conduction-1d), `lumped`, `conduction-1d`.
+    /// within --model-tolerance, else conduction-1d), `lumped`, `conduction-1d`.
     #[arg(long, value_parser = ["auto", "lumped", "conduction-1d"])]
     model: Option<String>,
-    /// Relative error `--model auto` may accept [default 0.01].
-    #[arg(long)]
-    tolerance: Option<f64>,
+    /// Relative error of the model `--model auto` may accept (not the time step's: that is
+    /// --step-tolerance-K) [default 0.01]. Old spelling: --tolerance.
+    #[arg(long = "model-tolerance", alias = "tolerance")]
+    model_tolerance: Option<f64>,
     /// Write the gas history the particle sees to this CSV (one particle only) [default none].
     #[arg(long = "write-history")]
     write_history: Option<PathBuf>,
@@ -131,10 +138,11 @@ fn real_main(cli: Cli) -> Result<(), Error> {
         ambient_temperature_k: cli.ambient_temperature_k,
         method: cli.method.clone(),
         cells: cli.cells,
-        tolerance_k: cli.tolerance_k,
+        step_tolerance_k: cli.step_tolerance_k,
+        scheme: cli.scheme.clone(),
         theta: cli.theta,
         model: cli.model.clone(),
-        tolerance: cli.tolerance,
+        model_tolerance: cli.model_tolerance,
         target_melted_fraction: cli.target_melted_fraction,
     };
     let (cases, inputs) = build_cases(cli.scene.as_deref(), &overrides)?;

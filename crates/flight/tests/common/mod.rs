@@ -4,6 +4,7 @@
 use flight::history::GasHistory;
 use flight::solver::{Method, Problem, Settings, Solution};
 use flight::surface::{Convection, SurfaceCondition, SurfaceModel};
+use flight::time_scheme::Scheme;
 use flight::Material;
 
 /// Zirconia of Table I without radiation.
@@ -32,10 +33,12 @@ pub fn convective(
     })
 }
 
+/// The θ-scheme on `cells` intervals graded `grading`, at a fixed step `dt` when given.
 pub fn settings(cells: usize, grading: f64, theta: f64, dt: Option<f64>) -> Settings {
     Settings {
         cells,
         grading,
+        scheme: Scheme::Theta,
         theta,
         fixed_step_s: dt,
         ..Settings::default()

@@ -1,0 +1,317 @@
+//! # Spherical conduction as an implicit operator
+//!
+//! The finite-volume balance of node i (see [`crate::grid`] for `V_i`, `G`), per steradian:
+//!
+//! ```text
+//! C_i dX_i/dt = F_i(T(X), t)
+//! F_i = G_{i-1/2} (T_{i-1} − T_i) + G_{i+1/2} (T_{i+1} − T_i) + [i = N] R² q_s(t, T_N)
+//! ∂F_i/∂X_j = ∂F_i/∂T_j · dT_j/dX_j      (tridiagonal; ∂q_s/∂T_s from the surface model)
+//! stage:  C (Z − Z*) − γτ F(Z, t) = 0,    Newton:  (C − γτ J) δ = −residual
+//! ```
+//!
+//! X, T(X) and C come from the latent-heat law ([`crate::latent::Method`]). A Newton update that
+//! would carry a node across a kink of T(H) stops just past it, so each iteration sees one branch's
+//! slope; this converges for any mushy width, including zero. The iteration stops when the
+//! residual, in kelvin (`|residual_i| · K-per-unit / C_i`), is below `newton_tol_K`, so the heat
+//! booked from the stage fluxes matches the enthalpy gained to that residual.
+//!
+//! A prescribed surface temperature (verification) replaces row N by `Z_N = X(T_s)`; the surface
+//! heat is then what node N conducts inwards, `−F_N`, and node N takes no part in errors.
+
+use crate::grid::SphereGrid;
+use crate::latent::Method;
+use crate::material::Material;
+use crate::operator::{ImplicitOperator, Stage, StageFailure, SurfaceHeat};
+use crate::surface::SurfaceCondition;
+use std::f64::consts::PI;
+
+/// A tridiagonal matrix (row i: `lower[i]` at column i−1, `diag[i]`, `upper[i]` at i+1).
+#[derive(Debug, Clone, Default)]
+pub struct Tridiagonal {
+    pub lower: Vec<f64>,
+    pub diag: Vec<f64>,
+    pub upper: Vec<f64>,
+}
+
+impl Tridiagonal {
+    pub fn zeros(n: usize) -> Tridiagonal {
+        Tridiagonal {
+            lower: vec![0.0; n],
+            diag: vec![0.0; n],
+            upper: vec![0.0; n],
+        }
+    }
+
+    /// Solves `self · x = rhs` in place (Thomas; `self.diag` is overwritten by the reciprocal
+    /// pivots, one division per row); false on a zero pivot or a non-finite result.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> bool {
+        let n = self.diag.len();
+        let d = &mut self.diag;
+        d[0] = 1.0 / d[0];
+        for i in 1..n {
+            let w = self.lower[i] * d[i - 1];
+            d[i] = 1.0 / (d[i] - w * self.upper[i - 1]);
+            rhs[i] -= w * rhs[i - 1];
+        }
+        rhs[n - 1] *= d[n - 1];
+        for i in (0..n - 1).rev() {
+            rhs[i] = (rhs[i] - self.upper[i] * rhs[i + 1]) * d[i];
+        }
+        rhs.iter().all(|v| v.is_finite())
+    }
+}
+
+/// The conduction operator of one particle.
+pub struct SphereConduction<'a> {
+    pub material: &'a Material,
+    pub grid: SphereGrid,
+    pub surface: &'a SurfaceCondition,
+    pub method: Method,
+    /// Face conductances G_{i+1/2} = λ r_{i+1/2}² / (r_{i+1} − r_i) (W/(K sr)).
+    conductance: Vec<f64>,
+    newton_tol_K: f64,
+    max_iterations: usize,
+    kelvin_per_unit: f64,
+    temp: Vec<f64>,
+    dtdx: Vec<f64>,
+    /// ∂(R² q_s)/∂T_N at the last evaluation (W/(K sr)).
+    d_surface: f64,
+    /// J = ∂F/∂X of the last Newton iteration.
+    jacobian: Tridiagonal,
+    matrix: Tridiagonal,
+    rhs: Vec<f64>,
+}
+
+impl<'a> SphereConduction<'a> {
+    pub fn new(
+        material: &'a Material,
+        grid: SphereGrid,
+        surface: &'a SurfaceCondition,
+        method: Method,
+        newton_tol_K: f64,
+        max_iterations: usize,
+    ) -> SphereConduction<'a> {
+        let n = grid.nodes();
+        let conductance = grid
+            .face_area
+            .iter()
+            .zip(&grid.spacing)
+            .map(|(a, h)| material.conductivity_W_mK * a / h)
+            .collect();
+        SphereConduction {
+            material,
+            grid,
+            surface,
+            method,
+            conductance,
+            newton_tol_K,
+            max_iterations,
+            kelvin_per_unit: method.kelvin_per_unit(material),
+            temp: vec![0.0; n],
+            dtdx: vec![0.0; n],
+            d_surface: 0.0,
+            jacobian: Tridiagonal::zeros(n),
+            matrix: Tridiagonal::zeros(n),
+            rhs: vec![0.0; n],
+        }
+    }
+
+    fn prescribed_surface(&self) -> Option<f64> {
+        match self.surface {
+            SurfaceCondition::Temperature(ts) => Some(*ts),
+            SurfaceCondition::Flux(_) => None,
+        }
+    }
+
+    /// Unknowns that the scheme integrates (the surface node is fixed under a prescribed
+    /// temperature).
+    fn free_nodes(&self) -> usize {
+        self.grid.nodes() - usize::from(self.prescribed_surface().is_some())
+    }
+
+    /// The node temperatures of the last evaluation (K).
+    pub fn temperatures(&self) -> &[f64] {
+        &self.temp
+    }
+
+    /// T(X), dT/dX, F(X, t) and ∂q_s/∂T_s at `x`.
+    fn evaluate(&mut self, time_s: f64, x: &[f64], rate: &mut [f64]) -> SurfaceHeat {
+        let m = self.material;
+        for i in 0..x.len() {
+            let (t, d) = self.method.temperature(m, x[i]);
+            self.temp[i] = t;
+            self.dtdx[i] = d;
+        }
+        rate.iter_mut().for_each(|f| *f = 0.0);
+        for (j, g) in self.conductance.iter().enumerate() {
+            let q = g * (self.temp[j + 1] - self.temp[j]);
+            rate[j] += q; // conduction in from the outer neighbour
+            rate[j + 1] -= q; // and out of it
+        }
+        let n = x.len() - 1;
+        let area = self.grid.surface_area();
+        match self.surface {
+            SurfaceCondition::Flux(model) => {
+                let s = model.flux(time_s, self.temp[n]);
+                rate[n] += area * s.total();
+                self.d_surface = area * s.derivative;
+                let whole = 4.0 * PI * area;
+                SurfaceHeat {
+                    convection_W: whole * s.convection,
+                    radiation_W: whole * s.radiation,
+                    evaporation_W: whole * s.evaporation,
+                    total_W: whole * s.total(),
+                }
+            }
+            SurfaceCondition::Temperature(_) => {
+                self.d_surface = 0.0;
+                SurfaceHeat {
+                    total_W: -4.0 * PI * rate[n],
+                    ..SurfaceHeat::default()
+                }
+            }
+        }
+    }
+
+    /// J = ∂F/∂X at the last evaluation, into `self.jacobian`.
+    fn assemble_jacobian(&mut self) {
+        let n = self.temp.len() - 1;
+        let j = &mut self.jacobian;
+        for i in 0..=n {
+            let g_in = if i > 0 { self.conductance[i - 1] } else { 0.0 };
+            let g_out = if i < n { self.conductance[i] } else { 0.0 };
+            let mut d_flow = -g_in - g_out;
+            if i == n {
+                d_flow += self.d_surface;
+            }
+            j.diag[i] = d_flow * self.dtdx[i];
+            j.lower[i] = if i > 0 { g_in * self.dtdx[i - 1] } else { 0.0 };
+            j.upper[i] = if i < n { g_out * self.dtdx[i + 1] } else { 0.0 };
+        }
+    }
+
+    /// `C − γτ J` into `self.matrix` (row N the identity under a prescribed temperature).
+    fn assemble_matrix(&mut self, gamma_tau_s: f64, capacity: &[f64]) {
+        let n = capacity.len();
+        for i in 0..n {
+            self.matrix.diag[i] = capacity[i] - gamma_tau_s * self.jacobian.diag[i];
+            self.matrix.lower[i] = -gamma_tau_s * self.jacobian.lower[i];
+            self.matrix.upper[i] = -gamma_tau_s * self.jacobian.upper[i];
+        }
+        if self.prescribed_surface().is_some() {
+            self.matrix.diag[n - 1] = 1.0;
+            self.matrix.lower[n - 1] = 0.0;
+        }
+    }
+
+    /// The exact Jacobian ∂F/∂X at `x` (for the finite-difference check).
+    pub fn jacobian_at(&mut self, time_s: f64, x: &[f64]) -> Tridiagonal {
+        let mut rate = vec![0.0; x.len()];
+        self.evaluate(time_s, x, &mut rate);
+        self.assemble_jacobian();
+        self.jacobian.clone()
+    }
+}
+
+impl ImplicitOperator for SphereConduction<'_> {
+    fn size(&self) -> usize {
+        self.grid.nodes()
+    }
+
+    fn capacity(&self, x: &[f64], capacity: &mut [f64]) {
+        for i in 0..x.len() {
+            let t = self.method.temperature(self.material, x[i]).0;
+            capacity[i] = self.method.capacity_per_volume(self.material, t) * self.grid.volume[i];
+        }
+    }
+
+    fn rate(&mut self, time_s: f64, x: &[f64], rate: &mut [f64]) -> SurfaceHeat {
+        let heat = self.evaluate(time_s, x, rate);
+        if self.prescribed_surface().is_some() {
+            let n = rate.len() - 1;
+            rate[n] = 0.0;
+        }
+        heat
+    }
+
+    fn solve_stage(
+        &mut self,
+        stage: Stage<'_>,
+        z: &mut [f64],
+        rate: &mut [f64],
+    ) -> Result<(SurfaceHeat, usize), StageFailure> {
+        let free = self.free_nodes();
+        let n = z.len();
+        let target = self
+            .prescribed_surface()
+            .map(|ts| self.method.unknown_of_temperature(self.material, ts));
+        let gt = stage.gamma_tau_s;
+        for iteration in 1..=self.max_iterations {
+            let heat = self.evaluate(stage.time_s, z, rate);
+            let mut norm_K = 0.0f64;
+            for i in 0..free {
+                let r = stage.capacity[i] * (z[i] - stage.z_star[i]) - gt * rate[i];
+                norm_K = norm_K.max(r.abs() * self.kelvin_per_unit / stage.capacity[i]);
+                self.rhs[i] = -r;
+            }
+            if let Some(x_n) = target {
+                self.rhs[n - 1] = x_n - z[n - 1];
+                rate[n - 1] = 0.0;
+            }
+            if !norm_K.is_finite() {
+                return Err(StageFailure {
+                    iterations: iteration,
+                    reason: "non-finite residual".into(),
+                });
+            }
+            if norm_K < self.newton_tol_K {
+                return Ok((heat, iteration));
+            }
+            self.assemble_jacobian();
+            self.assemble_matrix(gt, stage.capacity);
+            if !self.matrix.solve_in_place(&mut self.rhs) {
+                return Err(StageFailure {
+                    iterations: iteration,
+                    reason: "singular Newton matrix".into(),
+                });
+            }
+            for i in 0..n {
+                z[i] = self.method.limited_update(self.material, z[i], self.rhs[i]);
+            }
+        }
+        Err(StageFailure {
+            iterations: self.max_iterations,
+            reason: format!("no convergence in {} iterations", self.max_iterations),
+        })
+    }
+
+    fn filter_error(&mut self, gamma_tau_s: f64, capacity: &[f64], e: &mut [f64]) {
+        self.assemble_matrix(gamma_tau_s, capacity);
+        for i in 0..e.len() {
+            e[i] *= capacity[i];
+        }
+        if self.prescribed_surface().is_some() {
+            let n = e.len();
+            e[n - 1] = 0.0;
+        }
+        if !self.matrix.solve_in_place(e) {
+            e.iter_mut().for_each(|v| *v = f64::INFINITY);
+        }
+    }
+
+    fn error_K(&self, e: &[f64]) -> f64 {
+        e[..self.free_nodes()]
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()))
+            * self.kelvin_per_unit
+    }
+
+    fn describe(&self, x: &[f64]) -> String {
+        let t = |v: f64| self.method.temperature(self.material, v).0;
+        format!(
+            "surface {:.1} K, centre {:.1} K",
+            t(x[x.len() - 1]),
+            t(x[0])
+        )
+    }
+}

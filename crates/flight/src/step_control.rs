@@ -1,0 +1,172 @@
+//! # Step-size control: the tolerance bounds each step's local error, in kelvin
+//!
+//! ```text
+//! accept a step of size τ if   r = e_K / tol_K ≤ 1
+//! next (or retried) step       τ' = τ · clamp(SAFETY · r^(−1/q), MIN_FACTOR, max_factor)
+//! ```
+//!
+//! `e_K` is the scheme's local error estimate (the largest over the free nodes, kelvin of
+//! sensible heat) and `q` its order in τ (3 for TR-BDF2, 2 for the θ-scheme's estimate). Right
+//! after a rejection the step may not grow (`max_factor` 1), which stops reject/accept cycling;
+//! a second rejection of the same step shrinks by the order the two tries show (a node crossing
+//! a kink of T(H) makes the estimate fall like τ, not τ³). A fixed step (`fixed_step_s`) turns
+//! the control off, for convergence studies.
+//!
+//! What it bounds: the local error of every step, not the error at the end. For this
+//! dissipative problem the errors made early decay, so the global error at the end stays below
+//! the tolerance (convective sphere: 0.9 K at 10 K, 0.04 K at 0.01 K), and it falls with the
+//! tolerance, ~10^(2/3) ≈ 4.6× per decade for a second-order scheme in the asymptotic range
+//! (asserted in `tests/sphere_convective_carslaw_jaeger.rs`). An error-per-unit-step control
+//! (e_K ≤ tol_K τ/T_run, which bounds the sum of the local errors by tol_K) was measured: on the
+//! convective sphere it took 7× the steps of this control at equal global error, on the paper's
+//! axis case 85×, because its estimate is dominated by surface-node and kink errors that the
+//! conduction damps within a few steps.
+
+use crate::solver::Settings;
+
+/// Fraction of the step the estimate allows that is aimed at (the usual 0.9).
+pub const SAFETY: f64 = 0.9;
+/// Smallest step ratio from one try to the next.
+pub const MIN_FACTOR: f64 = 0.2;
+/// Largest growth per accepted step.
+pub const MAX_FACTOR: f64 = 2.0;
+/// Lowest order a retry assumes for the estimate after two rejections of one step (an estimate
+/// that does not fall at all with τ is taken as first order).
+pub const MIN_OBSERVED_ORDER: f64 = 1.0;
+/// Step ratio after a failed stage solve.
+pub const FAILED_SOLVE_FACTOR: f64 = 0.25;
+
+/// The controller's answer for a step of error `e_K`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Verdict {
+    /// Keep the step; the next one has this size.
+    Accept { next_s: f64 },
+    /// Redo it with this size.
+    Retry { step_s: f64 },
+}
+
+/// One controller, shared by every operator and scheme.
+#[derive(Debug, Clone)]
+pub struct StepController {
+    pub step_tolerance_K: f64,
+    /// Order q of e_K/τ in τ.
+    pub order: f64,
+    pub dt_min_s: f64,
+    pub dt_max_s: f64,
+    pub fixed_step_s: Option<f64>,
+    just_rejected: bool,
+    /// (τ, e_K) of the last try when it was rejected by its estimate.
+    rejected_try: Option<(f64, f64)>,
+}
+
+impl StepController {
+    pub fn new(settings: &Settings, order: f64) -> StepController {
+        StepController {
+            step_tolerance_K: settings.step_tolerance_K,
+            order,
+            dt_min_s: settings.dt_min_s,
+            dt_max_s: settings.dt_max_s,
+            fixed_step_s: settings.fixed_step_s,
+            just_rejected: false,
+            rejected_try: None,
+        }
+    }
+
+    /// The first step (s).
+    pub fn first_step_s(&self, dt_initial_s: f64) -> f64 {
+        self.fixed_step_s.unwrap_or(dt_initial_s).min(self.dt_max_s)
+    }
+
+    /// Error ratio r of a step: ≤ 1 is within the tolerance.
+    pub fn ratio(&self, error_K: f64) -> f64 {
+        error_K / self.step_tolerance_K
+    }
+
+    /// Judges a completed step of size `step_s` with estimate `error_K`.
+    pub fn judge(&mut self, step_s: f64, error_K: f64) -> Verdict {
+        if let Some(dt) = self.fixed_step_s {
+            return Verdict::Accept { next_s: dt };
+        }
+        let r = self.ratio(error_K);
+        if r > 1.0 && step_s > self.dt_min_s {
+            // a second rejection of the same step: shrink by the order the two tries show
+            // (a node crossing a kink of T(H) within the step makes the estimate ~τ, not ~τ³)
+            let order = match self.rejected_try {
+                Some((tau_0, e_0)) if tau_0 > step_s && e_0 > 0.0 && error_K > 0.0 => {
+                    ((e_0 / error_K).ln() / (tau_0 / step_s).ln())
+                        .clamp(MIN_OBSERVED_ORDER, self.order)
+                }
+                _ => self.order,
+            };
+            self.just_rejected = true;
+            self.rejected_try = Some((step_s, error_K));
+            let f = (SAFETY * r.powf(-1.0 / order)).clamp(MIN_FACTOR, 1.0);
+            return Verdict::Retry {
+                step_s: (step_s * f).max(self.dt_min_s),
+            };
+        }
+        let cap = if self.just_rejected { 1.0 } else { MAX_FACTOR };
+        self.just_rejected = false;
+        self.rejected_try = None;
+        Verdict::Accept {
+            next_s: (step_s * self.factor(r, cap)).clamp(self.dt_min_s, self.dt_max_s),
+        }
+    }
+
+    /// The step after a failed stage solve, or `None` when the run cannot continue (a fixed
+    /// step, or already at `dt_min_s`).
+    pub fn after_failed_solve(&mut self, step_s: f64) -> Option<f64> {
+        if self.fixed_step_s.is_some() || step_s <= self.dt_min_s {
+            return None;
+        }
+        self.just_rejected = true;
+        self.rejected_try = None;
+        Some((FAILED_SOLVE_FACTOR * step_s).max(self.dt_min_s))
+    }
+
+    fn factor(&self, r: f64, max_factor: f64) -> f64 {
+        if r <= 0.0 {
+            return max_factor;
+        }
+        (SAFETY * r.powf(-1.0 / self.order)).clamp(MIN_FACTOR, max_factor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_within_the_tolerance_is_accepted_and_one_above_is_retried_smaller() {
+        let s = Settings {
+            step_tolerance_K: 1.0,
+            ..Settings::default()
+        };
+        let mut c = StepController::new(&s, 3.0);
+        // r = 1/8: grows by 0.9 · 8^(1/3) = 1.8
+        match c.judge(1e-6, 0.125) {
+            Verdict::Accept { next_s } => assert!((next_s - 1.8e-6).abs() < 1e-15),
+            v => panic!("{v:?}"),
+        }
+        // r = 8: τ' = 0.9 τ / 2
+        match c.judge(1e-6, 8.0) {
+            Verdict::Retry { step_s } => assert!((step_s - 0.45e-6).abs() < 1e-15),
+            v => panic!("{v:?}"),
+        }
+        // the retry still fails with an estimate that fell like τ (8 → 4 over a halving and
+        // a bit, below first order): the next try assumes first order, τ'' = 0.9 τ' / 4
+        match c.judge(0.45e-6, 4.0) {
+            Verdict::Retry { step_s } => {
+                let order = ((8.0f64 / 4.0).ln() / (1.0f64 / 0.45).ln()).max(MIN_OBSERVED_ORDER);
+                let expected = 0.45e-6 * (0.9 * 4.0f64.powf(-1.0 / order)).max(MIN_FACTOR);
+                assert!((step_s - expected).abs() < 1e-15, "{step_s} {expected}");
+            }
+            v => panic!("{v:?}"),
+        }
+        // no growth right after a rejection
+        match c.judge(1e-7, 1e-9) {
+            Verdict::Accept { next_s } => assert!((next_s - 1e-7).abs() < 1e-18),
+            v => panic!("{v:?}"),
+        }
+    }
+}

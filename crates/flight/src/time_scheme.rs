@@ -1,0 +1,305 @@
+//! # Time schemes: singly diagonally implicit Runge–Kutta with an explicit first stage
+//!
+//! For `C dX/dt = F(X, t)` ([`crate::operator`]), stage i of a step from (tⁿ, Xⁿ) of size τ is
+//!
+//! ```text
+//! K_1 = F(Xⁿ, tⁿ)                                              (the last stage of the previous step)
+//! C (Z_i − Z_i*) = a_ii τ F(Z_i, tⁿ + c_i τ),   Z_i* = Xⁿ + τ Σ_{j<i} a_ij K_j / C,   K_i = F(Z_i)
+//! Xⁿ⁺¹ = Z_s                                    (stiffly accurate: b = the last row of A)
+//! e = τ Σ_j E_j K_j / C,  E = b − b̂              (embedded estimate; filtered by (C − a_ss τ J)⁻¹ C)
+//! heat booked = τ Σ_j b_j P_j                    (P_j: surface heat at stage j)
+//! ```
+//!
+//! Each scheme is a [`Tableau`], so switching schemes is one line. The two:
+//! - **TR-BDF2** (Bank et al. 1985; as an ESDIRK, Hosea & Shampine 1996): γ = 2 − √2, a trapezoidal
+//!   stage to tⁿ + γτ, then BDF2 to tⁿ⁺¹. Second order, L-stable, estimate from the embedded
+//!   third-order b̂, filtered. The default.
+//! - **θ-scheme** (the paper's eq. (28)): `C (Xⁿ⁺¹ − Xⁿ) = τ (θ F(Xⁿ⁺¹) + (1 − θ) F(Xⁿ))`; first
+//!   order (θ = 1, backward Euler, L-stable) or second (θ = ½, Crank–Nicolson, not L-stable). Its
+//!   estimate is `(τ/2)(K_2 − K_1)/C`, backward Euler's leading error term (an upper bound for
+//!   θ = ½). Kept for the studies.
+//!
+//! Because the surface heat of every stage is booked with the weights that advance X, and the
+//! conduction fluxes cancel between neighbours, `Σ_i C_i ΔX_i` (the enthalpy gained, for the
+//! enthalpy law) equals the booked heat to the stage solves' residual.
+
+use crate::error::{Error, Result};
+use crate::operator::{ImplicitOperator, Stage, SurfaceHeat};
+use crate::solver::{Settings, Stats};
+use crate::step_control::{StepController, Verdict};
+use serde::{Deserialize, Serialize};
+
+/// The time scheme of a run (`--scheme`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    TrBdf2,
+    Theta,
+}
+
+impl Scheme {
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::TrBdf2 => "tr-bdf2",
+            Scheme::Theta => "theta",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Scheme> {
+        match s {
+            "tr-bdf2" => Some(Scheme::TrBdf2),
+            "theta" => Some(Scheme::Theta),
+            _ => None,
+        }
+    }
+
+    /// The tableau of this scheme (`theta` is used by [`Scheme::Theta`] only).
+    pub fn tableau(self, theta: f64) -> Tableau {
+        match self {
+            Scheme::TrBdf2 => Tableau::tr_bdf2(),
+            Scheme::Theta => Tableau::theta(theta),
+        }
+    }
+}
+
+/// Butcher tableau of a stiffly accurate scheme with an explicit first stage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tableau {
+    pub name: &'static str,
+    pub c: Vec<f64>,
+    /// Row i holds a_i1 … a_ii (row 0, the explicit stage, is empty).
+    pub a: Vec<Vec<f64>>,
+    /// E = b − b̂ of the error estimate.
+    pub error: Vec<f64>,
+    /// Order q of the estimate e in τ (the controller's exponent is 1/q).
+    pub error_order: f64,
+    /// Filter the estimate by (C − a_ss τ J)⁻¹ C.
+    pub filter: bool,
+}
+
+impl Tableau {
+    /// TR-BDF2 as a three-stage ESDIRK (Hosea & Shampine 1996, Table 1).
+    pub fn tr_bdf2() -> Tableau {
+        let gamma = 2.0 - std::f64::consts::SQRT_2;
+        let d = 0.5 * gamma;
+        let w = std::f64::consts::SQRT_2 / 4.0;
+        let b = [w, w, d];
+        let b_hat = [(1.0 - w) / 3.0, (3.0 * w + 1.0) / 3.0, d / 3.0];
+        Tableau {
+            name: "tr-bdf2",
+            c: vec![0.0, gamma, 1.0],
+            a: vec![vec![], vec![d, d], b.to_vec()],
+            error: (0..3).map(|i| b[i] - b_hat[i]).collect(),
+            error_order: 3.0,
+            filter: true,
+        }
+    }
+
+    /// The θ-scheme as a two-stage tableau (θ = 1: backward Euler; ½: Crank–Nicolson).
+    pub fn theta(theta: f64) -> Tableau {
+        Tableau {
+            name: "theta",
+            c: vec![0.0, 1.0],
+            a: vec![vec![], vec![1.0 - theta, theta]],
+            error: vec![-0.5, 0.5],
+            error_order: 2.0,
+            filter: false,
+        }
+    }
+
+    pub fn stages(&self) -> usize {
+        self.c.len()
+    }
+
+    /// The weights b (the last row).
+    pub fn weights(&self) -> &[f64] {
+        self.a.last().expect("at least two stages")
+    }
+}
+
+/// Heat booked over a run (J, whole particle).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BookedHeat {
+    pub convection_J: f64,
+    pub radiation_J: f64,
+    pub evaporation_J: f64,
+    pub total_J: f64,
+    /// ∫ |P| dt: the scale of the balance.
+    pub gross_J: f64,
+}
+
+/// The end of an integration.
+#[derive(Debug, Clone)]
+pub struct Integration {
+    pub time_s: f64,
+    pub x: Vec<f64>,
+    pub heat: BookedHeat,
+    pub stats: Stats,
+}
+
+/// Integrates `op` with `tableau` from `x` at `t_start_s` to `t_end_s` under `settings`' step
+/// control; `on_step(op, t, x, P)` sees every accepted state and its surface heat.
+pub fn integrate<O: ImplicitOperator>(
+    op: &mut O,
+    tableau: &Tableau,
+    settings: &Settings,
+    mut x: Vec<f64>,
+    t_start_s: f64,
+    t_end_s: f64,
+    mut on_step: impl FnMut(&O, f64, &[f64], &SurfaceHeat),
+) -> Result<Integration> {
+    let n = op.size();
+    let s = tableau.stages();
+    let mut control = StepController::new(settings, tableau.error_order);
+    let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; s];
+    let mut z: Vec<Vec<f64>> = vec![x.clone(); s];
+    let mut heat: Vec<SurfaceHeat> = vec![SurfaceHeat::default(); s];
+    let mut capacity = vec![0.0; n];
+    let mut z_star = vec![0.0; n];
+    let mut e = vec![0.0; n];
+    let mut booked = BookedHeat::default();
+    let mut stats = Stats::default();
+    let mut t = t_start_s;
+    heat[0] = op.rate(t, &x, &mut k[0]);
+    stats.iterations += 1;
+    let mut tau = control.first_step_s(settings.dt_initial_s);
+    let eps_end = 1e-12 * (t_end_s - t_start_s).abs().max(1e-300);
+    while t < t_end_s - eps_end {
+        let step = tau.min(t_end_s - t);
+        op.capacity(&x, &mut capacity);
+        // --- stages
+        let mut failure = None;
+        for i in 1..s {
+            let a = &tableau.a[i];
+            for m in 0..n {
+                let mut sum = 0.0;
+                for j in 0..i {
+                    sum += a[j] * k[j][m];
+                }
+                z_star[m] = x[m] + step * sum / capacity[m];
+            }
+            // predictor: the start rate for the first implicit stage, then the line through
+            // Xⁿ and the previous stage
+            let (lo, hi) = z.split_at_mut(i);
+            let zi = &mut hi[0];
+            if i == 1 {
+                for m in 0..n {
+                    zi[m] = x[m] + tableau.c[1] * step * k[0][m] / capacity[m];
+                }
+            } else {
+                let ratio = tableau.c[i] / tableau.c[i - 1];
+                for m in 0..n {
+                    zi[m] = x[m] + ratio * (lo[i - 1][m] - x[m]);
+                }
+            }
+            let stage = Stage {
+                time_s: t + tableau.c[i] * step,
+                gamma_tau_s: a[i] * step,
+                capacity: &capacity,
+                z_star: &z_star,
+            };
+            match op.solve_stage(stage, zi, &mut k[i]) {
+                Ok((p, iterations)) => {
+                    heat[i] = p;
+                    stats.iterations += iterations;
+                }
+                Err(f) => {
+                    stats.iterations += f.iterations;
+                    failure = Some(f.reason);
+                    break;
+                }
+            }
+        }
+        if let Some(reason) = failure {
+            stats.rejected_steps += 1;
+            match control.after_failed_solve(step) {
+                Some(retry) => {
+                    tau = retry;
+                    continue;
+                }
+                None => {
+                    return Err(Error::Numerics {
+                        message: format!(
+                            "{} stage solve failed ({reason}) at t = {t:.6e} s with step {step:.3e} s ({}); last good state is t = {t:.6e} s",
+                            tableau.name,
+                            op.describe(&x)
+                        ),
+                    })
+                }
+            }
+        }
+        // --- error estimate
+        for m in 0..n {
+            let mut sum = 0.0;
+            for j in 0..s {
+                sum += tableau.error[j] * k[j][m];
+            }
+            e[m] = step * sum / capacity[m];
+        }
+        if tableau.filter {
+            op.filter_error(tableau.a[s - 1][s - 1] * step, &capacity, &mut e);
+        }
+        let error_K = op.error_K(&e);
+        match control.judge(step, error_K) {
+            Verdict::Retry { step_s } => {
+                stats.rejected_steps += 1;
+                tau = step_s;
+                continue;
+            }
+            Verdict::Accept { next_s } => tau = next_s,
+        }
+        // --- accept: book the stage heat with the weights that advanced X
+        let b = tableau.weights();
+        for (j, p) in heat.iter().enumerate() {
+            let w = step * b[j];
+            booked.convection_J += w * p.convection_W;
+            booked.radiation_J += w * p.radiation_W;
+            booked.evaporation_J += w * p.evaporation_W;
+            booked.total_J += w * p.total_W;
+            booked.gross_J += w * p.total_W.abs();
+        }
+        std::mem::swap(&mut x, &mut z[s - 1]);
+        k.swap(0, s - 1);
+        heat[0] = heat[s - 1];
+        t += step;
+        stats.steps += 1;
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::Numerics {
+                message: format!("non-finite state at t = {t:.6e} s"),
+            });
+        }
+        on_step(op, t, &x, &heat[0]);
+    }
+    Ok(Integration {
+        time_s: t,
+        x,
+        heat: booked,
+        stats,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tableaux_are_consistent_and_stiffly_accurate() {
+        for tab in [Tableau::tr_bdf2(), Tableau::theta(1.0), Tableau::theta(0.5)] {
+            for (i, row) in tab.a.iter().enumerate().skip(1) {
+                let sum: f64 = row.iter().sum();
+                assert!((sum - tab.c[i]).abs() < 1e-15, "{} row {i}", tab.name);
+            }
+            assert!((tab.weights().iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            assert!(tab.error.iter().sum::<f64>().abs() < 1e-15, "{}", tab.name);
+            assert_eq!(*tab.c.last().unwrap(), 1.0);
+        }
+        // TR-BDF2: second order (Σ b c = ½) and the embedded b̂ third order (Σ b̂ c² = ⅓)
+        let t = Tableau::tr_bdf2();
+        let b = t.weights();
+        let bc: f64 = (0..3).map(|i| b[i] * t.c[i]).sum();
+        assert!((bc - 0.5).abs() < 1e-15);
+        let b_hat: Vec<f64> = (0..3).map(|i| b[i] - t.error[i]).collect();
+        let bhc2: f64 = (0..3).map(|i| b_hat[i] * t.c[i] * t.c[i]).sum();
+        assert!((bhc2 - 1.0 / 3.0).abs() < 1e-15);
+    }
+}
