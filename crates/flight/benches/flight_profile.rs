@@ -5,8 +5,12 @@
 //!   core, `--model auto` (the default: a coarse lumped pass decides, then conduction-1d for
 //!   these 40 µm zirconia particles); `profile_conduction`: conduction-1d alone; `profile_lumped`:
 //!   the lumped particle alone (`--model lumped`).
-//! - `jet_path`: the particle path through the jet (drag integration) that makes the history.
-//! - `sweep_64_particles`: 64 particles (diameters 20-60 µm × offsets 0-7 mm) in parallel.
+//! - `jet_path`: the particle path through the jet (drag integration) that makes the history,
+//!   the table and jet already parsed.
+//! - `sweep_256_jet_particles_one_core`: 256 particles (16 paths 0-7.5 mm × 16 diameters
+//!   20-57.5 µm) one after the other, each from its path through the jet: the CPU time of a
+//!   sweep, path integration included.
+//! - `sweep_64_particles`: 64 particles (diameters 20-55 µm × offsets 0-7 mm) in parallel.
 
 use flight::plasma::PlasmaTable;
 use flight::run::{run_case, Case, FlightModel, Gas};
@@ -48,17 +52,57 @@ fn profile_lumped(bencher: divan::Bencher, offset: f64) {
     bench_profile(bencher, offset, FlightModel::Lumped);
 }
 
+fn jet() -> flight::jet::Jet {
+    flight::jet::Jet::from_json(include_str!("../../../data/jets/ar-h2-13000K.json"), "jet")
+        .unwrap()
+}
+
 #[divan::bench]
-fn jet_path() -> f64 {
-    paper_history(divan::black_box(0.0035)).unwrap().end_s()
+fn jet_path(bencher: divan::Bencher) {
+    let (table, jet, m) = (PlasmaTable::ar_h2(), jet(), flight::Material::zirconia());
+    bencher.bench(|| {
+        jet.trajectory(
+            &table,
+            40e-6,
+            m.density_kg_m3,
+            m.solidus_K,
+            divan::black_box(0.0035),
+        )
+        .unwrap()
+        .impact_velocity_m_s
+    });
+}
+
+#[divan::bench(sample_count = 10)]
+fn sweep_256_jet_particles_one_core(bencher: divan::Bencher) {
+    let table = PlasmaTable::ar_h2();
+    let jet = jet();
+    let cases: Vec<Case> = (0..256)
+        .map(|i| {
+            let mut c = Case::reference(Gas::Jet {
+                jet,
+                offset_m: 0.0005 * (i % 16) as f64,
+            });
+            c.diameter_m = 20e-6 + 2.5e-6 * (i / 16) as f64;
+            c
+        })
+        .collect();
+    bencher.bench(|| {
+        cases
+            .iter()
+            .map(|c| {
+                run_case(c, &table, &[], serde_json::Value::Null)
+                    .unwrap()
+                    .melted_fraction
+            })
+            .sum::<f64>()
+    });
 }
 
 #[divan::bench(sample_count = 10)]
 fn sweep_64_particles(bencher: divan::Bencher) {
     let table = PlasmaTable::ar_h2();
-    let jet =
-        flight::jet::Jet::from_json(include_str!("../../../data/jets/ar-h2-13000K.json"), "jet")
-            .unwrap();
+    let jet = jet();
     let cases: Vec<Case> = (0..64)
         .map(|i| {
             let mut c = Case::reference(Gas::Jet {

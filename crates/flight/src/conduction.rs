@@ -20,7 +20,7 @@
 
 use crate::grid::SphereGrid;
 use crate::latent::Method;
-use crate::material::Material;
+use crate::material::{EnthalpyLaw, Material};
 use crate::operator::{ImplicitOperator, Stage, StageFailure, SurfaceHeat};
 use crate::surface::SurfaceCondition;
 use std::f64::consts::PI;
@@ -72,6 +72,7 @@ pub struct SphereConduction<'a> {
     newton_tol_K: f64,
     max_iterations: usize,
     kelvin_per_unit: f64,
+    law: EnthalpyLaw,
     temp: Vec<f64>,
     dtdx: Vec<f64>,
     /// ∂(R² q_s)/∂T_N at the last evaluation (W/(K sr)).
@@ -107,6 +108,7 @@ impl<'a> SphereConduction<'a> {
             newton_tol_K,
             max_iterations,
             kelvin_per_unit: method.kelvin_per_unit(material),
+            law: material.enthalpy_law(),
             temp: vec![0.0; n],
             dtdx: vec![0.0; n],
             d_surface: 0.0,
@@ -136,11 +138,16 @@ impl<'a> SphereConduction<'a> {
 
     /// T(X), dT/dX, F(X, t) and ∂q_s/∂T_s at `x`.
     fn evaluate(&mut self, time_s: f64, x: &[f64], rate: &mut [f64]) -> SurfaceHeat {
-        let m = self.material;
-        for i in 0..x.len() {
-            let (t, d) = self.method.temperature(m, x[i]);
-            self.temp[i] = t;
-            self.dtdx[i] = d;
+        match self.method {
+            Method::Enthalpy => {
+                for i in 0..x.len() {
+                    (self.temp[i], self.dtdx[i]) = self.law.temperature(x[i]);
+                }
+            }
+            Method::ApparentCapacity => {
+                self.temp.copy_from_slice(x);
+                self.dtdx.iter_mut().for_each(|d| *d = 1.0);
+            }
         }
         rate.iter_mut().for_each(|f| *f = 0.0);
         for (j, g) in self.conductance.iter().enumerate() {
@@ -176,18 +183,20 @@ impl<'a> SphereConduction<'a> {
     /// J = ∂F/∂X at the last evaluation, into `self.jacobian`.
     fn assemble_jacobian(&mut self) {
         let n = self.temp.len() - 1;
+        let (g, d) = (&self.conductance, &self.dtdx);
         let j = &mut self.jacobian;
-        for i in 0..=n {
-            let g_in = if i > 0 { self.conductance[i - 1] } else { 0.0 };
-            let g_out = if i < n { self.conductance[i] } else { 0.0 };
-            let mut d_flow = -g_in - g_out;
-            if i == n {
-                d_flow += self.d_surface;
-            }
-            j.diag[i] = d_flow * self.dtdx[i];
-            j.lower[i] = if i > 0 { g_in * self.dtdx[i - 1] } else { 0.0 };
-            j.upper[i] = if i < n { g_out * self.dtdx[i + 1] } else { 0.0 };
+        // row i: G_{i-1/2} T_{i-1} − (G_{i-1/2} + G_{i+1/2}) T_i + G_{i+1/2} T_{i+1}
+        j.lower[0] = 0.0;
+        j.diag[0] = -g[0] * d[0];
+        j.upper[0] = g[0] * d[1];
+        for i in 1..n {
+            j.lower[i] = g[i - 1] * d[i - 1];
+            j.diag[i] = -(g[i - 1] + g[i]) * d[i];
+            j.upper[i] = g[i] * d[i + 1];
         }
+        j.lower[n] = g[n - 1] * d[n - 1];
+        j.diag[n] = (self.d_surface - g[n - 1]) * d[n];
+        j.upper[n] = 0.0;
     }
 
     /// `C − γτ J` into `self.matrix` (row N the identity under a prescribed temperature).
@@ -248,23 +257,28 @@ impl ImplicitOperator for SphereConduction<'_> {
         let gt = stage.gamma_tau_s;
         for iteration in 1..=self.max_iterations {
             let heat = self.evaluate(stage.time_s, z, rate);
-            let mut norm_K = 0.0f64;
+            // converged when every |r_i| · K-per-unit / C_i < newton_tol_K, compared without a
+            // division per node; a NaN fails both tests
+            let mut converged = true;
+            let mut finite = true;
             for i in 0..free {
                 let r = stage.capacity[i] * (z[i] - stage.z_star[i]) - gt * rate[i];
-                norm_K = norm_K.max(r.abs() * self.kelvin_per_unit / stage.capacity[i]);
+                let r_K = r.abs() * self.kelvin_per_unit;
+                converged &= r_K < self.newton_tol_K * stage.capacity[i];
+                finite &= r_K.is_finite();
                 self.rhs[i] = -r;
             }
             if let Some(x_n) = target {
                 self.rhs[n - 1] = x_n - z[n - 1];
                 rate[n - 1] = 0.0;
             }
-            if !norm_K.is_finite() {
+            if !finite {
                 return Err(StageFailure {
                     iterations: iteration,
                     reason: "non-finite residual".into(),
                 });
             }
-            if norm_K < self.newton_tol_K {
+            if converged {
                 return Ok((heat, iteration));
             }
             self.assemble_jacobian();
@@ -275,8 +289,17 @@ impl ImplicitOperator for SphereConduction<'_> {
                     reason: "singular Newton matrix".into(),
                 });
             }
-            for i in 0..n {
-                z[i] = self.method.limited_update(self.material, z[i], self.rhs[i]);
+            match self.method {
+                Method::Enthalpy => {
+                    for i in 0..n {
+                        z[i] = self.law.limited(z[i], self.rhs[i]);
+                    }
+                }
+                Method::ApparentCapacity => {
+                    for i in 0..n {
+                        z[i] += self.rhs[i];
+                    }
+                }
             }
         }
         Err(StageFailure {

@@ -14,8 +14,13 @@
 //! axial speed U_p0:
 //!
 //! ```text
-//! dU/dt = (3/4) C_D ρ_g |u − U| (u − U) / (ρ_p d),   dx/dt = U       (RK4, fixed step)
+//! dU/dt = (3/4) C_D ρ_g |u − U| (u − U) / (ρ_p d),   dx/dt = U
 //! ```
+//!
+//! integrated by the Dormand–Prince 5(4) pair with step control ([`PATH_TOLERANCE`] per step,
+//! relative to the stand-off for x and to the speed for U); the history is sampled every
+//! [`RECORD_INTERVAL_S`] from the cubic Hermite interpolant of each step (x with slope U, U with
+//! slope dU/dt), so its resolution does not depend on the integrator's steps.
 //!
 //! with C_D from [`crate::plasma::drag_coefficient`] (particle surface taken at the solidus for the
 //! property correction). The heating path is parallel to the axis at the offset: the particle sees
@@ -72,8 +77,69 @@ pub struct Trajectory {
 /// Largest path offset accepted (m).
 pub const MAX_OFFSET_M: f64 = 0.1;
 
-const RK4_STEP_S: f64 = 1e-6;
-const RECORD_EVERY: usize = 2;
+/// Error allowed per step of the path integration, relative (x to the stand-off, U to its
+/// size): the impact time and speed agree with a 0.1 µs fixed-step RK4 to 1e-7 relative
+/// (`jet::tests`; at 1e-8 the speed is off by 2e-7) in ~130 steps, a fifth of the former 1 µs
+/// RK4's evaluations. The kinks of the gas profiles at the core lengths cost rejections; ending
+/// steps on them was tried and made the estimate less reliable.
+pub const PATH_TOLERANCE: f64 = 1e-9;
+/// Spacing of the recorded gas history (s).
+pub const RECORD_INTERVAL_S: f64 = 2e-6;
+const FIRST_PATH_STEP_S: f64 = 1e-7;
+const MAX_PATH_STEPS: usize = 100_000;
+
+/// Dormand–Prince 5(4) tableau (nodes, stages, fifth-order weights, error weights b5 − b4).
+mod dopri {
+
+    pub const A: [[f64; 6]; 7] = [
+        [0.0; 6],
+        [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+        [
+            19372.0 / 6561.0,
+            -25360.0 / 2187.0,
+            64448.0 / 6561.0,
+            -212.0 / 729.0,
+            0.0,
+            0.0,
+        ],
+        [
+            9017.0 / 3168.0,
+            -355.0 / 33.0,
+            46732.0 / 5247.0,
+            49.0 / 176.0,
+            -5103.0 / 18656.0,
+            0.0,
+        ],
+        [
+            35.0 / 384.0,
+            0.0,
+            500.0 / 1113.0,
+            125.0 / 192.0,
+            -2187.0 / 6784.0,
+            11.0 / 84.0,
+        ],
+    ];
+    pub const E: [f64; 7] = [
+        71.0 / 57600.0,
+        0.0,
+        -71.0 / 16695.0,
+        71.0 / 1920.0,
+        -17253.0 / 339200.0,
+        22.0 / 525.0,
+        -1.0 / 40.0,
+    ];
+}
+
+/// Cubic Hermite interpolation on [0, h] of a value with slopes: at fraction `s` of the step.
+fn hermite(y0: f64, d0: f64, y1: f64, d1: f64, h: f64, s: f64) -> f64 {
+    let (s2, s3) = (s * s, s * s * s);
+    (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+        + (s3 - 2.0 * s2 + s) * h * d0
+        + (-2.0 * s3 + 3.0 * s2) * y1
+        + (s3 - s2) * h * d1
+}
 
 impl Jet {
     pub fn from_json(text: &str, source: &str) -> Result<Jet> {
@@ -192,61 +258,100 @@ impl Jet {
         surface_k: f64,
         offset_m: f64,
     ) -> Result<Trajectory> {
-        let mut t = 0.0;
-        let mut x = 0.0;
-        let mut u = self.injection_velocity_m_s;
         let (mut ts, mut tg, mut ur, mut xs, mut us) = (vec![], vec![], vec![], vec![], vec![]);
-        let record = |t: f64,
-                      x: f64,
-                      u: f64,
-                      ts: &mut Vec<f64>,
-                      tg: &mut Vec<f64>,
-                      ur: &mut Vec<f64>,
-                      xs: &mut Vec<f64>,
-                      us: &mut Vec<f64>| {
+        let mut record = |t: f64, x: f64, u: f64| {
             ts.push(t);
             tg.push(self.temperature_K(x, offset_m));
             ur.push(self.velocity_m_s(x, offset_m) - u);
             xs.push(x);
             us.push(u);
         };
-        record(t, x, u, &mut ts, &mut tg, &mut ur, &mut xs, &mut us);
         let acc = |x: f64, u: f64| {
             self.acceleration(table, x, u, diameter_m, particle_density, surface_k)
         };
-        let mut k = 0usize;
-        let max_steps = 2_000_000usize;
-        while x < self.standoff_m {
-            let h = RK4_STEP_S;
-            let (a1, v1) = (acc(x, u), u);
-            let (a2, v2) = (acc(x + 0.5 * h * v1, u + 0.5 * h * a1), u + 0.5 * h * a1);
-            let (a3, v3) = (acc(x + 0.5 * h * v2, u + 0.5 * h * a2), u + 0.5 * h * a2);
-            let (a4, v4) = (acc(x + h * v3, u + h * a3), u + h * a3);
+        let (mut t, mut x, mut u) = (0.0, 0.0, self.injection_velocity_m_s);
+        let mut a = acc(x, u);
+        record(t, x, u);
+        let mut next_record = RECORD_INTERVAL_S;
+        let mut h = FIRST_PATH_STEP_S;
+        let (mut kx, mut ku) = ([0.0; 7], [0.0; 7]);
+        for _ in 0..MAX_PATH_STEPS {
+            // one Dormand–Prince step; stage 0 is the last stage of the previous step (FSAL)
+            kx[0] = u;
+            ku[0] = a;
+            for i in 1..7 {
+                let (mut sx, mut su) = (0.0, 0.0);
+                for j in 0..i {
+                    sx += dopri::A[i][j] * kx[j];
+                    su += dopri::A[i][j] * ku[j];
+                }
+                let (xi, ui) = (x + h * sx, u + h * su);
+                kx[i] = ui;
+                ku[i] = acc(xi, ui);
+            }
             let (x_new, u_new) = (
-                x + h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4),
-                u + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+                x + h * (0..6).map(|j| dopri::A[6][j] * kx[j]).sum::<f64>(),
+                u + h * (0..6).map(|j| dopri::A[6][j] * ku[j]).sum::<f64>(),
             );
-            k += 1;
-            if x_new >= self.standoff_m {
-                // end exactly at the stand-off (linear in the last step)
-                let w = (self.standoff_m - x) / (x_new - x);
-                t += w * h;
-                u += w * (u_new - u);
-                x = self.standoff_m;
-                record(t, x, u, &mut ts, &mut tg, &mut ur, &mut xs, &mut us);
+            let ex = h * (0..7).map(|j| dopri::E[j] * kx[j]).sum::<f64>() / self.standoff_m;
+            let eu = h * (0..7).map(|j| dopri::E[j] * ku[j]).sum::<f64>() / (u.abs() + 1.0);
+            let err = ex.abs().max(eu.abs()) / PATH_TOLERANCE;
+            if !err.is_finite() || !u_new.is_finite() {
                 break;
+            }
+            if err > 1.0 {
+                h *= (0.9 * err.powf(-0.2)).max(0.2);
+                continue;
+            }
+            let a_new = ku[6];
+            let at = |s: f64| {
+                (
+                    hermite(x, u, x_new, u_new, h, s),
+                    hermite(u, a, u_new, a_new, h, s),
+                )
+            };
+            if x_new >= self.standoff_m {
+                // the stand-off crossing within the step, by bisection on the interpolant
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if at(mid).0 < self.standoff_m {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let t_hit = t + hi * h;
+                while next_record < t_hit {
+                    let (xr, ur_) = at((next_record - t) / h);
+                    record(next_record, xr, ur_);
+                    next_record += RECORD_INTERVAL_S;
+                }
+                let (_, u_hit) = at(hi);
+                record(t_hit, self.standoff_m, u_hit);
+                t = t_hit;
+                u = u_hit;
+                x = self.standoff_m;
+                break;
+            }
+            while next_record < t + h {
+                let (xr, ur_) = at((next_record - t) / h);
+                record(next_record, xr, ur_);
+                next_record += RECORD_INTERVAL_S;
             }
             t += h;
             x = x_new;
             u = u_new;
-            if k % RECORD_EVERY == 0 {
-                record(t, x, u, &mut ts, &mut tg, &mut ur, &mut xs, &mut us);
+            a = a_new;
+            if u <= 0.0 {
+                break;
             }
-            if k > max_steps || !u.is_finite() || u <= 0.0 {
-                return Err(Error::Numerics {
-                    message: format!("particle of {diameter_m:e} m does not reach the stand-off (x = {x:.4} m, U = {u:.3} m/s at t = {t:.3e} s)"),
-                });
-            }
+            h *= (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        }
+        if x < self.standoff_m {
+            return Err(Error::Numerics {
+                message: format!("particle of {diameter_m:e} m does not reach the stand-off (x = {x:.4} m, U = {u:.3} m/s at t = {t:.3e} s)"),
+            });
         }
         Ok(Trajectory {
             history: GasHistory {
@@ -259,5 +364,51 @@ impl Jet {
             particle_velocity_m_s: us,
             impact_velocity_m_s: u,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The path by fixed-step RK4 at 0.1 µs (the pre-adaptive integrator's scheme, 10× finer):
+    /// (time at the stand-off, impact speed).
+    fn rk4_reference(jet: &Jet, table: &PlasmaTable, d: f64, rho: f64, ts: f64) -> (f64, f64) {
+        let acc = |x: f64, u: f64| jet.acceleration(table, x, u, d, rho, ts);
+        let (mut t, mut x, mut u, h) = (0.0, 0.0, jet.injection_velocity_m_s, 1e-7);
+        loop {
+            let (a1, v1) = (acc(x, u), u);
+            let (a2, v2) = (acc(x + 0.5 * h * v1, u + 0.5 * h * a1), u + 0.5 * h * a1);
+            let (a3, v3) = (acc(x + 0.5 * h * v2, u + 0.5 * h * a2), u + 0.5 * h * a2);
+            let (a4, v4) = (acc(x + h * v3, u + h * a3), u + h * a3);
+            let x_new = x + h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+            let u_new = u + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+            if x_new >= jet.standoff_m {
+                let w = (jet.standoff_m - x) / (x_new - x);
+                return (t + w * h, u + w * (u_new - u));
+            }
+            (t, x, u) = (t + h, x_new, u_new);
+        }
+    }
+
+    #[test]
+    fn adaptive_path_matches_fine_fixed_step_rk4() {
+        let jet = Jet::from_json(crate::run::DEFAULT_JET, "jet").unwrap();
+        let table = PlasmaTable::ar_h2();
+        for d in [20e-6, 40e-6, 80e-6] {
+            let tr = jet.trajectory(&table, d, 5550.0, 2880.0, 0.0035).unwrap();
+            let (t_ref, u_ref) = rk4_reference(&jet, &table, d, 5550.0, 2880.0);
+            // RK4's own error at 0.1 µs (its linear last step included) is ~1e-9 relative; the
+            // bound is 10× the path tolerance
+            let dt = (tr.history.end_s() - t_ref).abs() / t_ref;
+            let du = (tr.impact_velocity_m_s - u_ref).abs() / u_ref;
+            assert!(dt < 1e-7 && du < 1e-7, "d {d}: time {dt:e}, speed {du:e}");
+            // the history is sampled at the record interval, the last point at impact
+            let n = tr.history.t_s.len();
+            for w in tr.history.t_s[..n - 1].windows(2) {
+                assert!((w[1] - w[0] - RECORD_INTERVAL_S).abs() < 1e-12);
+            }
+            assert_eq!(*tr.x_m.last().unwrap(), jet.standoff_m);
+        }
     }
 }

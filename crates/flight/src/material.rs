@@ -199,6 +199,26 @@ impl Material {
         target
     }
 
+    /// T(H) and the kink limiter with their constants worked out once, for inner loops.
+    pub fn enthalpy_law(&self) -> EnthalpyLaw {
+        let (h_s, h_l) = self.enthalpy_band();
+        let w = self.mushy_width_K();
+        EnthalpyLaw {
+            h_s,
+            h_l,
+            inv_c: 1.0 / self.specific_heat_J_kgK,
+            inv_c_star: if w > 0.0 {
+                1.0 / self.apparent_heat_capacity(0.5 * (self.solidus_K + self.liquidus_K))
+            } else {
+                0.0
+            },
+            solidus_K: self.solidus_K,
+            latent_J_kg: self.latent_heat_J_kg,
+            nudge_s: 1e-9 * h_s.abs().max(1.0),
+            nudge_l: 1e-9 * h_l.abs().max(1.0),
+        }
+    }
+
     /// Apparent heat capacity c*(T) of eq. (27): c + q_L/(T_L - T_S) inside the mushy band,
     /// c outside it (J/(kg K)). Undefined for a pure material (the band has zero width).
     pub fn apparent_heat_capacity(&self, t_k: f64) -> f64 {
@@ -212,9 +232,83 @@ impl Material {
     }
 }
 
+/// [`Material::temperature_of_enthalpy`] and [`Material::kink_limited_enthalpy`] with the band's
+/// constants precomputed (multiplications by 1/c and 1/c* instead of divisions): the same law to
+/// the last bit or two.
+#[derive(Debug, Clone, Copy)]
+pub struct EnthalpyLaw {
+    h_s: f64,
+    h_l: f64,
+    inv_c: f64,
+    /// 1/c* in the mushy band; 0 for a pure material (T = T_S on the plateau).
+    inv_c_star: f64,
+    solidus_K: f64,
+    latent_J_kg: f64,
+    nudge_s: f64,
+    nudge_l: f64,
+}
+
+impl EnthalpyLaw {
+    /// T(H) (K) and dT/dH.
+    #[inline]
+    pub fn temperature(&self, h: f64) -> (f64, f64) {
+        if h <= self.h_s {
+            (h * self.inv_c, self.inv_c)
+        } else if h >= self.h_l {
+            ((h - self.latent_J_kg) * self.inv_c, self.inv_c)
+        } else {
+            (
+                self.solidus_K + (h - self.h_s) * self.inv_c_star,
+                self.inv_c_star,
+            )
+        }
+    }
+
+    /// `h + dh`, stopped just past a kink it would cross.
+    #[inline]
+    pub fn limited(&self, h: f64, dh: f64) -> f64 {
+        let target = h + dh;
+        for (k, nudge) in [(self.h_s, self.nudge_s), (self.h_l, self.nudge_l)] {
+            if h < k && target > k + nudge {
+                return k + nudge;
+            }
+            if h > k && target < k - nudge {
+                return k - nudge;
+            }
+        }
+        target
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_precomputed_law_is_the_materials_to_round_off() {
+        for m in [
+            Material::zirconia(),
+            Material {
+                liquidus_K: Material::zirconia().solidus_K,
+                ..Material::zirconia()
+            },
+        ] {
+            let law = m.enthalpy_law();
+            for i in 0..4000 {
+                let h = 1e3 * i as f64;
+                let (a, da) = m.temperature_of_enthalpy(h);
+                let (b, db) = law.temperature(h);
+                assert!(
+                    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs(),
+                    "h {h}: {a} {b}"
+                );
+                assert!((da - db).abs() <= 4.0 * f64::EPSILON * da.abs());
+                for dh in [-3e5, -1e3, 1e3, 3e5] {
+                    assert_eq!(m.kink_limited_enthalpy(h, dh), law.limited(h, dh));
+                }
+            }
+        }
+    }
 
     #[test]
     fn enthalpy_and_its_inverse_agree_across_the_band() {

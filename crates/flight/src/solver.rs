@@ -54,7 +54,7 @@ impl Default for Settings {
             grading: 3.0,
             scheme: Scheme::TrBdf2,
             theta: 1.0,
-            step_tolerance_K: 1.0,
+            step_tolerance_K: 10.0,
             dt_initial_s: 1e-7,
             dt_max_s: 2e-5,
             dt_min_s: 1e-12,

@@ -114,9 +114,16 @@ pub fn radiative_flux(emissivity: f64, ts: f64, ambient_k: f64) -> (f64, f64) {
     )
 }
 
+/// Below this many widths under the boiling point the sink is taken as zero: its flux there,
+/// k_v δ e^{−40} ≈ 8e-10 W/m², is 1e-17 of the plasma's.
+const EVAPORATION_CUTOFF_WIDTHS: f64 = 40.0;
+
 /// Smooth evaporation sink above the boiling temperature.
 pub fn evaporation_sink(ts: f64, boiling_k: f64) -> (f64, f64) {
     let x = (ts - boiling_k) / EVAPORATION_WIDTH_K;
+    if x < -EVAPORATION_CUTOFF_WIDTHS {
+        return (0.0, 0.0);
+    }
     let softplus = if x > 30.0 { x } else { x.exp().ln_1p() };
     let logistic = 1.0 / (1.0 + (-x).exp());
     (

@@ -155,6 +155,7 @@ pub fn integrate<O: ImplicitOperator>(
     let mut z: Vec<Vec<f64>> = vec![x.clone(); s];
     let mut heat: Vec<SurfaceHeat> = vec![SurfaceHeat::default(); s];
     let mut capacity = vec![0.0; n];
+    let mut inv_capacity = vec![0.0; n];
     let mut z_star = vec![0.0; n];
     let mut e = vec![0.0; n];
     let mut booked = BookedHeat::default();
@@ -167,6 +168,9 @@ pub fn integrate<O: ImplicitOperator>(
     while t < t_end_s - eps_end {
         let step = tau.min(t_end_s - t);
         op.capacity(&x, &mut capacity);
+        for m in 0..n {
+            inv_capacity[m] = 1.0 / capacity[m];
+        }
         // --- stages
         let mut failure = None;
         for i in 1..s {
@@ -176,15 +180,17 @@ pub fn integrate<O: ImplicitOperator>(
                 for j in 0..i {
                     sum += a[j] * k[j][m];
                 }
-                z_star[m] = x[m] + step * sum / capacity[m];
+                z_star[m] = x[m] + step * sum * inv_capacity[m];
             }
-            // predictor: the start rate for the first implicit stage, then the line through
-            // Xⁿ and the previous stage
+            // predictor (an initial guess only; the converged stage does not depend on it): the
+            // start rate for the first implicit stage, then the line through Xⁿ and the previous
+            // stage (a parabola through the previous step's state was tried: no fewer iterations)
             let (lo, hi) = z.split_at_mut(i);
             let zi = &mut hi[0];
             if i == 1 {
+                let h = tableau.c[1] * step;
                 for m in 0..n {
-                    zi[m] = x[m] + tableau.c[1] * step * k[0][m] / capacity[m];
+                    zi[m] = x[m] + h * k[0][m] * inv_capacity[m];
                 }
             } else {
                 let ratio = tableau.c[i] / tableau.c[i - 1];
@@ -234,7 +240,7 @@ pub fn integrate<O: ImplicitOperator>(
             for j in 0..s {
                 sum += tableau.error[j] * k[j][m];
             }
-            e[m] = step * sum / capacity[m];
+            e[m] = step * sum * inv_capacity[m];
         }
         if tableau.filter {
             op.filter_error(tableau.a[s - 1][s - 1] * step, &capacity, &mut e);
