@@ -34,8 +34,7 @@ pub struct Settings {
     pub scheme: Scheme,
     /// θ of the θ-scheme (1 = backward Euler, ½ = Crank–Nicolson); used by `scheme: theta`.
     pub theta: f64,
-    /// Error the step control allows over the whole run (K): the sum of the accepted steps'
-    /// local estimates ([`crate::step_control`]).
+    /// Local error each step may make (K, at any node; [`crate::step_control`]).
     pub step_tolerance_K: f64,
     pub dt_initial_s: f64,
     pub dt_max_s: f64,

@@ -2,12 +2,15 @@
 //!
 //! `flight study --out DIR` writes:
 //! - `flight-work-precision.csv`: for the 3.5 mm and 7 mm paper cases (partial melting, the
-//!   hardest profiles), both methods, cell counts × step tolerances: error of the melted fraction
-//!   (percentage points) and of the profile (max |ΔT| on the reference nodes, K) against a much
-//!   finer run (enthalpy, 640 cells, tolerance 0.02 K: 16× the finest cells and 6× the finest
-//!   tolerance of the sweep), versus CPU time (median of repeats, conduction solve only).
+//!   hardest profiles), TR-BDF2, backward Euler and Crank–Nicolson with the enthalpy law and
+//!   TR-BDF2 with the apparent capacity, cell counts × step tolerances: error of the melted
+//!   fraction (percentage points) and of the profile (max |ΔT| on the reference nodes, K)
+//!   against a much finer run (enthalpy, TR-BDF2, 640 cells, 0.01 K: 4× the finest cells, 10×
+//!   the finest tolerance of the sweep), the time error alone (`time_error_K`, against the same
+//!   cells at 0.001 K), versus CPU time (median of repeats, conduction solve only).
 //! - `flight-apparent-capacity-failure.csv`: the 3.5 mm gas history with the mushy band narrowed
-//!   from 100 K to 1 K at fixed steps from 0.1 to 30 µs: latent heat lost (energy-balance error as
+//!   from 100 K to 1 K at fixed steps from 0.1 to 30 µs (the default scheme, TR-BDF2, whose
+//!   stages hold c* of the step's start as backward Euler did): latent heat lost (energy-balance error as
 //!   a fraction of ρ V q_L) and the melted-fraction error, for both methods; a run that cannot
 //!   continue is recorded with its diagnostic.
 //! - `flight-lumped.csv`: the lumped particle against radial conduction (160 cells, tolerance
@@ -23,6 +26,7 @@ use crate::plasma::PlasmaTable;
 use crate::profile::Profile;
 use crate::run::{run_case, Case, Gas};
 use crate::solver::{Method, Settings};
+use crate::time_scheme::Scheme;
 use crate::Material;
 use std::path::Path;
 use std::time::Instant;
@@ -53,6 +57,25 @@ pub fn paper_history(offset_m: f64) -> Result<GasHistory> {
             offset_m,
         )?
         .history)
+}
+
+/// The schemes the work-precision table compares: TR-BDF2 (the default) with both latent-heat
+/// laws, backward Euler and Crank–Nicolson with the enthalpy law.
+const WORK_PRECISION_SCHEMES: [(Method, Scheme, f64); 4] = [
+    (Method::Enthalpy, Scheme::TrBdf2, 1.0),
+    (Method::Enthalpy, Scheme::Theta, 1.0),
+    (Method::Enthalpy, Scheme::Theta, 0.5),
+    (Method::ApparentCapacity, Scheme::TrBdf2, 1.0),
+];
+
+/// `tr-bdf2`, `backward-euler`, `crank-nicolson` or `theta-<θ>`.
+pub fn scheme_label(scheme: Scheme, theta: f64) -> String {
+    match scheme {
+        Scheme::TrBdf2 => "tr-bdf2".into(),
+        Scheme::Theta if theta == 1.0 => "backward-euler".into(),
+        Scheme::Theta if theta == 0.5 => "crank-nicolson".into(),
+        Scheme::Theta => format!("theta-{theta}"),
+    }
 }
 
 /// Runs a case `repeats` times; returns the profile and the median CPU time (s).
@@ -98,11 +121,11 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
         &[10, 20, 40, 80, 160]
     };
     let tolerances: &[f64] = if quick {
-        &[8.0, 2.0]
+        &[20.0, 5.0]
     } else {
-        &[8.0, 4.0, 2.0, 1.0, 0.5, 0.125]
+        &[40.0, 20.0, 10.0, 5.0, 2.0, 1.0, 0.5, 0.2, 0.1]
     };
-    let mut wp = String::from("case,method,cells,step_tolerance_K,cpu_s,melted_fraction,melted_error_pp,profile_error_K,steps,rejected_steps,energy_balance_rel_error\n");
+    let mut wp = String::from("case,method,scheme,cells,step_tolerance_K,cpu_s,melted_fraction,melted_error_pp,profile_error_K,time_error_K,steps,rejected_steps,energy_balance_rel_error\n");
     let mut json_rows = vec![];
     for (name, offset) in [("offset-3.5mm", 0.0035), ("offset-7mm", 0.007)] {
         let history = paper_history(offset)?;
@@ -111,41 +134,55 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
         case.model = crate::run::FlightModel::Conduction1d;
         case.settings = Settings {
             cells: 640,
-            step_tolerance_K: 0.02,
+            step_tolerance_K: 0.01,
             ..Settings::default()
         };
         let (reference, _) = timed(&case, &table, 1)?;
-        for method in [Method::Enthalpy, Method::ApparentCapacity] {
+        // per cell count, the time error alone: against the same grid at 0.001 K
+        let mut same_grid = std::collections::HashMap::new();
+        for &n in cells {
+            case.settings = Settings {
+                cells: n,
+                step_tolerance_K: 0.001,
+                ..Settings::default()
+            };
+            same_grid.insert(n, timed(&case, &table, 1)?.0);
+        }
+        for (method, scheme, theta) in WORK_PRECISION_SCHEMES {
             for &n in cells {
                 for &tol in tolerances {
                     case.method = method;
                     case.settings = Settings {
                         cells: n,
                         step_tolerance_K: tol,
+                        scheme,
+                        theta,
                         ..Settings::default()
                     };
+                    let label = scheme_label(scheme, theta);
                     let row = match timed(&case, &table, repeats) {
                         Ok((p, cpu)) => {
                             let e_mf =
                                 100.0 * (p.melted_fraction - reference.melted_fraction).abs();
                             let e_t = profile_error_K(&p, &reference);
-                            wp.push_str(&format!("{name},{},{n},{tol},{cpu:.6e},{:.6},{e_mf:.4},{e_t:.3},{},{},{:.3e}\n", method.name(), p.melted_fraction, p.stats.steps, p.stats.rejected_steps, p.energy_balance_rel_error));
-                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "step_tolerance_K": tol, "cpu_s": cpu, "melted_fraction": p.melted_fraction, "melted_error_pp": e_mf, "profile_error_K": e_t, "steps": p.stats.steps, "energy_balance_rel_error": p.energy_balance_rel_error})
+                            let e_time = profile_error_K(&p, &same_grid[&n]);
+                            wp.push_str(&format!("{name},{},{label},{n},{tol},{cpu:.6e},{:.6},{e_mf:.4},{e_t:.3},{e_time:.4},{},{},{:.3e}\n", method.name(), p.melted_fraction, p.stats.steps, p.stats.rejected_steps, p.energy_balance_rel_error));
+                            serde_json::json!({"case": name, "method": method.name(), "scheme": label, "cells": n, "step_tolerance_K": tol, "cpu_s": cpu, "melted_fraction": p.melted_fraction, "melted_error_pp": e_mf, "profile_error_K": e_t, "time_error_K": e_time, "steps": p.stats.steps, "energy_balance_rel_error": p.energy_balance_rel_error})
                         }
                         Err(e) => {
                             wp.push_str(&format!(
-                                "{name},{},{n},{tol},,,,,,,failed: {}\n",
+                                "{name},{},{label},{n},{tol},,,,,,,,failed: {}\n",
                                 method.name(),
                                 e.to_string().replace(',', ";")
                             ));
-                            serde_json::json!({"case": name, "method": method.name(), "cells": n, "step_tolerance_K": tol, "failed": e.to_string()})
+                            serde_json::json!({"case": name, "method": method.name(), "scheme": label, "cells": n, "step_tolerance_K": tol, "failed": e.to_string()})
                         }
                     };
                     json_rows.push(row);
                 }
             }
         }
-        json_rows.push(serde_json::json!({"case": name, "reference": {"method": "enthalpy", "cells": 640, "step_tolerance_K": 0.02, "melted_fraction": reference.melted_fraction}}));
+        json_rows.push(serde_json::json!({"case": name, "reference": {"method": "enthalpy", "scheme": "tr-bdf2", "cells": 640, "step_tolerance_K": 0.01, "melted_fraction": reference.melted_fraction}}));
     }
     // --- apparent capacity as the mushy band narrows and the step grows
     let history = paper_history(0.0035)?;
@@ -223,7 +260,7 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
     )?;
     let doc = serde_json::json!({
         "schema": "splat.flight-study/1",
-        "work_precision": {"reference": "enthalpy, 640 cells, tolerance 0.02 K, same gas history", "rows": json_rows},
+        "work_precision": {"reference": "enthalpy, TR-BDF2, 640 cells, step tolerance 0.01 K, same gas history (profile_error_K); the same cells at 0.001 K (time_error_K)", "rows": json_rows},
         "apparent_capacity_failure": {"reference": "enthalpy, 160 cells, tolerance 0.05 K, same mushy width", "rows": fail_rows},
         "lumped": {"reference": "conduction-1d, enthalpy, 160 cells, tolerance 0.5 K, same jet", "rows": lumped_rows},
     });

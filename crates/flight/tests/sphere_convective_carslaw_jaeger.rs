@@ -3,14 +3,21 @@
 //! Source: H. S. Carslaw, J. C. Jaeger, *Conduction of Heat in Solids*, 2nd ed. (1959), §9.4;
 //! the series and eigenvalue equation are in `flight::analytical`.
 //! Goal: the spherical finite volumes converge to the series at second order in space, the
-//! θ-scheme at first (θ = 1) and second (θ = ½) order in time.
+//! θ-scheme at first (θ = 1) and second (θ = ½) order in time, TR-BDF2 at second order; at the
+//! defaults (TR-BDF2, 10 K step tolerance, 40 cells graded 3×) every node is within 0.5 % of
+//! ΔT of the series; the step tolerance controls the global error as a local-error control of a
+//! second-order scheme does, 10^(2/3) ≈ 4.6× per decade.
 //! Geometry: sphere R = 20 µm, zirconia conductivity and capacity (Table I), no phase change
 //! (temperatures stay below the solidus), no radiation.
 //! Initial/boundary: T = 300 K; −λ∂T/∂r = h (T − T_g) at r = R with T_g = 1300 K; h from Bi.
 //! Parameters: Bi = hR/λ ∈ {0.5, 2, 10}; Fo = αt/R² ∈ {0.05, 0.2, 0.5}.
 //! Tolerances: the observed spatial order must be ≥ 1.8 (the scheme is second order on a
 //! uniform grid); the finest grid (80 intervals) must match the series to 1e-3 of the
-//! temperature difference at every node (its truncation error is ~1e-4 there, measured).
+//! temperature difference at every node (its truncation error is ~1e-4 there, measured). At
+//! the defaults the largest error over the nine cases is 1.7 K of 1000 K (Bi 10, Fo 0.05;
+//! backward Euler at its former 2 K default: 16 K at Bi 10, Fo 0.2); the bound is the 0.5 % the
+//! defaults are meant to keep. The tolerance test's band [3.8, 6] per decade holds the measured
+//! 4.3-4.6 and excludes a first-order scheme's 10^(1/2) ≈ 3.2 and an error that does not move.
 
 mod common;
 use common::*;
@@ -96,6 +103,98 @@ fn time_errors(theta: f64) -> Vec<f64> {
         .iter()
         .map(|&n| (centre(n) - reference).abs())
         .collect()
+}
+
+/// Max over nodes of |T − T_series| (K) at (Bi, Fo) with `settings`.
+fn error_against_the_series_K(biot: f64, fourier: f64, settings: flight::Settings) -> f64 {
+    let m = material();
+    let h = biot * m.conductivity_W_mK / R;
+    let t_end = fourier * R * R / m.diffusivity_m2_s();
+    let surf = convective(&m, TG, h, 2.0 * R, t_end);
+    let sol = solve(&m, R, &surf, Method::Enthalpy, settings, T0, t_end);
+    sol.grid
+        .r
+        .iter()
+        .zip(&sol.temperature_K)
+        .map(|(r, t)| {
+            let exact = TG + (T0 - TG) * sphere_convective_theta(biot, r / R, fourier, 300);
+            (t - exact).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_defaults_are_within_half_a_percent_of_the_temperature_difference() {
+    for biot in [0.5, 2.0, 10.0] {
+        for fourier in [0.05, 0.2, 0.5] {
+            let e = error_against_the_series_K(biot, fourier, flight::Settings::default());
+            assert!(e < 0.005 * (TG - T0), "Bi={biot} Fo={fourier}: {e:.2} K");
+        }
+    }
+}
+
+#[test]
+fn the_step_tolerance_sets_the_error_like_a_second_order_local_error_control() {
+    // time error only: against the same grid at a 1e-7 K tolerance and 1 µs steps at most (its
+    // own error ~3e-4 K below the coarsest here, measured against fixed steps); tolerances where
+    // the step control, not dt_max, sets the steps
+    let m = material();
+    let (biot, fourier) = (10.0, 0.2);
+    let h = biot * m.conductivity_W_mK / R;
+    let t_end = fourier * R * R / m.diffusivity_m2_s();
+    let surf = convective(&m, TG, h, 2.0 * R, t_end);
+    let run = |s: flight::Settings| solve(&m, R, &surf, Method::Enthalpy, s, T0, t_end);
+    let fine = run(flight::Settings {
+        step_tolerance_K: 1e-7,
+        dt_max_s: 1e-6,
+        ..Default::default()
+    });
+    let errors: Vec<f64> = [1e-2, 1e-3, 1e-4]
+        .iter()
+        .map(|&tol| {
+            let s = run(flight::Settings {
+                step_tolerance_K: tol,
+                ..Default::default()
+            });
+            s.temperature_K
+                .iter()
+                .zip(&fine.temperature_K)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    for w in errors.windows(2) {
+        let factor = w[0] / w[1];
+        assert!((3.8..6.0).contains(&factor), "errors {errors:?}");
+    }
+}
+
+/// Centre temperature error of TR-BDF2 at fixed steps against a 16× finer run.
+fn tr_bdf2_time_errors() -> Vec<f64> {
+    let m = material();
+    let h = 2.0 * m.conductivity_W_mK / R;
+    let t_end = 0.2 * R * R / m.diffusivity_m2_s();
+    let surf = convective(&m, TG, h, 2.0 * R, t_end);
+    let centre = |steps: usize| {
+        let s = flight::Settings {
+            cells: 40,
+            grading: 1.0,
+            fixed_step_s: Some(t_end / steps as f64),
+            ..Default::default()
+        };
+        solve(&m, R, &surf, Method::Enthalpy, s, T0, t_end).temperature_K[0]
+    };
+    let reference = centre(20 * 16 * 8);
+    [20, 40, 80, 160]
+        .iter()
+        .map(|&n| (centre(n) - reference).abs())
+        .collect()
+}
+
+#[test]
+fn tr_bdf2_is_second_order_in_time() {
+    let order = observed_order(&tr_bdf2_time_errors());
+    assert!(order >= 1.8, "order {order:.3}");
 }
 
 #[test]

@@ -185,41 +185,65 @@ fn main() {
 /// The flight and impact work-precision and stability charts.
 fn work_precision_charts(root: &str, out: &std::path::Path) {
     let wp = table(&format!("{root}flight/flight-work-precision.csv"));
+    // the time schemes at the default 40 cells, enthalpy law: time error (against the same
+    // cells at 0.001 K) versus CPU time, one point per step tolerance
     let mut series: Vec<Series> = vec![];
-    let mut keys: Vec<(String, String)> = wp
+    let mut keys: Vec<(String, String, String)> = wp
         .iter()
-        .map(|r| (r["case"].clone(), r["method"].clone()))
+        .filter(|r| r["cells"] == "40" && r["method"] == "enthalpy")
+        .map(|r| (r["case"].clone(), r["method"].clone(), r["scheme"].clone()))
         .collect();
-    keys.dedup();
     keys.sort();
     keys.dedup();
-    for (case, method) in &keys {
+    for (case, method, scheme) in &keys {
         let points = wp
             .iter()
-            .filter(|r| &r["case"] == case && &r["method"] == method)
-            .filter_map(|r| Some((num(r, "cpu_s")? * 1e3, num(r, "profile_error_K")?.max(1e-3))))
+            .filter(|r| {
+                r["cells"] == "40"
+                    && &r["case"] == case
+                    && &r["method"] == method
+                    && &r["scheme"] == scheme
+            })
+            .filter_map(|r| Some((num(r, "cpu_s")? * 1e3, num(r, "time_error_K")?.max(1e-3))))
             .collect();
         series.push(Series {
-            name: format!("{case}, {method}"),
+            name: format!(
+                "{case}, {scheme}{}",
+                if method == "enthalpy" {
+                    String::new()
+                } else {
+                    format!(" ({method})")
+                }
+            ),
             points,
-            style: Style::Points,
+            style: Style::Line,
         });
     }
-    let default: Vec<(f64, f64)> = wp
+    let default = flight::Settings::default();
+    let default_points: Vec<(f64, f64)> = wp
         .iter()
-        .filter(|r| r["cells"] == "40" && r["tolerance_K"] == "2" && r["method"] == "enthalpy")
-        .filter_map(|r| Some((num(r, "cpu_s")? * 1e3, num(r, "profile_error_K")?.max(1e-3))))
+        .filter(|r| {
+            r["cells"] == default.cells.to_string()
+                && num(r, "step_tolerance_K") == Some(default.step_tolerance_K)
+                && r["method"] == "enthalpy"
+                && r["scheme"] == "tr-bdf2"
+        })
+        .filter_map(|r| Some((num(r, "cpu_s")? * 1e3, num(r, "time_error_K")?.max(1e-3))))
         .collect();
     series.push(Series {
-        name: "default: 40 cells, 2 K (enthalpy)".into(),
-        points: default,
+        name: format!(
+            "default: TR-BDF2, {} cells, {} K",
+            default.cells, default.step_tolerance_K
+        ),
+        points: default_points,
         style: Style::Points,
     });
     write_chart(
         &Chart {
-            title: "flight: profile error against a much finer run versus CPU time".into(),
+            title: "flight: time error (40 cells, against 0.001 K) versus CPU time, per scheme"
+                .into(),
             x_label: "CPU time (ms)".into(),
-            y_label: "max |T − T_fine| (K)".into(),
+            y_label: "max |T − T(0.001 K)| (K)".into(),
             log_x: true,
             log_y: true,
             series,

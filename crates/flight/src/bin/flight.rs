@@ -71,7 +71,8 @@ struct Cli {
     #[arg(long)]
     cells: Option<usize>,
     /// Local error each time step may make, in kelvin at any node (the step control's bound;
-    /// the error at impact stays below it) [default 1]. Old spelling: --tolerance-K.
+    /// the error at impact falls like its 2/3 power: 1.7 K at most at the default on the
+    /// convective sphere) [default 10]. Old spelling: --tolerance-K.
     #[arg(long = "step-tolerance-K", alias = "tolerance-K")]
     step_tolerance_k: Option<f64>,
     /// Time scheme: `tr-bdf2` (second order, L-stable) or `theta` (the θ-scheme, see --theta)
