@@ -34,7 +34,9 @@ pub struct Settings {
     /// `auto` (default) or a model of `crate::reduced` (madejski, energy-balance, fit, decoupled,
     /// fem-isothermal, fem-thermal).
     pub model: String,
-    /// Relative error of ξ `auto` may accept (default 0.01: the finite-element solver).
+    /// Relative error of ξ `auto` may accept (default 0.01: the finite-element solver); scene
+    /// key `model_tolerance` (`tolerance` is the old spelling).
+    #[serde(rename = "model_tolerance", alias = "tolerance")]
     pub tolerance: f64,
     pub substrate_temperature_K: f64,
     pub alpha_c_W_m2K: f64,
@@ -186,7 +188,7 @@ impl Settings {
         substrate_material(&self.substrate)?;
         crate::reduced::Model::parse(&self.model)
             .map_err(|e| format!("field `model` (--model) = {e}"))?;
-        check("tolerance", self.tolerance, 0.0, 1.0)?;
+        check("model_tolerance", self.tolerance, 0.0, 1.0)?;
         if let Some(t) = self.uniform_temperature_K {
             check("uniform_temperature_K", t, MIN_TEMPERATURE_K, 5000.0)?;
         }

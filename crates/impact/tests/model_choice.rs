@@ -1,4 +1,5 @@
 //! # `--model auto` picks the cheapest model whose range covers the scene within the tolerance
+//! (`--model-tolerance`; the other cases use its old spelling `--tolerance`, an alias)
 //!
 //! Source: the model hierarchy (`impact::reduced`, SPEC §5) with the error bounds measured in
 //! the Table III/IV studies. Six scenes that must pick six different models, each line saying
@@ -27,7 +28,7 @@ fn auto_picks_six_models_for_six_scenes_and_says_why() {
     let n1 = "@impact-table3-n1.json";
     let layered = "@impact-table4-two-layer-0.36.json";
     let cases: [(&[&str], &str); 6] = [
-        (&["--scene", n1, "--tolerance", "0.6"], "madejski"),
+        (&["--scene", n1, "--model-tolerance", "0.6"], "madejski"),
         // Re 250 (A = 20.5 mPa s): below the fit's range; the energy balance's 30 % covers it
         (
             &[

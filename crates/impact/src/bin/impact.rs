@@ -56,13 +56,15 @@ struct Cli {
     #[arg(long)]
     isothermal: bool,
     /// Spreading model: `auto` [default] (the cheapest whose validity covers the particle and
-    /// whose known error is within --tolerance), `madejski`, `energy-balance`, `fit`, `decoupled`,
+    /// whose known error is within --model-tolerance), `madejski`, `energy-balance`, `fit`,
+    /// `decoupled`,
     /// `fem-isothermal`, `fem-thermal`.
     #[arg(long)]
     model: Option<String>,
-    /// Relative error of ξ that `--model auto` may accept [default 0.01: the solver].
-    #[arg(long)]
-    tolerance: Option<f64>,
+    /// Relative error of ξ that `--model auto` may accept [default 0.01: the solver]. Old
+    /// spelling: --tolerance.
+    #[arg(long = "model-tolerance", alias = "tolerance")]
+    model_tolerance: Option<f64>,
     /// Substrate temperature T_∞ (K) [default 1200] (the substrate heat sink).
     #[arg(long = "substrate-temperature-K", allow_hyphen_values = true)]
     substrate_temperature_k: Option<f64>,
@@ -159,7 +161,7 @@ fn settings(cli: &Cli) -> Settings {
     if let Some(m) = &cli.model {
         s.model = m.clone();
     }
-    s.tolerance = cli.tolerance.unwrap_or(s.tolerance);
+    s.tolerance = cli.model_tolerance.unwrap_or(s.tolerance);
     s.substrate_temperature_K = cli
         .substrate_temperature_k
         .unwrap_or(s.substrate_temperature_K);
