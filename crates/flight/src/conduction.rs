@@ -61,6 +61,39 @@ impl Tridiagonal {
     }
 }
 
+/// LU factors of the tridiagonal Newton matrix `C − γτ J` (multipliers and reciprocal pivots)
+/// with the inputs they were made from. Rows 0..N−1 depend on γτ, C and the nodes' dT/dX only,
+/// so between the Newton iterations of a stage, and from one stage to the next with the same γτ
+/// (TR-BDF2's two), they change only when a node crosses a kink of T(H); otherwise only the
+/// surface row, whose ∂q_s/∂T_s follows T_s, is refactored. The factors are the numbers a full
+/// factorization gives, with one division instead of N + 1 (the forward sweep was 30 % of a
+/// particle's time).
+#[derive(Debug, Clone, Default)]
+struct Factorization {
+    gamma_tau_s: f64,
+    capacity: Vec<f64>,
+    dtdx: Vec<f64>,
+    multiplier: Vec<f64>,
+    inv_pivot: Vec<f64>,
+    upper: Vec<f64>,
+    valid: bool,
+}
+
+impl Factorization {
+    /// Solves with the factors in place; false on a non-finite result.
+    fn solve(&self, rhs: &mut [f64]) -> bool {
+        let n = rhs.len();
+        for i in 1..n {
+            rhs[i] -= self.multiplier[i] * rhs[i - 1];
+        }
+        rhs[n - 1] *= self.inv_pivot[n - 1];
+        for i in (0..n - 1).rev() {
+            rhs[i] = (rhs[i] - self.upper[i] * rhs[i + 1]) * self.inv_pivot[i];
+        }
+        rhs.iter().all(|v| v.is_finite())
+    }
+}
+
 /// The conduction operator of one particle.
 pub struct SphereConduction<'a> {
     pub material: &'a Material,
@@ -77,9 +110,10 @@ pub struct SphereConduction<'a> {
     dtdx: Vec<f64>,
     /// ∂(R² q_s)/∂T_N at the last evaluation (W/(K sr)).
     d_surface: f64,
-    /// J = ∂F/∂X of the last Newton iteration.
+    /// J = ∂F/∂X of the last Newton iteration, and the dT/dX it was made with.
     jacobian: Tridiagonal,
-    matrix: Tridiagonal,
+    jacobian_dtdx: Vec<f64>,
+    factors: Factorization,
     rhs: Vec<f64>,
 }
 
@@ -113,7 +147,8 @@ impl<'a> SphereConduction<'a> {
             dtdx: vec![0.0; n],
             d_surface: 0.0,
             jacobian: Tridiagonal::zeros(n),
-            matrix: Tridiagonal::zeros(n),
+            factors: Factorization::default(),
+            jacobian_dtdx: vec![0.0; n],
             rhs: vec![0.0; n],
         }
     }
@@ -197,20 +232,49 @@ impl<'a> SphereConduction<'a> {
         j.lower[n] = g[n - 1] * d[n - 1];
         j.diag[n] = (self.d_surface - g[n - 1]) * d[n];
         j.upper[n] = 0.0;
+        self.jacobian_dtdx.copy_from_slice(d);
     }
 
-    /// `C − γτ J` into `self.matrix` (row N the identity under a prescribed temperature).
-    fn assemble_matrix(&mut self, gamma_tau_s: f64, capacity: &[f64]) {
+    /// Factors `C − γτ J` (row N the identity under a prescribed temperature), refactoring
+    /// only the surface row when the other rows' inputs are unchanged.
+    fn factor(&mut self, gamma_tau_s: f64, capacity: &[f64]) {
         let n = capacity.len();
-        for i in 0..n {
-            self.matrix.diag[i] = capacity[i] - gamma_tau_s * self.jacobian.diag[i];
-            self.matrix.lower[i] = -gamma_tau_s * self.jacobian.lower[i];
-            self.matrix.upper[i] = -gamma_tau_s * self.jacobian.upper[i];
+        let dirichlet = self.prescribed_surface().is_some();
+        let f = &mut self.factors;
+        let rows_unchanged = f.valid
+            && f.gamma_tau_s == gamma_tau_s
+            && f.capacity[..] == capacity[..]
+            && f.dtdx[..] == self.jacobian_dtdx[..];
+        if !rows_unchanged {
+            f.gamma_tau_s = gamma_tau_s;
+            f.capacity.clear();
+            f.capacity.extend_from_slice(capacity);
+            f.dtdx.clear();
+            f.dtdx.extend_from_slice(&self.jacobian_dtdx);
+            f.multiplier.resize(n, 0.0);
+            f.inv_pivot.resize(n, 0.0);
+            f.upper.resize(n, 0.0);
         }
-        if self.prescribed_surface().is_some() {
-            self.matrix.diag[n - 1] = 1.0;
-            self.matrix.lower[n - 1] = 0.0;
+        let j = &self.jacobian;
+        for i in if rows_unchanged { n - 1 } else { 0 }..n {
+            let (mut lower, mut diag) = (
+                -gamma_tau_s * j.lower[i],
+                capacity[i] - gamma_tau_s * j.diag[i],
+            );
+            if dirichlet && i == n - 1 {
+                (lower, diag) = (0.0, 1.0);
+            }
+            f.upper[i] = -gamma_tau_s * j.upper[i];
+            if i == 0 {
+                f.multiplier[0] = 0.0;
+                f.inv_pivot[0] = 1.0 / diag;
+            } else {
+                let w = lower * f.inv_pivot[i - 1];
+                f.multiplier[i] = w;
+                f.inv_pivot[i] = 1.0 / (diag - w * f.upper[i - 1]);
+            }
         }
+        f.valid = true;
     }
 
     /// The exact Jacobian ∂F/∂X at `x` (for the finite-difference check).
@@ -282,8 +346,8 @@ impl ImplicitOperator for SphereConduction<'_> {
                 return Ok((heat, iteration));
             }
             self.assemble_jacobian();
-            self.assemble_matrix(gt, stage.capacity);
-            if !self.matrix.solve_in_place(&mut self.rhs) {
+            self.factor(gt, stage.capacity);
+            if !self.factors.solve(&mut self.rhs) {
                 return Err(StageFailure {
                     iterations: iteration,
                     reason: "singular Newton matrix".into(),
@@ -309,7 +373,7 @@ impl ImplicitOperator for SphereConduction<'_> {
     }
 
     fn filter_error(&mut self, gamma_tau_s: f64, capacity: &[f64], e: &mut [f64]) {
-        self.assemble_matrix(gamma_tau_s, capacity);
+        self.factor(gamma_tau_s, capacity);
         for i in 0..e.len() {
             e[i] *= capacity[i];
         }
@@ -317,7 +381,7 @@ impl ImplicitOperator for SphereConduction<'_> {
             let n = e.len();
             e[n - 1] = 0.0;
         }
-        if !self.matrix.solve_in_place(e) {
+        if !self.factors.solve(e) {
             e.iter_mut().for_each(|v| *v = f64::INFINITY);
         }
     }
@@ -336,5 +400,60 @@ impl ImplicitOperator for SphereConduction<'_> {
             t(x[x.len() - 1]),
             t(x[0])
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::history::GasHistory;
+    use crate::surface::{Convection, SurfaceModel};
+
+    #[test]
+    fn refactoring_the_surface_row_only_gives_the_full_factorization_bit_for_bit() {
+        let m = Material::zirconia();
+        let surface = SurfaceCondition::Flux(SurfaceModel {
+            history: GasHistory::constant(9000.0, Some(3e5), 1e-3),
+            convection: Convection::Coefficient,
+            emissivity: m.emissivity,
+            ambient_K: 300.0,
+            boiling_K: m.boiling_K,
+            diameter_m: 40e-6,
+        });
+        let grid = SphereGrid::new(20e-6, 40, 3.0);
+        let n = grid.nodes();
+        let capacity: Vec<f64> = grid.volume.iter().map(|v| m.density_kg_m3 * v).collect();
+        let x0: Vec<f64> = (0..n)
+            .map(|i| m.enthalpy_J_kg(1500.0 + 20.0 * i as f64))
+            .collect();
+        // the same node branches, another surface temperature: only row N changes
+        let mut x1 = x0.clone();
+        x1[n - 1] += 500.0 * m.specific_heat_J_kgK;
+        let solve = |op: &mut SphereConduction, x: &[f64]| {
+            let mut rate = vec![0.0; n];
+            op.evaluate(1e-4, x, &mut rate);
+            op.assemble_jacobian();
+            op.factor(1e-7, &capacity);
+            let mut rhs: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+            assert!(op.factors.solve(&mut rhs));
+            rhs
+        };
+        let mut reused =
+            SphereConduction::new(&m, grid.clone(), &surface, Method::Enthalpy, 1e-9, 60);
+        solve(&mut reused, &x0);
+        let a = solve(&mut reused, &x1);
+        let mut fresh = SphereConduction::new(&m, grid, &surface, Method::Enthalpy, 1e-9, 60);
+        let b = solve(&mut fresh, &x1);
+        assert_eq!(a, b);
+        // and a full Thomas solve of the same matrix agrees to round-off
+        let mut t = Tridiagonal::zeros(n);
+        for i in 0..n {
+            t.lower[i] = -1e-7 * fresh.jacobian.lower[i];
+            t.diag[i] = capacity[i] - 1e-7 * fresh.jacobian.diag[i];
+            t.upper[i] = -1e-7 * fresh.jacobian.upper[i];
+        }
+        let mut c: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        assert!(t.solve_in_place(&mut c));
+        assert_eq!(b, c);
     }
 }

@@ -78,11 +78,12 @@ pub struct Trajectory {
 pub const MAX_OFFSET_M: f64 = 0.1;
 
 /// Error allowed per step of the path integration, relative (x to the stand-off, U to its
-/// size): the impact time and speed agree with a 0.1 µs fixed-step RK4 to 1e-7 relative
-/// (`jet::tests`; at 1e-8 the speed is off by 2e-7) in ~130 steps, a fifth of the former 1 µs
-/// RK4's evaluations. The kinks of the gas profiles at the core lengths cost rejections; ending
-/// steps on them was tried and made the estimate less reliable.
-pub const PATH_TOLERANCE: f64 = 1e-9;
+/// size): the impact time and speed agree with a 0.1 µs fixed-step RK4 to 2.3e-7 relative
+/// (`jet::tests`) in 54 tries (16 rejected; 40 µm, 3.5 mm). At 1e-9 (0.38 ms a path against
+/// 0.16 ms) the melted fractions of the paper's particles move by 2e-7; at 1e-7 the speed is
+/// off by 5e-6 for no further gain. The kinks of the gas profiles at the core lengths cost
+/// rejections; ending steps on them was tried and made the estimate less reliable.
+pub const PATH_TOLERANCE: f64 = 1e-8;
 /// Spacing of the recorded gas history (s).
 pub const RECORD_INTERVAL_S: f64 = 2e-6;
 const FIRST_PATH_STEP_S: f64 = 1e-7;
@@ -398,11 +399,12 @@ mod tests {
         for d in [20e-6, 40e-6, 80e-6] {
             let tr = jet.trajectory(&table, d, 5550.0, 2880.0, 0.0035).unwrap();
             let (t_ref, u_ref) = rk4_reference(&jet, &table, d, 5550.0, 2880.0);
-            // RK4's own error at 0.1 µs (its linear last step included) is ~1e-9 relative; the
-            // bound is 10× the path tolerance
+            // RK4's own error at 0.1 µs (its linear last step included) is ~1e-9 relative;
+            // measured 2.3e-7 at most (20 µm); 1e-6 of 180 m/s is 0.2 mm/s, and the melted
+            // fractions move by 2e-7 between path tolerances 1e-8 and 1e-9
             let dt = (tr.history.end_s() - t_ref).abs() / t_ref;
             let du = (tr.impact_velocity_m_s - u_ref).abs() / u_ref;
-            assert!(dt < 1e-7 && du < 1e-7, "d {d}: time {dt:e}, speed {du:e}");
+            assert!(dt < 1e-6 && du < 1e-6, "d {d}: time {dt:e}, speed {du:e}");
             // the history is sampled at the record interval, the last point at impact
             let n = tr.history.t_s.len();
             for w in tr.history.t_s[..n - 1].windows(2) {

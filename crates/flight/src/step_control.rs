@@ -13,10 +13,11 @@
 //! the control off, for convergence studies.
 //!
 //! What it bounds: the local error of every step, not the error at the end. For this
-//! dissipative problem the errors made early decay, so the global error at the end stays below
-//! the tolerance (convective sphere: 0.9 K at 10 K, 0.04 K at 0.01 K), and it falls with the
-//! tolerance, ~10^(2/3) ≈ 4.6× per decade for a second-order scheme in the asymptotic range
-//! (asserted in `tests/sphere_convective_carslaw_jaeger.rs`). An error-per-unit-step control
+//! dissipative problem errors made early decay; at loose tolerances the error at the end is far
+//! below the tolerance (convective sphere at 10 K: ≤ 1.7 K; the paper's paths: ≤ 1.7 K), at
+//! tight ones a few times above it (0.01 K: up to 0.07 K), and it falls like tol^(2/3),
+//! 10^(2/3) ≈ 4.6× per decade, as local-error control of a second-order scheme gives (measured
+//! 4.3-4.6, asserted in `tests/sphere_convective_carslaw_jaeger.rs`). An error-per-unit-step control
 //! (e_K ≤ tol_K τ/T_run, which bounds the sum of the local errors by tol_K) was measured: on the
 //! convective sphere it took 7× the steps of this control at equal global error, on the paper's
 //! axis case 85×, because its estimate is dominated by surface-node and kink errors that the

@@ -103,7 +103,7 @@ impl Tableau {
             a: vec![vec![], vec![1.0 - theta, theta]],
             error: vec![-0.5, 0.5],
             error_order: 2.0,
-            filter: false,
+            filter: true,
         }
     }
 
