@@ -73,28 +73,41 @@ fn jet_path(bencher: divan::Bencher) {
     });
 }
 
-#[divan::bench(sample_count = 10)]
-fn sweep_256_jet_particles_one_core(bencher: divan::Bencher) {
-    let table = PlasmaTable::ar_h2();
+/// Particles on `paths` jet paths `offset_step_m` apart × `diameters` sizes from 20 µm,
+/// `diameter_step_m` apart.
+fn jet_particles(
+    paths: usize,
+    offset_step_m: f64,
+    diameters: usize,
+    diameter_step_m: f64,
+) -> Vec<Case> {
     let jet = jet();
-    let cases: Vec<Case> = (0..256)
+    (0..paths * diameters)
         .map(|i| {
             let mut c = Case::reference(Gas::Jet {
                 jet,
-                offset_m: 0.0005 * (i % 16) as f64,
+                offset_m: offset_step_m * (i % paths) as f64,
             });
-            c.diameter_m = 20e-6 + 2.5e-6 * (i / 16) as f64;
+            c.diameter_m = 20e-6 + diameter_step_m * (i / paths) as f64;
             c
         })
-        .collect();
+        .collect()
+}
+
+fn melted_fraction(c: &Case, table: &PlasmaTable) -> f64 {
+    run_case(c, table, &[], serde_json::Value::Null)
+        .unwrap()
+        .melted_fraction
+}
+
+#[divan::bench(sample_count = 10)]
+fn sweep_256_jet_particles_one_core(bencher: divan::Bencher) {
+    let table = PlasmaTable::ar_h2();
+    let cases = jet_particles(16, 0.0005, 16, 2.5e-6);
     bencher.bench(|| {
         cases
             .iter()
-            .map(|c| {
-                run_case(c, &table, &[], serde_json::Value::Null)
-                    .unwrap()
-                    .melted_fraction
-            })
+            .map(|c| melted_fraction(c, &table))
             .sum::<f64>()
     });
 }
@@ -102,25 +115,11 @@ fn sweep_256_jet_particles_one_core(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 10)]
 fn sweep_64_particles(bencher: divan::Bencher) {
     let table = PlasmaTable::ar_h2();
-    let jet = jet();
-    let cases: Vec<Case> = (0..64)
-        .map(|i| {
-            let mut c = Case::reference(Gas::Jet {
-                jet,
-                offset_m: 0.001 * (i % 8) as f64,
-            });
-            c.diameter_m = 20e-6 + 5e-6 * (i / 8) as f64;
-            c
-        })
-        .collect();
+    let cases = jet_particles(8, 0.001, 8, 5e-6);
     bencher.bench(|| {
         cases
             .par_iter()
-            .map(|c| {
-                run_case(c, &table, &[], serde_json::Value::Null)
-                    .unwrap()
-                    .melted_fraction
-            })
+            .map(|c| melted_fraction(c, &table))
             .sum::<f64>()
     });
 }

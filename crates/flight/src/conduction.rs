@@ -43,7 +43,9 @@ impl Tridiagonal {
     }
 
     /// Solves `self · x = rhs` in place (Thomas; `self.diag` is overwritten by the reciprocal
-    /// pivots, one division per row); false on a zero pivot or a non-finite result.
+    /// pivots, one division per row); false on a zero pivot or a non-finite result. The
+    /// reference the reused factors ([`Factorization`]) are tested against.
+    #[cfg(test)]
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> bool {
         let n = self.diag.len();
         let d = &mut self.diag;

@@ -103,14 +103,6 @@ impl Method {
             Method::ApparentCapacity => 1.0,
         }
     }
-
-    /// A Newton update `x + dx` that, for the enthalpy, stops just past a kink of T(H).
-    pub fn limited_update(self, m: &Material, x: f64, dx: f64) -> f64 {
-        match self {
-            Method::Enthalpy => m.kink_limited_enthalpy(x, dx),
-            Method::ApparentCapacity => x + dx,
-        }
-    }
 }
 
 #[cfg(test)]

@@ -23,18 +23,6 @@ pub struct SurfaceHeat {
     pub total_W: f64,
 }
 
-impl SurfaceHeat {
-    /// `a` self + `b` other, term by term.
-    pub fn weighted_sum(&self, a: f64, other: &SurfaceHeat, b: f64) -> SurfaceHeat {
-        SurfaceHeat {
-            convection_W: a * self.convection_W + b * other.convection_W,
-            radiation_W: a * self.radiation_W + b * other.radiation_W,
-            evaporation_W: a * self.evaporation_W + b * other.evaporation_W,
-            total_W: a * self.total_W + b * other.total_W,
-        }
-    }
-}
-
 /// One implicit stage: solve `C (Z − Z*) = γτ F(Z, t)`.
 #[derive(Debug, Clone, Copy)]
 pub struct Stage<'a> {

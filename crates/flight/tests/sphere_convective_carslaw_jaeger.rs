@@ -106,7 +106,7 @@ fn time_errors(theta: f64) -> Vec<f64> {
 }
 
 /// Max over nodes of |T − T_series| (K) at (Bi, Fo) with `settings`.
-fn error_against_the_series_K(biot: f64, fourier: f64, settings: flight::Settings) -> f64 {
+fn error_against_the_series(biot: f64, fourier: f64, settings: flight::Settings) -> f64 {
     let m = material();
     let h = biot * m.conductivity_W_mK / R;
     let t_end = fourier * R * R / m.diffusivity_m2_s();
@@ -127,7 +127,7 @@ fn error_against_the_series_K(biot: f64, fourier: f64, settings: flight::Setting
 fn the_defaults_are_within_half_a_percent_of_the_temperature_difference() {
     for biot in [0.5, 2.0, 10.0] {
         for fourier in [0.05, 0.2, 0.5] {
-            let e = error_against_the_series_K(biot, fourier, flight::Settings::default());
+            let e = error_against_the_series(biot, fourier, flight::Settings::default());
             assert!(e < 0.005 * (TG - T0), "Bi={biot} Fo={fourier}: {e:.2} K");
         }
     }
