@@ -180,7 +180,7 @@ pub fn run(
     let run = integrate(
         &mut op,
         &tableau,
-        settings,
+        &settings.step_limits(),
         vec![h_start],
         t_start_s,
         t_end_s,

@@ -17,7 +17,9 @@ use crate::error::{Error, Result};
 use crate::grid::SphereGrid;
 pub use crate::latent::Method;
 use crate::material::Material;
+use crate::step_control::StepLimits;
 use crate::surface::SurfaceCondition;
+pub use crate::time_scheme::Stats;
 use crate::time_scheme::{integrate, Scheme};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -65,6 +67,17 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// What the step controller takes of these settings.
+    pub fn step_limits(&self) -> StepLimits {
+        StepLimits {
+            tolerance_K: self.step_tolerance_K,
+            dt_initial_s: self.dt_initial_s,
+            dt_min_s: self.dt_min_s,
+            dt_max_s: self.dt_max_s,
+            fixed_step_s: self.fixed_step_s,
+        }
+    }
+
     pub fn validate(&self, source: &str) -> Result<()> {
         use crate::error::check_range;
         if !(2..=100_000).contains(&self.cells) {
@@ -128,14 +141,6 @@ impl HeatBudget {
             .max(f64::MIN_POSITIVE);
         (self.enthalpy_change_J - self.surface_total_J).abs() / scale
     }
-}
-
-/// Counters of the integration.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Stats {
-    pub steps: usize,
-    pub rejected_steps: usize,
-    pub iterations: usize,
 }
 
 /// State at the end of a run.
@@ -243,7 +248,7 @@ impl<'a> Problem<'a> {
         let run = integrate(
             &mut op,
             &tableau,
-            &self.settings,
+            &self.settings.step_limits(),
             x,
             t_start_s,
             t_end_s,

@@ -23,7 +23,17 @@
 //! axis case 85×, because its estimate is dominated by surface-node and kink errors that the
 //! conduction damps within a few steps.
 
-use crate::solver::Settings;
+/// What the controller is given (from [`crate::solver::Settings::step_limits`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepLimits {
+    /// Local error each step may make (K).
+    pub tolerance_K: f64,
+    pub dt_initial_s: f64,
+    pub dt_min_s: f64,
+    pub dt_max_s: f64,
+    /// A fixed step (no control) when set.
+    pub fixed_step_s: Option<f64>,
+}
 
 /// Fraction of the step the estimate allows that is aimed at (the usual 0.9).
 pub const SAFETY: f64 = 0.9;
@@ -44,38 +54,44 @@ pub enum Verdict {
     Accept { next_s: f64 },
     /// Redo it with this size.
     Retry { step_s: f64 },
+    /// Too large an error at the smallest step allowed: the run cannot continue.
+    GiveUp,
 }
 
 /// One controller, shared by every operator and scheme.
 #[derive(Debug, Clone)]
 pub struct StepController {
     pub step_tolerance_K: f64,
-    /// Order q of e_K/τ in τ.
+    /// Order q of the estimate e_K in τ.
     pub order: f64,
     pub dt_min_s: f64,
     pub dt_max_s: f64,
     pub fixed_step_s: Option<f64>,
+    pub dt_initial_s: f64,
     just_rejected: bool,
     /// (τ, e_K) of the last try when it was rejected by its estimate.
     rejected_try: Option<(f64, f64)>,
 }
 
 impl StepController {
-    pub fn new(settings: &Settings, order: f64) -> StepController {
+    pub fn new(limits: &StepLimits, order: f64) -> StepController {
         StepController {
-            step_tolerance_K: settings.step_tolerance_K,
+            step_tolerance_K: limits.tolerance_K,
             order,
-            dt_min_s: settings.dt_min_s,
-            dt_max_s: settings.dt_max_s,
-            fixed_step_s: settings.fixed_step_s,
+            dt_min_s: limits.dt_min_s,
+            dt_max_s: limits.dt_max_s,
+            fixed_step_s: limits.fixed_step_s,
+            dt_initial_s: limits.dt_initial_s,
             just_rejected: false,
             rejected_try: None,
         }
     }
 
     /// The first step (s).
-    pub fn first_step_s(&self, dt_initial_s: f64) -> f64 {
-        self.fixed_step_s.unwrap_or(dt_initial_s).min(self.dt_max_s)
+    pub fn first_step_s(&self) -> f64 {
+        self.fixed_step_s
+            .unwrap_or(self.dt_initial_s)
+            .min(self.dt_max_s)
     }
 
     /// Error ratio r of a step: ≤ 1 is within the tolerance.
@@ -83,13 +99,22 @@ impl StepController {
         error_K / self.step_tolerance_K
     }
 
-    /// Judges a completed step of size `step_s` with estimate `error_K`.
+    /// Judges a completed step of size `step_s` with estimate `error_K` (a non-finite estimate
+    /// counts as too large).
     pub fn judge(&mut self, step_s: f64, error_K: f64) -> Verdict {
         if let Some(dt) = self.fixed_step_s {
             return Verdict::Accept { next_s: dt };
         }
+        let error_K = if error_K.is_nan() {
+            f64::INFINITY
+        } else {
+            error_K
+        };
         let r = self.ratio(error_K);
-        if r > 1.0 && step_s > self.dt_min_s {
+        if r > 1.0 && step_s <= self.dt_min_s {
+            return Verdict::GiveUp;
+        }
+        if r > 1.0 {
             // a second rejection of the same step: shrink by the order the two tries show
             // (a node crossing a kink of T(H) within the step makes the estimate ~τ, not ~τ³)
             let order = match self.rejected_try {
@@ -139,11 +164,14 @@ mod tests {
 
     #[test]
     fn a_step_within_the_tolerance_is_accepted_and_one_above_is_retried_smaller() {
-        let s = Settings {
-            step_tolerance_K: 1.0,
-            ..Settings::default()
+        let limits = StepLimits {
+            tolerance_K: 1.0,
+            dt_initial_s: 1e-7,
+            dt_min_s: 1e-12,
+            dt_max_s: 2e-5,
+            fixed_step_s: None,
         };
-        let mut c = StepController::new(&s, 3.0);
+        let mut c = StepController::new(&limits, 3.0);
         // r = 1/8: grows by 0.9 · 8^(1/3) = 1.8
         match c.judge(1e-6, 0.125) {
             Verdict::Accept { next_s } => assert!((next_s - 1.8e-6).abs() < 1e-15),
@@ -169,5 +197,9 @@ mod tests {
             Verdict::Accept { next_s } => assert!((next_s - 1e-7).abs() < 1e-18),
             v => panic!("{v:?}"),
         }
+        // at the smallest step a too-large or NaN estimate ends the run instead of passing
+        assert_eq!(c.judge(1e-12, 2.0), Verdict::GiveUp);
+        assert_eq!(c.judge(1e-12, f64::NAN), Verdict::GiveUp);
+        assert!(matches!(c.judge(1e-6, f64::NAN), Verdict::Retry { .. }));
     }
 }

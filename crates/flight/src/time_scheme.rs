@@ -25,8 +25,7 @@
 
 use crate::error::{Error, Result};
 use crate::operator::{ImplicitOperator, Stage, SurfaceHeat};
-use crate::solver::{Settings, Stats};
-use crate::step_control::{StepController, Verdict};
+use crate::step_control::{StepController, StepLimits, Verdict};
 use serde::{Deserialize, Serialize};
 
 /// The time scheme of a run (`--scheme`).
@@ -117,6 +116,15 @@ impl Tableau {
     }
 }
 
+/// Counters of the integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    pub steps: usize,
+    pub rejected_steps: usize,
+    /// Evaluations of F, the Newton iterations' included.
+    pub iterations: usize,
+}
+
 /// Heat booked over a run (J, whole particle).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BookedHeat {
@@ -137,12 +145,12 @@ pub struct Integration {
     pub stats: Stats,
 }
 
-/// Integrates `op` with `tableau` from `x` at `t_start_s` to `t_end_s` under `settings`' step
-/// control; `on_step(op, t, x, P)` sees every accepted state and its surface heat.
+/// Integrates `op` with `tableau` from `x` at `t_start_s` to `t_end_s` within `limits`;
+/// `on_step(op, t, x, P)` sees every accepted state and its surface heat.
 pub fn integrate<O: ImplicitOperator>(
     op: &mut O,
     tableau: &Tableau,
-    settings: &Settings,
+    limits: &StepLimits,
     mut x: Vec<f64>,
     t_start_s: f64,
     t_end_s: f64,
@@ -150,7 +158,7 @@ pub fn integrate<O: ImplicitOperator>(
 ) -> Result<Integration> {
     let n = op.size();
     let s = tableau.stages();
-    let mut control = StepController::new(settings, tableau.error_order);
+    let mut control = StepController::new(limits, tableau.error_order);
     let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; s];
     let mut z: Vec<Vec<f64>> = vec![x.clone(); s];
     let mut heat: Vec<SurfaceHeat> = vec![SurfaceHeat::default(); s];
@@ -163,7 +171,7 @@ pub fn integrate<O: ImplicitOperator>(
     let mut t = t_start_s;
     heat[0] = op.rate(t, &x, &mut k[0]);
     stats.iterations += 1;
-    let mut tau = control.first_step_s(settings.dt_initial_s);
+    let mut tau = control.first_step_s();
     let eps_end = 1e-12 * (t_end_s - t_start_s).abs().max(1e-300);
     while t < t_end_s - eps_end {
         let step = tau.min(t_end_s - t);
@@ -251,6 +259,16 @@ pub fn integrate<O: ImplicitOperator>(
                 stats.rejected_steps += 1;
                 tau = step_s;
                 continue;
+            }
+            Verdict::GiveUp => {
+                return Err(Error::Numerics {
+                    message: format!(
+                        "{}: the local error estimate {error_K:.3e} K exceeds the step tolerance {} K at the smallest step allowed, {step:.3e} s (dt_min_s), at t = {t:.6e} s ({}); last good state is t = {t:.6e} s",
+                        tableau.name,
+                        control.step_tolerance_K,
+                        op.describe(&x)
+                    ),
+                })
             }
             Verdict::Accept { next_s } => tau = next_s,
         }
