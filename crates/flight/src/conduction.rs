@@ -168,11 +168,6 @@ impl<'a> SphereConduction<'a> {
         self.grid.nodes() - usize::from(self.prescribed_surface().is_some())
     }
 
-    /// The node temperatures of the last evaluation (K).
-    pub fn temperatures(&self) -> &[f64] {
-        &self.temp
-    }
-
     /// T(X), dT/dX, F(X, t) and ∂q_s/∂T_s at `x`.
     fn evaluate(&mut self, time_s: f64, x: &[f64], rate: &mut [f64]) -> SurfaceHeat {
         match self.method {
@@ -199,13 +194,7 @@ impl<'a> SphereConduction<'a> {
                 let s = model.flux(time_s, self.temp[n]);
                 rate[n] += area * s.total();
                 self.d_surface = area * s.derivative;
-                let whole = 4.0 * PI * area;
-                SurfaceHeat {
-                    convection_W: whole * s.convection,
-                    radiation_W: whole * s.radiation,
-                    evaporation_W: whole * s.evaporation,
-                    total_W: whole * s.total(),
-                }
+                SurfaceHeat::of_flux(&s, 4.0 * PI * area)
             }
             SurfaceCondition::Temperature(_) => {
                 self.d_surface = 0.0;

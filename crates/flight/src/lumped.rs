@@ -11,7 +11,7 @@
 //! enthalpy law, so latent heat is taken up exactly (the melting plateau of a pure material
 //! included). The particle is a one-node [`ImplicitOperator`], integrated by the same schemes and
 //! step controller as radial conduction ([`crate::time_scheme`]), so its tolerance means the
-//! same: the error allowed over the run, in kelvin.
+//! same: the local error each step may make, in kelvin.
 //!
 //! Validity: inside a sphere heated through its surface in the regular regime, T(r) = T_c +
 //! q_s r²/(2kR), so the centre lags the surface by q_s R/(2k) = 1.5 Bi (T_g − T_s): the lumped
@@ -85,16 +85,7 @@ impl<'a> LumpedParticle<'a> {
         let f = self.surface.flux(time_s, t);
         let area = self.radius_m * self.radius_m;
         self.jacobian = area * f.derivative * dtdh;
-        let whole = 4.0 * PI * area;
-        (
-            area * f.total(),
-            SurfaceHeat {
-                convection_W: whole * f.convection,
-                radiation_W: whole * f.radiation,
-                evaporation_W: whole * f.evaporation,
-                total_W: whole * f.total(),
-            },
-        )
+        (area * f.total(), SurfaceHeat::of_flux(&f, 4.0 * PI * area))
     }
 }
 

@@ -11,6 +11,8 @@
 //! implement it: the spherical finite volumes ([`crate::conduction::SphereConduction`]) and the
 //! one-node lumped particle ([`crate::lumped::LumpedParticle`]).
 
+use crate::surface::SurfaceFlux;
+
 /// Heat flowing into the particle through its surface at one state (W, whole particle;
 /// positive into it). The heat budget books `τ Σ_j b_j` of these over the stages, the same
 /// weights that advance X, so it closes to the stage solves' residual.
@@ -21,6 +23,18 @@ pub struct SurfaceHeat {
     pub evaporation_W: f64,
     /// Sum of the above, or for a prescribed surface temperature the heat conducted inwards.
     pub total_W: f64,
+}
+
+impl SurfaceHeat {
+    /// The heat of surface fluxes `flux` (W/m²) through `area_m2` (the whole particle's).
+    pub fn of_flux(flux: &SurfaceFlux, area_m2: f64) -> SurfaceHeat {
+        SurfaceHeat {
+            convection_W: area_m2 * flux.convection,
+            radiation_W: area_m2 * flux.radiation,
+            evaporation_W: area_m2 * flux.evaporation,
+            total_W: area_m2 * flux.total(),
+        }
+    }
 }
 
 /// One implicit stage: solve `C (Z − Z*) = γτ F(Z, t)`.

@@ -246,8 +246,8 @@ fn run_fixed(
     };
     let accepted =
         |l: &crate::lumped::LumpedRun| 1.5 * l.biot_max <= case.model_tolerance && decided(l);
-    // under `auto`, one lumped run (~5 % of a conduction run) decides; its tolerance bounds
-    // its error over the run as the conduction solver's does, so an accepted particle needs no
+    // under `auto`, one lumped run (~5 % of a conduction run) decides; its step tolerance
+    // means what the conduction solver's does, so an accepted particle needs no
     // second, finer pass
     let lumped = match (&surface, case.model) {
         (SurfaceCondition::Flux(sm), FlightModel::Lumped | FlightModel::Auto) => {

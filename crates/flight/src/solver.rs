@@ -10,7 +10,7 @@
 //! [`Problem`] sets these pieces up from [`Settings`] and turns the integration into a
 //! [`Solution`]: the profile, the heat budget (surface heat booked from the stages against the
 //! enthalpy gained, closing to the stage solves' residual), the counters. Defaults are chosen by
-//! the work-precision study (`flight study`): TR-BDF2 at a 1 K tolerance on 40 cells graded 3×.
+//! the work-precision study (`flight study`): TR-BDF2 at a 10 K step tolerance on 40 cells graded 3×.
 
 use crate::conduction::SphereConduction;
 use crate::error::{Error, Result};

@@ -6,9 +6,9 @@
 //! Goal: TR-BDF2 at its defaults rejects fewer steps than backward Euler at its former default
 //! (2 K per step), on every path; a pure material (T_S = T_L, a melting plateau) still runs and
 //! closes its energy balance.
-//! Tolerances: measured rejections, TR-BDF2 / BE: axis 24 / 169, 3.5 mm 5 / 102, 7 mm 4 / 29;
-//! the assert asks for 3× fewer, which a controller cycling at every kink (≥ 82 on the axis, two
-//! per node) would fail. Balance < 1e-8 as in `energy_balance_and_lumped_limit`.
+//! Tolerances: measured rejections, TR-BDF2 / BE (both under today's controller): axis 24 / 119,
+//! 3.5 mm 4 / 56, 7 mm 4 / 17 (the former code's BE: 159 / 115 / 29); the assert asks for 3×
+//! fewer, which a controller cycling at every kink (≥ 82 on the axis, two per node) would fail. Balance < 1e-8 as in `energy_balance_and_lumped_limit`.
 
 use flight::plasma::PlasmaTable;
 use flight::run::{run_case, Case, FlightModel, Gas};

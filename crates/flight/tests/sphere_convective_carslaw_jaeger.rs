@@ -14,7 +14,7 @@
 //! Tolerances: the observed spatial order must be ≥ 1.8 (the scheme is second order on a
 //! uniform grid); the finest grid (80 intervals) must match the series to 1e-3 of the
 //! temperature difference at every node (its truncation error is ~1e-4 there, measured). At
-//! the defaults the largest error over the nine cases is 1.7 K of 1000 K (Bi 10, Fo 0.05;
+//! the defaults the largest error over the nine cases is 1.33 K of 1000 K (Bi 10, Fo 0.05;
 //! backward Euler at its former 2 K default: 16 K at Bi 10, Fo 0.2); the bound is the 0.5 % the
 //! defaults are meant to keep. The tolerance test's band [3.8, 6] per decade holds the measured
 //! 4.3-4.6 and excludes a first-order scheme's 10^(1/2) ≈ 3.2 and an error that does not move.

@@ -71,7 +71,7 @@ struct Cli {
     #[arg(long)]
     cells: Option<usize>,
     /// Local error each time step may make, in kelvin at any node (the step control's bound;
-    /// the error at impact falls like its 2/3 power: 1.7 K at most at the default on the
+    /// the error at impact falls like its 2/3 power: 1.3 K at most at the default on the
     /// convective sphere) [default 10]. Old spelling: --tolerance-K.
     #[arg(long = "step-tolerance-K", alias = "tolerance-K")]
     step_tolerance_k: Option<f64>,
