@@ -15,6 +15,9 @@
 //!     rupture thickness of the sheet criterion (cut-off films), for n = 10 (A = 0.97)
 //! cargo run --release -p impact --example convergence -- heat-step OUT.csv
 //!     largest temperature change per step of the heat-only phase, thermal n = 1 (t_es)
+//! cargo run --release -p impact --example convergence -- pins OUT.csv
+//!     the three ξ pins of the tests (thermal n = 1, the two-layer 36 % particle, the 3.5 mm
+//!     flight particle), to the end of spreading, over d/16-d/48 × C = 0.2 / 0.1
 //! cargo run --release -p impact --example convergence -- coupling OUT.csv
 //!     passes of the staggered flow-heat coupling per step (1, 2, 4): thermal n = 1 and the
 //!     two-layer 36 % particle (Table IV)
@@ -22,14 +25,16 @@
 //!
 //! Each row: the varied settings, ξ, ξ_contact, t_s, volume error, energy-budget closure, the
 //! kinetic energy the remeshing transfers changed (fraction of the initial), the volume fraction
-//! cut off as sheets, steps, remeshes, wall time (s) and the status. Two runs at a time.
+//! cut off as sheets, steps, remeshes, wall time (s), the status, t_solid_end_s, the heat-only
+//! steps, the flow solve's error estimate, the contact miss and ξ_bulk (the footprint of 99 % of
+//! the volume, `impact::shape::bulk_spreading`). Two runs at a time.
 
 use impact::model::{Physics, Wall};
 use impact::particle::Particle;
 use impact::solver::{initial_droplet, run, Numerics};
 use std::io::Write;
 
-const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,splashed_volume_fraction,steps,remeshes,wall_s,status,t_solid_end_s,heat_only_steps,solve_error_estimate,contact_violation";
+const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,splashed_volume_fraction,steps,remeshes,wall_s,status,t_solid_end_s,heat_only_steps,solve_error_estimate,contact_violation,xi_bulk";
 
 /// A Table III case, isothermal: diameter (m), velocity (m/s), T_0 (K), physics.
 #[derive(Clone)]
@@ -41,6 +46,8 @@ struct Case {
     thermal: bool,
     /// A two-layer particle: melted (shell) fraction and core temperature (K), shell at 3400 K.
     two_layer: Option<(f64, f64)>,
+    /// A particle of its own (a flight profile), in place of the uniform or two-layer one.
+    particle: Option<Particle>,
 }
 
 fn reference() -> Case {
@@ -53,6 +60,7 @@ fn reference() -> Case {
         },
         thermal: false,
         two_layer: None,
+        particle: None,
     }
 }
 
@@ -61,14 +69,17 @@ fn reference() -> Case {
 fn row(case: &Case, num: &Numerics) -> String {
     let phys = case.phys;
     let t0 = std::time::Instant::now();
-    let dia = case.diameter_m;
-    let particle = match case.two_layer {
-        Some((a, core)) => Particle::two_layer(dia, case.velocity_m_s, 3400.0, a, core),
-        None => Particle::uniform(dia, case.velocity_m_s, 3400.0),
+    let particle = match (&case.particle, case.two_layer) {
+        (Some(p), _) => p.clone(),
+        (None, Some((a, core))) => {
+            Particle::two_layer(case.diameter_m, case.velocity_m_s, 3400.0, a, core)
+        }
+        (None, None) => Particle::uniform(case.diameter_m, case.velocity_m_s, 3400.0),
     };
+    let dia = particle.diameter;
     let d = initial_droplet(
         dia,
-        case.velocity_m_s,
+        particle.velocity,
         &|r, z| particle.temperature_at(r.hypot(z)),
         phys.density_kg_m3,
         num,
@@ -79,7 +90,7 @@ fn row(case: &Case, num: &Numerics) -> String {
         Ok(o) if o.stopped_by_sheet => {
             let sh = o.sheet.unwrap();
             format!(
-                ",,,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3}),,,,",
+                ",,,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3}),,,,,",
                 o.steps,
                 o.remeshes,
                 t0.elapsed().as_secs_f64(),
@@ -89,7 +100,7 @@ fn row(case: &Case, num: &Numerics) -> String {
             )
         }
         Ok(o) => format!(
-            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok,{},{},{:.3e},{:.3e}",
+            "{:.5},{:.5},{:.4e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.2},ok,{},{},{:.3e},{:.3e},{:.5}",
             o.xi,
             o.xi_contact,
             o.t_spread_s,
@@ -109,18 +120,33 @@ fn row(case: &Case, num: &Numerics) -> String {
                 .map_or(String::new(), |s| s.heat_only_steps.to_string()),
             o.max_solve_error_estimate,
             o.max_contact_violation,
+            o.xi_bulk,
         ),
         Err(f) => format!(
-            ",,,,,,,,,{:.2},failed: {},,,,",
+            ",,,,,,,,,{:.2},failed: {},,,,,",
             t0.elapsed().as_secs_f64(),
             f.message.replace(',', ";")
         ),
     }
 }
 
+/// The Table IV particle of the 3.5 mm flight path (40 µm, shipped 13,000 K jet, 3.5 mm off the
+/// axis: a molten shell over a mushy core).
+fn flight_particle_3_5_mm() -> Particle {
+    use flight::run::{run_case, Case, Gas};
+    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
+    let case = Case::reference(Gas::Jet {
+        jet,
+        offset_m: 0.0035,
+    });
+    let table = flight::plasma::PlasmaTable::ar_h2();
+    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    Particle::from_profile(&p, None, None, "3.5 mm profile").unwrap()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness|heat-step|coupling) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness|heat-step|coupling|pins) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
@@ -245,6 +271,44 @@ fn main() {
             }
             "case,coupling_iterations"
         }
+        "pins" => {
+            // the cases whose ξ the tests pin (tests/xi_is_pinned_by_self_convergence.rs), to
+            // the end of spreading (the heat-only phase that follows does not move the outline)
+            let n1 = Case {
+                thermal: true,
+                ..reference()
+            };
+            let layered = Case {
+                diameter_m: 40e-6,
+                two_layer: Some((0.36, 2800.0)),
+                ..n1.clone()
+            };
+            let flown = Case {
+                particle: Some(flight_particle_3_5_mm()),
+                ..n1.clone()
+            };
+            for (name, case) in [
+                ("n1-thermal", n1),
+                ("two-layer-0.36", layered),
+                ("flight-3.5mm", flown),
+            ] {
+                for n in [16.0, 20.0, 24.0, 32.0, 48.0] {
+                    for c in [0.2, 0.1] {
+                        runs.push((
+                            format!("{name},{n},{c}"),
+                            case.clone(),
+                            Numerics {
+                                mesh_size_over_d: 1.0 / n,
+                                courant: c,
+                                t_solid_max_s: 0.0,
+                                ..base
+                            },
+                        ));
+                    }
+                }
+            }
+            "case,cells_per_diameter,courant"
+        }
         "penalty" => {
             // κ/μ of the volumetric penalty: too weak loses volume (the remesh-drift guard stops
             // the run), too strong ill-conditions the flow system (the refinement estimate)
@@ -314,9 +378,13 @@ fn main() {
         }
         _ => panic!("{usage}"),
     };
-    // SPLAT_ONLY=SETTINGS runs only the row with these settings (debugging one case)
+    // SPLAT_ONLY=SETTINGS runs only the row with these settings (debugging one case);
+    // SPLAT_PREFIX=P only the rows whose settings start with P (one case of a study)
     if let Ok(only) = std::env::var("SPLAT_ONLY") {
         runs.retain(|(settings, _, _)| *settings == only);
+    }
+    if let Ok(prefix) = std::env::var("SPLAT_PREFIX") {
+        runs.retain(|(settings, _, _)| settings.starts_with(&prefix));
     }
     let mut csv = format!("{settings_header},{HEADER}\n");
     // two runs at a time, rows in the order of `runs`

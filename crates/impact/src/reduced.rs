@@ -227,6 +227,71 @@ mod tests {
         }
     }
 
+    /// Every edge of every stated range, with one particle either side of it (a relative step
+    /// of 1e-6 in the number that crosses it): inside is covered, outside is not. The edges are
+    /// the README's table: Re 100 (madejski, energy-balance, decoupled), We 100
+    /// (energy-balance), Re 300 and 5500 (fit), a 0.3 and 1 (decoupled), Re 1500 (both
+    /// solvers), and full melting for the fully-liquid models.
+    #[test]
+    fn every_range_edge_has_a_covered_case_inside_and_an_uncovered_case_outside() {
+        let (lo, hi) = (1.0 - 1e-6, 1.0 + 1e-6);
+        let liquid = |re: f64, we: f64| regime(re, we, 1.0, 1.0);
+        let partly = |re: f64, a: f64| regime(re, 1e4, a, 0.0);
+        // (model, inside, outside)
+        let edges: [(Model, Regime, Regime); 14] = [
+            (Model::Madejski, liquid(100.0 * hi, 1e4), liquid(100.0, 1e4)),
+            (Model::Madejski, liquid(1e3, 1e4), regime(1e3, 1e4, 1.0, lo)),
+            (
+                Model::EnergyBalance,
+                liquid(100.0 * hi, 1e4),
+                liquid(100.0, 1e4),
+            ),
+            (
+                Model::EnergyBalance,
+                liquid(1e3, 100.0 * hi),
+                liquid(1e3, 100.0),
+            ),
+            (
+                Model::EnergyBalance,
+                liquid(1e3, 1e4),
+                regime(1e3, 1e4, 1.0, lo),
+            ),
+            (Model::Fit, liquid(300.0, 1e4), liquid(300.0 * lo, 1e4)),
+            (Model::Fit, liquid(5500.0, 1e4), liquid(5500.0 * hi, 1e4)),
+            (Model::Fit, liquid(1e3, 1e4), regime(1e3, 1e4, 1.0, lo)),
+            (Model::Decoupled, partly(1e3, 0.3), partly(1e3, 0.3 * lo)),
+            (Model::Decoupled, partly(1e3, lo), partly(1e3, 1.0)),
+            (
+                Model::Decoupled,
+                partly(100.0 * hi, 0.5),
+                partly(100.0, 0.5),
+            ),
+            (
+                Model::FemIsothermal,
+                liquid(1500.0, 1e4),
+                liquid(1500.0 * hi, 1e4),
+            ),
+            (
+                Model::FemIsothermal,
+                liquid(1e3, 1e4),
+                regime(1e3, 1e4, 1.0, lo),
+            ),
+            (
+                Model::FemThermal,
+                partly(1500.0, 0.5),
+                partly(1500.0 * hi, 0.5),
+            ),
+        ];
+        for (m, inside, outside) in edges {
+            assert!(inside.covers(m).0, "{} should cover {inside:?}", m.name());
+            assert!(
+                !outside.covers(m).0,
+                "{} should not cover {outside:?}",
+                m.name()
+            );
+        }
+    }
+
     /// The choice: a loose tolerance takes the cheapest covering model, a tight one the solver;
     /// a partly melted particle never gets a fully-liquid model.
     #[test]

@@ -123,10 +123,11 @@ fn nan_temperature_cuts_the_step_then_stops() {
 /// Penalty too weak (κ/μ = 10 instead of 10⁷): the droplet compresses between remeshes, and the
 /// run stops at the first remesh that would have to restore more than `max_volume_drift` (2 %)
 /// of the volume, naming the penalty, instead of quietly restoring it; the default penalty
-/// drifts by ≤ 3e-4 on the same case.
+/// drifts by < 1e-3 on the same case (measured ≤ 3e-4).
 #[test]
 fn too_weak_a_penalty_stops_at_the_volume_drift() {
     let (phys, num) = base();
+    assert_eq!(num.max_volume_drift, 2e-2, "the guard this test is about");
     let weak = Numerics {
         penalty_factor: 10.0,
         ..num

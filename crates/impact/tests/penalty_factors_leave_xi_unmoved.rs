@@ -1,0 +1,85 @@
+//! # The penalty factors inside their working range leave ξ where it is
+//!
+//! Source: the penalty studies (`cargo run --release -p impact --example convergence --
+//! penalty|contact OUT.csv`, data/studies/impact-penalty.csv, impact-contact.csv; README "Where
+//! the methods fail"). Two penalties enforce constraints approximately:
+//! - the volumetric penalty κ = k μ on the element-mean divergence (incompressibility): too weak
+//!   loses volume, too strong ill-conditions the flow system; over k = 1e3-1e9 the study's ξ lies
+//!   within 0.19 % of the default k = 1e7 (1e3: +0.185 %, 1e9: +0.034 %);
+//! - the contact penalty k_n, a factor times the contact dof's diagonal: too weak misses the
+//!   prescribed wall velocity; too strong changes nothing, since it enters only that diagonal
+//!   (1e12 against the default 1e4: ξ to 6e-5 in the study).
+//!
+//! Case: n = 1 of Table III, isothermal (20 µm, 180 m/s, 3400 K), default numerics otherwise.
+//! Asserted: |ξ(k)/ξ(1e7) − 1| ≤ 0.2 % at k = 1e3 and 1e9 (the README's claim, the study's
+//! largest move rounded up); |ξ(k_n = 1e12)/ξ(1e4) − 1| ≤ 1e-4 (the claim 6e-5 rounded up).
+//! What fails it: a penalty whose effect on ξ grows with its size, e.g. the volumetric penalty
+//! also scaling the velocity mass (breakage tried and listed in the issue's closing note).
+
+use impact::model::Physics;
+use impact::solver::{initial_droplet, run, Numerics};
+
+/// The README's bound on ξ over the volumetric penalty range 1e3-1e9.
+const VOLUMETRIC_BAND: f64 = 2e-3;
+/// The README's bound on ξ for the contact penalty at 1e12 (measured 6e-5).
+const CONTACT_BAND: f64 = 1e-4;
+
+fn xi(num: Numerics) -> f64 {
+    let phys = Physics::default();
+    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
+    run(d, 20e-6, &phys, &num, Some(3400.0), 0)
+        .unwrap_or_else(|f| panic!("{}", f.message))
+        .xi
+}
+
+#[test]
+fn volumetric_penalty_1e3_to_1e9_and_contact_penalty_1e12_keep_xi_of_the_default() {
+    let base = Numerics::default();
+    assert_eq!(
+        (base.penalty_factor, base.contact_factor),
+        (1e7, 1e4),
+        "the defaults this test is written about"
+    );
+    let variants = [
+        ("default", base),
+        (
+            "penalty 1e3",
+            Numerics {
+                penalty_factor: 1e3,
+                ..base
+            },
+        ),
+        (
+            "penalty 1e9",
+            Numerics {
+                penalty_factor: 1e9,
+                ..base
+            },
+        ),
+        (
+            "contact 1e12",
+            Numerics {
+                contact_factor: 1e12,
+                ..base
+            },
+        ),
+    ];
+    let xis: Vec<(&str, f64)> = std::thread::scope(|s| {
+        let handles: Vec<_> = variants
+            .iter()
+            .map(|&(name, num)| s.spawn(move || (name, xi(num))))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let reference = xis[0].1;
+    for &(name, x) in &xis[1..] {
+        let moved = x / reference - 1.0;
+        eprintln!("{name}: ξ = {x:.6} ({moved:+.2e} from the default's {reference:.6})");
+        let band = if name.starts_with("contact") {
+            CONTACT_BAND
+        } else {
+            VOLUMETRIC_BAND
+        };
+        assert!(moved.abs() <= band, "{name}: ξ = {x}, default {reference}");
+    }
+}
