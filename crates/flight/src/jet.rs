@@ -413,4 +413,88 @@ mod tests {
             assert_eq!(*tr.x_m.last().unwrap(), jet.standoff_m);
         }
     }
+
+    /// Source: Stokes drag on a sphere, C_D → 24/Re for Re → 0 (the Re ≪ 1 limit of the
+    /// module's Schiller–Naumann law): in a uniform gas of constant speed u_g the particle
+    /// relaxes as u_g − U(t) = (u_g − U_0) e^{−t/τ}, τ = ρ_p d²/(18 μ) (e.g. Clift, Grace &
+    /// Weber, "Bubbles, Drops and Particles", 1978, ch. 3), here divided by the module's
+    /// Knudsen factor (1 + (2−a)/a · γ/(1+γ) · 4 Kn/Pr)^−0.45 (constant: uniform gas at the
+    /// surface temperature, so the Lee–Pfender property factor is exactly 1). With the
+    /// Schiller–Naumann term, y = (u_g − U)/(u_g − U_0) obeys dy/dt = −(y/τ)(1 + ε y^0.687),
+    /// ε = 0.15 Re_0^0.687, a Bernoulli equation: y = ((1 + ε) e^{0.687 t/τ} − ε)^{−1/0.687},
+    /// which is e^{−t/τ} to within ε/0.687 for all t.
+    /// Setup: the 300 K gas (both cores 1 m long, T_0 = T_a = 300 K) at u_g = 1 m/s, a 10 µm
+    /// zirconia particle (ρ_p = 5550 kg/m³) injected at 0.999 m/s, flown 8.5 mm (~6 τ).
+    /// Hand values (table row at 300 K: ρ = 1.2375 kg/m³, μ = 2.2053e-5 Pa s, Pr = 0.41419):
+    ///   τ_Stokes = 5550 · (1e-5)² / (18 · 2.2053e-5) = 1.398147e-3 s
+    ///   Kn = 7.8054e-3, Knudsen factor 0.969718, τ = 1.441808e-3 s
+    ///   Re_0 = 1.2375 · 1e-3 · 1e-5 / 2.2053e-5 = 5.6115e-4,  ε/0.687 = 1.28e-3
+    /// Tolerances: the acceleration at injection is (u_g − U_0)/τ · (1 + ε) to 1e-12
+    /// (round-off). Along the path (compared up to 5 τ) u_g − U follows the Bernoulli solution
+    /// to 1e-7 m/s: the integrator holds each step's error to 1e-8 (|U| + 1) = 2e-8 m/s, and
+    /// the accumulated error was measured at most 5.3e-8 m/s (near t = τ/2); it follows the
+    /// Stokes exponential to ε/0.687 plus that. A τ off by 1 % is off by 3.7e-6 m/s at t = τ
+    /// and fails both.
+    #[test]
+    fn stokes_drag_relaxes_exponentially_with_tau_rho_d2_over_18_mu() {
+        let jet = Jet {
+            nozzle_temperature_K: 300.0,
+            ambient_temperature_K: 300.0,
+            core_length_m: 1.0,
+            decay_exponent: 1.0,
+            nozzle_radius_m: 0.01,
+            spreading_rate: 0.0,
+            nozzle_velocity_m_s: 1.0,
+            velocity_core_length_m: 1.0,
+            standoff_m: 8.5e-3,
+            injection_velocity_m_s: 0.999,
+            knudsen_correction: true,
+        };
+        jet.validate("stokes jet").unwrap();
+        let table = PlasmaTable::ar_h2();
+        let (d, rho_p) = (10e-6, 5550.0);
+        let gas = table.at(300.0);
+        let (rho, mu) = (gas.density_kg_m3, gas.viscosity_Pa_s);
+        let pr = mu * gas.cp_J_kgK / gas.conductivity_W_mK;
+        let kn = mu * (std::f64::consts::PI / (2.0 * rho * 101_325.0)).sqrt() / d;
+        let knudsen_factor = (1.0 + (2.0 - 0.8) / 0.8 * (1.67 / 2.67) * 4.0 * kn / pr).powf(-0.45);
+        let tau_stokes = rho_p * d * d / (18.0 * mu);
+        assert!(
+            (tau_stokes - 1.398_147e-3).abs() < 1e-6 * tau_stokes,
+            "{tau_stokes}"
+        );
+        let tau = tau_stokes / knudsen_factor;
+        assert!((tau - 1.441_808e-3).abs() < 1e-6 * tau, "{tau}");
+
+        // the drag at injection: Stokes times the Schiller–Naumann factor
+        let du0 = 1.0 - 0.999;
+        let re0 = rho * du0 * d / mu;
+        let eps = 0.15 * re0.powf(0.687);
+        let a0 = jet.acceleration(&table, 0.0, 1.0 - du0, d, rho_p, 300.0);
+        let a0_hand = du0 / tau * (1.0 + eps);
+        assert!((a0 - a0_hand).abs() < 1e-12 * a0_hand, "{a0} vs {a0_hand}");
+
+        // the relaxation along the path
+        let tr = jet.trajectory(&table, d, rho_p, 300.0, 0.0).unwrap();
+        assert!(eps / 0.687 < 1.5e-3, "Re_0 = {re0}: not the Stokes regime");
+        let mut compared = 0;
+        for (&t, &u) in tr.history.t_s.iter().zip(&tr.particle_velocity_m_s) {
+            if t > 5.0 * tau {
+                break;
+            }
+            let lag = 1.0 - u;
+            let bernoulli = du0 * ((1.0 + eps) * (0.687 * t / tau).exp() - eps).powf(-1.0 / 0.687);
+            assert!(
+                (lag - bernoulli).abs() < 1e-7,
+                "t = {t:e} s: u_g − U = {lag:e}, Schiller–Naumann {bernoulli:e}"
+            );
+            let stokes = du0 * (-t / tau).exp();
+            assert!(
+                (lag - stokes).abs() < eps / 0.687 * stokes + 1e-7,
+                "t = {t:e} s: u_g − U = {lag:e}, Stokes {stokes:e}"
+            );
+            compared += 1;
+        }
+        assert!(compared > 3000, "{compared} samples");
+    }
 }

@@ -294,4 +294,108 @@ mod tests {
         let f = heat_transfer_factor(&t, 10000.0, 3000.0, 0.0, 40e-6, false);
         assert!((f - 2.0).abs() < 1e-12);
     }
+
+    /// The film properties at 6500 K: a row of the shipped table (6500 = 300 + 124 · 50 K), so
+    /// `at` returns it without interpolation; (ρ, c_p, μ, k) as printed in the TSV.
+    const FILM_6500_K: (f64, f64, f64, f64) = (4.5699e-02, 8.7664e+02, 1.8823e-04, 5.4027e-01);
+
+    /// Source: the module's Knudsen (temperature-jump) factor,
+    /// f_Kn = 1/(1 + (2−a)/a · 2γ/(1+γ) · 4/Pr · Kn), a = 0.8, γ = 1.67 (module doc, citing
+    /// Chen & Pfender 1983). Note: the form usually quoted from Chen & Pfender, and the
+    /// module's own drag bracket, have γ/(1+γ) where this has 2γ/(1+γ); these tests pin the
+    /// module's documented formula, not the cited one.
+    /// Goal: the continuum limit. f_Kn(0) = 1 exactly, and f_Kn = 1 − c Kn + O(Kn²) with
+    /// c = 1.5 · (3.34/2.67) · 4/0.6 = 12.509363 at Pr = 0.6 (hand).
+    /// Tolerance: 1e-6 relative on the slope at Kn = 1e-8: the neglected c Kn = 1.3e-7 and the
+    /// round-off of 1 − f (1e-16 / 1.3e-7 ≈ 1e-9) both lie below it.
+    #[test]
+    fn knudsen_heat_factor_tends_to_one_in_the_continuum_limit_chen_pfender() {
+        assert_eq!(knudsen_heat_factor(0.0, 0.6), 1.0);
+        let c_hand = 12.509_363_295_880_15;
+        let kn = 1e-8;
+        let slope = (1.0 - knudsen_heat_factor(kn, 0.6)) / kn;
+        assert!((slope - c_hand).abs() < 1e-6 * c_hand, "slope {slope}");
+        // and through the film factor: a 1 cm sphere at rest in the 300 K gas (Kn = 7.81e-6,
+        // Pr = 0.4142, c = 18.12 by hand) keeps Nu = 2 but for c Kn = 1.41e-4
+        let t = PlasmaTable::ar_h2();
+        let with = heat_transfer_factor(&t, 300.0, 300.0, 0.0, 1e-2, true);
+        let reduction = 1.0 - with / 2.0;
+        assert!((1.3e-4..1.5e-4).contains(&reduction), "Nu f_Kn = {with}");
+    }
+
+    /// Source: as above, at the paper's conditions: gas 10 000 K, surface 3000 K (film 6500 K),
+    /// a 20 µm particle, u_rel = 100 m/s.
+    /// Hand computation (documented formulas, film row of the table):
+    ///   λ = μ √(π/(2 ρ p)) = 1.8823e-4 · √(π/(2 · 0.045699 · 101325)) = 3.4669e-6 m
+    ///   Kn = λ/d = 0.173343,  Pr = μ c_p/k = 1.8823e-4 · 876.64/0.54027 = 0.305421
+    ///   f_Kn = 1/(1 + 1.5 · 1.250936 · 4/0.305421 · 0.173343) = 0.1901195
+    /// Goal: the magnitude of the reduction in the transition range Kn ~ 0.1–1: the film factor
+    /// with the correction over the one without is f_Kn.
+    /// Tolerance 1e-12 relative: the same few operations in another order (round-off 1e-15);
+    /// against the hand-rounded 7-digit value, 1e-6.
+    #[test]
+    fn knudsen_heat_factor_at_kn_0_17_chen_pfender() {
+        let t = PlasmaTable::ar_h2();
+        let (rho, cp, mu, k) = FILM_6500_K;
+        let film = t.at(6500.0);
+        assert_eq!(
+            (
+                film.density_kg_m3,
+                film.cp_J_kgK,
+                film.viscosity_Pa_s,
+                film.conductivity_W_mK
+            ),
+            FILM_6500_K
+        );
+        let d = 20e-6;
+        let mfp = mu * (std::f64::consts::PI / (2.0 * rho * 101_325.0)).sqrt();
+        let kn = mfp / d;
+        let pr = mu * cp / k;
+        assert!((0.1..1.0).contains(&kn), "Kn = {kn}");
+        let (a, gamma) = (0.8, 1.67);
+        let f_hand = 1.0 / (1.0 + (2.0 - a) / a * (2.0 * gamma / (1.0 + gamma)) * 4.0 / pr * kn);
+        assert!((f_hand - 0.190_119_5).abs() < 1e-6, "f by hand {f_hand}");
+        assert!((knudsen(&film, d) - kn).abs() < 1e-12 * kn);
+        let ratio = heat_transfer_factor(&t, 10000.0, 3000.0, 100.0, d, true)
+            / heat_transfer_factor(&t, 10000.0, 3000.0, 100.0, d, false);
+        assert!(
+            (ratio - f_hand).abs() < 1e-12 * f_hand,
+            "{ratio} vs {f_hand}"
+        );
+    }
+
+    /// Source: the module's drag law at one state: Schiller–Naumann C_D = 24/Re (1 + 0.15
+    /// Re^0.687) with free-stream Re, times the Lee–Pfender property factor
+    /// (ρ_∞μ_∞/(ρ_sμ_s))^−0.45 and the Knudsen factor (1 + (2−a)/a · γ/(1+γ) · 4 Kn/Pr)^−0.45
+    /// (film properties). State: gas 10 000 K, surface 3000 K, u_rel = 200 m/s, d = 40 µm.
+    /// Hand computation (table rows at 10 000, 3000 and 6500 K):
+    ///   Re = 0.029093 · 200 · 40e-6 / 2.5142e-4 = 0.925718,  24/Re (1 + 0.15 Re^0.687) = 29.61386
+    ///   property (0.029093 · 2.5142e-4 / (0.11915 · 1.0978e-4))^−0.45 = 1.298952
+    ///   Kn = 0.0866717, Pr = 0.305421, (1 + 1.5 · 0.625468 · 4 Kn/Pr)^−0.45 = 0.721588
+    ///   C_D = 27.75732
+    /// Goal: C_D's magnitude with both corrections (the Stokes-limit path test in `jet::tests`
+    /// has them equal to 1 or constant). Tolerance 1e-12 relative against the in-test
+    /// arithmetic (round-off), 1e-6 against the 7-digit hand value.
+    #[test]
+    fn drag_coefficient_schiller_naumann_lee_pfender_at_one_state() {
+        let t = PlasmaTable::ar_h2();
+        let (free, surf) = (t.at(10000.0), t.at(3000.0));
+        let (rho_f, cp_f, mu_f, k_f) = FILM_6500_K;
+        let d = 40e-6;
+        let re = free.density_kg_m3 * 200.0 * d / free.viscosity_Pa_s;
+        let standard = 24.0 / re * (1.0 + 0.15 * re.powf(0.687));
+        let property = ((free.density_kg_m3 * free.viscosity_Pa_s)
+            / (surf.density_kg_m3 * surf.viscosity_Pa_s))
+            .powf(-0.45);
+        let kn = mu_f * (std::f64::consts::PI / (2.0 * rho_f * 101_325.0)).sqrt() / d;
+        let pr = mu_f * cp_f / k_f;
+        let rarefied = (1.0 + 1.5 * (1.67 / 2.67) * 4.0 * kn / pr).powf(-0.45);
+        let cd_hand = standard * property * rarefied;
+        assert!(
+            (cd_hand - 27.757_32).abs() < 1e-6 * 27.757_32,
+            "C_D by hand {cd_hand}"
+        );
+        let cd = drag_coefficient(&t, 10000.0, 3000.0, 200.0, d);
+        assert!((cd - cd_hand).abs() < 1e-12 * cd_hand, "{cd} vs {cd_hand}");
+    }
 }

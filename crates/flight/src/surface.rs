@@ -131,3 +131,124 @@ pub fn evaporation_sink(ts: f64, boiling_k: f64) -> (f64, f64) {
         -EVAPORATION_STIFFNESS_W_M2K * logistic,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    //! Each surface term against its closed form, one term at a time (radiation, evaporation);
+    //! the convective film factor is checked in `plasma::tests`.
+    use super::*;
+    use crate::material::Material;
+    use crate::run::{run_case, Case, FlightModel, Gas};
+
+    /// CODATA 2018 Stefan–Boltzmann constant (W/m²K⁴), typed here independently of `SIGMA_SB`.
+    const SIGMA_CODATA_2018: f64 = 5.670374419e-8;
+
+    /// A surface that only radiates (h = 0, far below boiling), with emissivity `emissivity`.
+    fn radiating_surface(emissivity: f64) -> SurfaceModel {
+        SurfaceModel {
+            history: GasHistory::constant(300.0, Some(0.0), 1e-3),
+            convection: Convection::Coefficient,
+            emissivity,
+            ambient_K: 300.0,
+            boiling_K: 4573.0,
+            diameter_m: 40e-6,
+        }
+    }
+
+    /// Source: Stefan–Boltzmann law for a grey body in black surroundings, q = −ε σ (T_s⁴ − T_a⁴)
+    /// (module doc; Incropera & DeWitt, eq. 1.7), σ = 5.670374419e-8 W/m²K⁴ (CODATA 2018).
+    /// Goal: the radiative flux and its T_s derivative −4εσT_s³ in magnitude, at T_s = 1000 K
+    /// and 3000 K, T_a = 300 K, ε = 0.4 (the paper's zirconia, Table II); and that the surface
+    /// model radiates with the emissivity it is given (0.73 here, not the default 0.4).
+    /// Hand values: 0.4 σ (3000⁴ − 300⁴) = 0.4 σ · 8.09919e13 = 1.83702e6 W/m²;
+    /// 0.4 σ (1000⁴ − 300⁴) = 0.4 σ · 9.919e11 = 2.24978e4 W/m².
+    /// Tolerance 1e-12 relative: the same products in another order, round-off ~1e-15; a σ
+    /// off in its last printed digit (1e-9) fails it.
+    #[test]
+    fn grey_body_radiation_stefan_boltzmann_codata_sigma() {
+        assert_eq!(SIGMA_SB, SIGMA_CODATA_2018);
+        for (ts, by_hand) in [
+            (3000.0f64, 1.837_017_591_624_8e6),
+            (1000.0, 2.249_777_754_482_44e4),
+        ] {
+            let exact = 0.4 * SIGMA_CODATA_2018 * (ts.powi(4) - 300.0f64.powi(4));
+            assert!((exact - by_hand).abs() < 1e-12 * by_hand, "{ts}: {exact}");
+            let (q, dq) = radiative_flux(0.4, ts, 300.0);
+            assert!((q + exact).abs() < 1e-12 * exact, "{ts}: {q} vs −{exact}");
+            let slope = 4.0 * 0.4 * SIGMA_CODATA_2018 * ts.powi(3);
+            assert!((dq + slope).abs() < 1e-12 * slope, "{ts}: {dq} vs −{slope}");
+            // the surface model's radiation term is this law with its own emissivity
+            let f = radiating_surface(0.73).flux(0.0, ts);
+            let exact_073 = 0.73 * SIGMA_CODATA_2018 * (ts.powi(4) - 300.0f64.powi(4));
+            assert!((f.radiation + exact_073).abs() < 1e-12 * exact_073, "{ts}");
+            assert_eq!((f.convection, f.evaporation), (0.0, 0.0));
+        }
+    }
+
+    /// Source: the same grey-body law, integrated over a short cooling: a lumped 40 µm particle
+    /// at 2500 K in gas with h = 0 (radiation only) for 1 µs loses
+    /// Q_rad = −A t ε σ (⟨T⁴⟩ − T_a⁴), ⟨T⁴⟩ ≈ (T_0⁴ + T_1⁴)/2 (it cools by ~0.05 K, so T⁴ is
+    /// linear in t to (ΔT/T)² ~ 1e-9).
+    /// Goal: the run (`run_case`) radiates with the material's emissivity: 0.73 set on the
+    /// material, not the 0.4 of the shipped zirconia nor any other value.
+    /// Tolerance 1e-7 relative: the trapezoid of T⁴ (1e-9) and the Newton residual of the
+    /// stages (1e-9 K on 2500 K); measured 2.7e-9. An emissivity off by 1e-3 absolute
+    /// (1.4e-3 relative) fails it.
+    #[test]
+    fn run_radiates_with_the_material_emissivity_stefan_boltzmann() {
+        let mut case = Case::reference(Gas::History(GasHistory::constant(300.0, Some(0.0), 1e-6)));
+        case.material = Material {
+            emissivity: 0.73,
+            ..Material::zirconia()
+        };
+        case.model = FlightModel::Lumped;
+        case.initial_temperature_K = 2500.0;
+        let table = crate::plasma::PlasmaTable::ar_h2();
+        let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+        let (t0, t1) = (2500.0f64, p.surface_temperature_K);
+        assert!(t1 < t0 && t0 - t1 < 1.0, "cooled to {t1}");
+        let area = std::f64::consts::PI * case.diameter_m.powi(2);
+        let mean_t4 = 0.5 * (t0.powi(4) + t1.powi(4));
+        let expected = -area * 1e-6 * 0.73 * SIGMA_CODATA_2018 * (mean_t4 - 300.0f64.powi(4));
+        let q = p.heat_budget_J.radiation_J;
+        assert!(
+            (q - expected).abs() < 1e-7 * expected.abs(),
+            "radiated {q:e} J, grey body {expected:e} J"
+        );
+        assert_eq!(p.heat_budget_J.convection_J, 0.0);
+    }
+
+    /// Source: the module's evaporation sink, q_evap = −k_v δ ln(1 + e^{(T_s − T_b)/δ}),
+    /// k_v = 1e8 W/m²K, δ = 2 K, with derivative −k_v/(1 + e^{−(T_s − T_b)/δ}); zero below
+    /// T_b − 40 δ. Hand values (T_b = 4573 K):
+    ///   T_s = T_b:          −2e8 ln 2          = −1.3862943611e8 W/m², slope −5e7 W/m²K
+    ///   T_s = T_b + 2 K:    −2e8 ln(1 + e)     = −2.6265233750e8 W/m², slope −1e8 e/(1+e) = −7.3105857863e7
+    ///   T_s = T_b + 100 K:  −2e8 · 50          = −1e10 W/m² (asymptote, e^{−50} below round-off)
+    ///   T_s = T_b − 100 K:  0 (beyond the cutoff)
+    /// Goal: the cap's magnitude: the temperature where the sink balances a plasma flux of
+    /// 1e9 W/m² is T_b + 2 ln(e⁵ − 1) = T_b + 9.98648 K (hand: e⁵ − 1 = 147.41316).
+    /// Tolerance 1e-12 relative: ln and exp to an ulp each; a width or stiffness off by 1e-6
+    /// fails it.
+    #[test]
+    fn evaporation_sink_softplus_cap_at_the_boiling_point() {
+        let tb = 4573.0;
+        let cases = [
+            (0.0, -1.386_294_361_119_890_6e8, -5e7),
+            (2.0, -2.626_523_375_036_445_6e8, -7.310_585_786_300_049e7),
+            (100.0, -1e10, -1e8),
+        ];
+        for (above, q_hand, dq_hand) in cases {
+            let (q, dq) = evaporation_sink(tb + above, tb);
+            assert!((q - q_hand).abs() < 1e-12 * q_hand.abs(), "{above}: {q}");
+            assert!(
+                (dq - dq_hand).abs() < 1e-12 * dq_hand.abs(),
+                "{above}: {dq}"
+            );
+        }
+        assert_eq!(evaporation_sink(tb - 100.0, tb), (0.0, 0.0));
+        let ts_cap = tb + 2.0 * (5.0f64.exp() - 1.0).ln();
+        assert!((ts_cap - tb - 9.986_478_501_101).abs() < 1e-9);
+        let (q, _) = evaporation_sink(ts_cap, tb);
+        assert!((q + 1e9).abs() < 1e-12 * 1e9, "sink at the cap {q}");
+    }
+}

@@ -13,8 +13,9 @@
 //! Case: n = 1 of Table III, isothermal (20 µm, 180 m/s, 3400 K), default numerics otherwise.
 //! Asserted: |ξ(k)/ξ(1e7) − 1| ≤ 0.2 % at k = 1e3 and 1e9 (the README's claim, the study's
 //! largest move rounded up); |ξ(k_n = 1e12)/ξ(1e4) − 1| ≤ 1e-4 (the claim 6e-5 rounded up).
-//! What fails it: a penalty whose effect on ξ grows with its size, e.g. the volumetric penalty
-//! also scaling the velocity mass (breakage tried and listed in the closing note).
+//! What fails it: a penalty whose effect on ξ grows with its size. Breakage tried: the penalty on
+//! the whole in-element divergence (the grad-div term at κ in place of γ = 100 μ: P2 velocities
+//! lock), and the κ = 1e9 run no longer spreads (the test fails).
 
 use impact::model::Physics;
 use impact::solver::{initial_droplet, run, Numerics};
