@@ -12,7 +12,7 @@
 //! to it. A state is never picked twice: a phase with fewer accepted steps than frames gives
 //! fewer frames, and no two frames have the same time.
 
-use crate::solver::Droplet;
+use crate::droplet::Droplet;
 
 /// States held per wanted frame before the spacing doubles: the picked frame is then at most
 /// about half a spacing, 1/(2·KEEP_PER_FRAME) of the frame interval, from its target time.
@@ -167,7 +167,8 @@ pub const SPACING: &str = "at most N frames, evenly spaced in time within each p
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::{initial_droplet, Numerics};
+    use crate::droplet::initial_droplet;
+    use crate::numerics::Numerics;
 
     fn state(t: f64) -> Droplet {
         thread_local! {

@@ -2,9 +2,10 @@
 //! line) and the result line (schema `splat.impact-result/1`) the `impact` binary prints and
 //! the pipeline keeps.
 
+use crate::droplet::{initial_droplet, spreading};
+use crate::record::frame_json;
 use crate::reduced::Model;
 use crate::scene::Settings;
-use crate::solver::{frame_json, initial_droplet, spreading};
 use flight::profile::{Profile, PROFILE_SCHEMA};
 
 /// Schema of a result line.
@@ -335,7 +336,7 @@ pub fn simulate_with_progress(
     let t0 = p.temperature_at(0.0);
     let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
     let elements = drop.mesh.tri.len();
-    let frames_json = |frames: &[crate::solver::Droplet]| {
+    let frames_json = |frames: &[crate::droplet::Droplet]| {
         if settings.frames > 0 {
             serde_json::Value::Array(
                 frames

@@ -6,7 +6,7 @@
 //! (`Settings::validate`) and an error names the key, its flag, the value and the accepted range.
 
 use crate::model::{Physics, Wall};
-use crate::solver::Numerics;
+use crate::numerics::Numerics;
 use flight::error::{MAX_GAS_TEMPERATURE_K, MIN_TEMPERATURE_K};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -269,7 +269,7 @@ impl Settings {
             check("max_steps", n as f64, 1.0, 1e9)?;
         }
         check("frames", self.frames as f64, 0.0, 1e4)?;
-        crate::solver::SheetAction::parse(&self.sheet)
+        crate::numerics::SheetAction::parse(&self.sheet)
             .map_err(|e| format!("field `sheet` (--sheet) = {e}"))?;
         Ok(())
     }
@@ -343,7 +343,7 @@ impl Settings {
         if let Some(n) = self.max_steps {
             num.max_steps = n;
         }
-        num.sheet = crate::solver::SheetAction::parse(&self.sheet).expect("validated");
+        num.sheet = crate::numerics::SheetAction::parse(&self.sheet).expect("validated");
         num
     }
 }

@@ -35,7 +35,8 @@
 //! film cannot be held together by capillarity and breaks up; a detached one is booked as
 //! splashed mass.
 
-use crate::solver::{nodal_masses, Droplet, Sheet};
+use crate::droplet::{nodal_masses, Droplet};
+use crate::sheet::Sheet;
 use serde::Serialize;
 
 /// q of ξ_bulk: the volume fraction the bulk footprint holds. 1 % left out is above the
@@ -163,7 +164,7 @@ pub fn core_shape(d: &Droplet) -> Option<CoreShape> {
 
 /// Mean density: total mass over the droplet's volume.
 fn density_kg_m3(d: &Droplet, m: &[f64]) -> f64 {
-    m.iter().sum::<f64>() / crate::solver::volume(&d.mesh)
+    m.iter().sum::<f64>() / crate::droplet::volume(&d.mesh)
 }
 
 /// The fragmentation flag of a result line.
@@ -189,7 +190,8 @@ pub fn fragmentation(sheet: Option<&Sheet>) -> Fragmentation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::{initial_droplet, Numerics};
+    use crate::droplet::initial_droplet;
+    use crate::numerics::Numerics;
 
     /// ξ_bulk of the resting sphere against its closed form √(1 − (1 − q)^{2/3}) (module doc),
     /// on meshes d/8, d/16, d/32: the error of the P2 outline falls at order ≥ 2.5 over the 4×
@@ -217,7 +219,7 @@ mod tests {
         let num = Numerics::default();
         let d = initial_droplet(d_m, 100.0, &|_, _| 3000.0, rho, &num).unwrap();
         assert!((bulk_spreading(&d, d_m, q) / exact - 1.0).abs() < 1e-5);
-        let whole = crate::solver::volume(&d.mesh);
+        let whole = crate::droplet::volume(&d.mesh);
         for f in [1.0, 1.5] {
             let v = volume_within_radius_m3(&d, f * 0.5 * d_m);
             assert!((v / whole - 1.0).abs() < 1e-6, "{f}: {v} {whole}");

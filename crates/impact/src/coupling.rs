@@ -1,0 +1,255 @@
+//! Heat on the moving droplet and its coupling to the flow (eq. (33)): the heat faces (substrate
+//! sink or conducting substrate, radiation), one heat step on the new geometry, the staggered
+//! flow–heat step (the mechanics repeated with the new viscosities when they moved by more than
+//! 5 %), the deposit into a conducting substrate, and the heat-only phase after spreading with
+//! the solidification times.
+
+use crate::budget::HeatBudget;
+use crate::droplet::{
+    element_viscosity, mean_surface_temperature_K, nodal_masses, solid_fraction, Droplet,
+};
+use crate::frames::Frames;
+use crate::heat::{self, Face};
+use crate::linsys::CholeskySolver;
+use crate::mesh::Side;
+use crate::model::Physics;
+use crate::momentum::{step, StepEnergy};
+use crate::numerics::Numerics;
+use serde::Serialize;
+
+/// Thermal condition of each boundary edge: the substrate (both end nodes in contact) is the
+/// heat sink α_c (T − T_∞), the free surface radiates to the gas, the axis is insulated.
+pub fn thermal_faces(d: &Droplet, phys: &Physics) -> Vec<Face> {
+    d.mesh
+        .boundary
+        .iter()
+        .map(|(e, side)| match side {
+            Side::Axis => Face::Insulated,
+            Side::Surface if d.in_contact[e[0]] && d.in_contact[e[2]] => Face::Convective {
+                alpha_W_m2K: phys.alpha_c_W_m2K,
+                ambient_K: d
+                    .substrate
+                    .as_ref()
+                    .map_or(phys.substrate_temperature_K, |s| {
+                        s.surface_temperature_K(d.mesh.x[e[1]][0])
+                    }),
+            },
+            Side::Surface => Face::Radiative {
+                emissivity: phys.thermal.emissivity,
+                gas_K: phys.gas_temperature_K,
+            },
+        })
+        .collect()
+}
+
+/// Heat over a step from `old` to `new` (same nodes; conduction on the new geometry, the
+/// dissipation `source_W` as source): sets `new.temperature`.
+pub(crate) fn heat_step(
+    old: &Droplet,
+    new: &mut Droplet,
+    tau: f64,
+    phys: &Physics,
+    source_W: &[f64],
+    solver: &mut CholeskySolver,
+) -> Result<heat::StepHeat, String> {
+    let material = phys.material();
+    let state = heat::Thermal::from_temperatures(&material, &old.temperature);
+    let faces = thermal_faces(new, phys);
+    let (next, report) = heat::step(
+        &new.mesh,
+        &nodal_masses(new),
+        &state,
+        tau,
+        &material,
+        &faces,
+        source_W,
+        &heat::HeatNumerics::default(),
+        solver,
+        new.topology,
+    )?;
+    new.temperature = next.temperatures(&material);
+    // the time each molten node crosses the solidus, linear within the step
+    let ts = phys.solidus_K;
+    for i in 0..new.temperature.len() {
+        let (a, b) = (old.temperature[i], new.temperature[i]);
+        if !new.unmelted[i] && new.solidified_s[i].is_nan() && a >= ts && b < ts {
+            new.solidified_s[i] = old.t + tau * (a - ts) / (a - b);
+        }
+    }
+    Ok(report)
+}
+
+/// After an accepted step of `tau` (s) that ended in `d`: the heat each contact face sent
+/// over the step, α_c (T − T_s)·dS·τ at the step's final temperatures and the substrate state
+/// the step saw (the same flux the heat step booked), goes into the substrate's rings under
+/// the face's quadrature points, and the substrate advances. Nothing for the heat sink.
+pub(crate) fn conduct_into_substrate(d: &mut Droplet, phys: &Physics, tau: f64) {
+    let Some(substrate) = d.substrate.as_ref() else {
+        return;
+    };
+    let faces = thermal_faces(d, phys);
+    let mut deposits = vec![];
+    for ((e, _), face) in d.mesh.boundary.iter().zip(&faces) {
+        if let heat::Face::Convective {
+            alpha_W_m2K,
+            ambient_K,
+        } = *face
+        {
+            let x = [d.mesh.x[e[0]], d.mesh.x[e[1]], d.mesh.x[e[2]]];
+            for q in crate::surface::edge_quadrature(&x) {
+                let t: f64 = (0..3).map(|a| q.n[a] * d.temperature[e[a]]).sum();
+                deposits.push((q.r, alpha_W_m2K * (t - ambient_K) * q.ds * tau));
+            }
+        }
+    }
+    let mut next = (**substrate).clone();
+    next.advance(tau, &deposits);
+    d.substrate = Some(std::sync::Arc::new(next));
+}
+
+/// Solidification of a thermal run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Solidification {
+    /// Volume fraction below the solidus at impact.
+    pub initial_solid_fraction: f64,
+    /// First time the solid fraction grew by 10⁻³ of the volume (the mass-based t_ss).
+    pub t_solid_start_s: Option<f64>,
+    /// First time a node molten at impact fell below the solidus: the paper's t_ss, "the
+    /// instant of first appearance of solidification" (Table III).
+    pub t_first_node_solid_s: Option<f64>,
+    /// Time at which the whole splat is below the solidus (t_es).
+    pub t_solid_end_s: Option<f64>,
+    /// Steps of the heat-only phase after the end of spreading.
+    pub heat_only_steps: usize,
+    /// Why the splat was not followed to complete solidification (`t_solid_max_s` reached).
+    pub unfinished: Option<String>,
+    /// Area-weighted mean temperature of the free surface, [t (s), T (K)] after each step (the
+    /// paper's Fig. 11).
+    pub surface_temperature_history: Vec<[f64; 2]>,
+}
+
+/// One step of the coupled problem (eq. (33)), staggered: the mechanics with the viscosity of
+/// the current temperatures, then heat on the new geometry with the step's dissipation as
+/// source; when the temperatures moved the element viscosities by more than 5 %, the mechanics
+/// is repeated with the viscosity of the new temperatures, up to `coupling_iterations` passes.
+/// Isothermal runs do the mechanics only.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+pub(crate) fn coupled_step(
+    d: &Droplet,
+    diameter: f64,
+    tau: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    solver: &mut CholeskySolver,
+    heat_solver: &mut CholeskySolver,
+) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {
+    let mut mu = element_viscosity(d, phys, isothermal);
+    let mut pass = 0;
+    loop {
+        let (mut nd, e) = step(d, diameter, tau, phys, num, &mu, solver)?;
+        if isothermal.is_some() {
+            return Ok((nd, e, None));
+        }
+        let h = heat_step(d, &mut nd, tau, phys, &e.dissipation_W, heat_solver)?;
+        pass += 1;
+        let probe = Droplet {
+            temperature: nd.temperature.clone(),
+            ..d.clone()
+        };
+        let mu_new = element_viscosity(&probe, phys, None);
+        let moved = mu
+            .iter()
+            .zip(&mu_new)
+            .any(|(a, b)| (b / a - 1.0).abs() > 0.05);
+        if !moved || pass >= num.coupling_iterations {
+            conduct_into_substrate(&mut nd, phys, tau);
+            return Ok((nd, e, Some(h)));
+        }
+        mu = mu_new;
+    }
+}
+
+/// After spreading: the mechanics frozen (mesh fixed), heat alone until the whole splat is
+/// below the solidus or `t_solid_max_s` is reached (then `t_solid_end_s` stays unknown: the
+/// spreading result stands). The step starts at `tau_s` and follows the largest nodal change
+/// ΔT: ×(`heat_dT_K`/ΔT) within [0.5, 1.5] per step, at most `heat_dt_max_s`.
+pub(crate) fn solidify(
+    d: &mut Droplet,
+    phys: &Physics,
+    num: &Numerics,
+    tau_s: f64,
+    solver: &mut CholeskySolver,
+    budget: &mut HeatBudget,
+    out: &mut Solidification,
+    frames: &mut Frames,
+    progress: &dyn Fn(f64, f64),
+) -> Result<(), String> {
+    let zero = vec![0.0; d.mesh.x.len()];
+    let hottest = |d: &Droplet| d.temperature.iter().copied().fold(f64::MIN, f64::max);
+    let start_max_K = hottest(d);
+    let way_K = (start_max_K - phys.solidus_K).max(1e-9);
+    let mut tau = tau_s.max(1e-12);
+    d.v.iter_mut().for_each(|v| *v = [0.0, 0.0]);
+    loop {
+        let max_t = hottest(d);
+        progress(d.t, ((start_max_K - max_t) / way_K).clamp(0.0, 1.0));
+        if max_t < phys.solidus_K {
+            out.t_solid_end_s = Some(d.t);
+            return Ok(());
+        }
+        if d.t > num.t_solid_max_s {
+            out.unfinished = Some(format!(
+                "solidification not complete at {:.2e} s (t_solid_max_s; hottest node {max_t:.0} K)",
+                num.t_solid_max_s
+            ));
+            return Ok(());
+        }
+        let mut nd = d.clone();
+        nd.t = d.t + tau;
+        match heat_step(d, &mut nd, tau, phys, &zero, solver) {
+            Ok(h) => {
+                conduct_into_substrate(&mut nd, phys, tau);
+                out.surface_temperature_history
+                    .push([nd.t, mean_surface_temperature_K(&nd)]);
+                budget.to_substrate_J += h.convected_J;
+                budget.radiated_J += h.radiated_J;
+                let change = d
+                    .temperature
+                    .iter()
+                    .zip(&nd.temperature)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                *d = nd;
+                frames.offer(d);
+                out.heat_only_steps += 1;
+                if out.t_solid_start_s.is_none()
+                    && solid_fraction(d, phys) > out.initial_solid_fraction + 1e-3
+                {
+                    out.t_solid_start_s = Some(d.t);
+                }
+                if out.t_first_node_solid_s.is_none() {
+                    out.t_first_node_solid_s = first_node_solidified_s(d);
+                }
+                tau = (tau * (num.heat_dT_K / change.max(1e-9)).clamp(0.5, 1.5))
+                    .min(num.heat_dt_max_s);
+            }
+            Err(m) => {
+                tau *= 0.5;
+                if tau < num.dt_min_s {
+                    return Err(format!("heat-only phase: {m}"));
+                }
+            }
+        }
+    }
+}
+
+/// The earliest solidification time of the droplet's nodes (None while none has solidified):
+/// checked after every step, so the first crossing is caught before a remesh can drop its node.
+pub(crate) fn first_node_solidified_s(d: &Droplet) -> Option<f64> {
+    d.solidified_s
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite())
+        .reduce(f64::min)
+}

@@ -1,0 +1,318 @@
+//! The impact: time integration, contact with friction, remeshing and the energy budget.
+//!
+//! Implicit step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1: backward Euler on the
+//! velocity, positions updated with the new velocity), assembled on the geometry of the start
+//! of the step (the iteration of eq. (18)-(19) with the gradient (19) reduces to one linear solve
+//! per contact/friction iterate because the penalty viscous operator is linear in v):
+//!
+//! ```text
+//! (M/τ + D̄(μ) + τ S_σ + K) V^{n+1} = M V^n/τ + F_σ(X^n) + K V_target      X^{n+1} = X^n + τ V^{n+1}
+//! ```
+//!
+//! with M the consistent mass of the mesh's reference configuration (Lagrangian: mass moves with
+//! the nodes; evaluating it on the deformed geometry made the near-axis nodes unstable), D̄ the
+//! viscous + penalty + grad-div matrix (`flow`), S_σ, F_σ the semi-implicit surface tension (`surface`) and
+//! K the diagonal contact hypermatrix of eq. (23):
+//! - normal penalty (eq. (20)) `F_n = −k_n (v_z − v_target)` on nodes in contact, v_target = 0
+//!   on the substrate; a node joins when its new position would come within
+//!   `contact_gap_over_d`·d of z = 0 (no air film is modelled; at remeshing, gas pockets under
+//!   the lamella lower than `pocket_height_over_d`·d are closed likewise), keeps at most its approach
+//!   speed (`landing_velocity`) and is placed on z = 0; k_n is `contact_factor` times the
+//!   node's diagonal of the rest of the matrix (tied to the local stiffness, NUMERICS.md);
+//! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
+//!   k_max)`, k_max = `sticking_factor` k_n, with F_n and v_r of the previous iterate of the same
+//!   step (of the previous step at the first); `max_contact_iterations` solves per step cover the
+//!   growth of the contact set and this fixed point. The default wall is no-slip (`Wall`:
+//!   k_t = k_max, no iteration needed).
+
+use crate::droplet::{element_viscosity, local, quad_form, Droplet};
+use crate::flow::{
+    divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
+};
+use crate::linsys::{Assembler, CholeskySolver, DofMap};
+use crate::mesh::Side;
+use crate::model::{Physics, Wall};
+use crate::numerics::Numerics;
+use crate::surface::{surface_tension_load, surface_tension_matrix};
+
+/// Per-step energy terms.
+#[derive(Default)]
+pub(crate) struct StepEnergy {
+    pub(crate) dissipated: f64,
+    pub(crate) friction: f64,
+    pub(crate) contact: f64,
+    pub(crate) numerical: f64,
+    /// Viscous dissipation power shared to the nodes (W), the heat source Φ_i.
+    pub(crate) dissipation_W: Vec<f64>,
+    /// Forward-error estimate of the flow solves (‖δ‖∞/‖v‖∞ of one refinement).
+    pub(crate) solve_error: f64,
+    /// Largest miss of a contact node's prescribed normal velocity over the step,
+    /// τ |v_z − v_target|, relative to the smallest edge of the mesh.
+    pub(crate) contact_violation: f64,
+}
+
+/// One backward-Euler step of size τ; returns the new droplet or why it failed.
+pub(crate) fn step(
+    d: &Droplet,
+    diameter: f64,
+    tau: f64,
+    phys: &Physics,
+    num: &Numerics,
+    mu: &[f64],
+    solver: &mut CholeskySolver,
+) -> Result<(Droplet, StepEnergy), String> {
+    let mesh = &d.mesh;
+    let x = &mesh.x;
+    solver.refine = true;
+    solver.forward_error_estimate = 0.0;
+    if let Some(k) = mu.iter().position(|m| !(m.is_finite() && *m > 0.0)) {
+        let c = mesh.tri[k].map(|i| x[i]);
+        return Err(format!(
+            "viscosity {:e} Pa s (not finite and positive) in the element at r = {:.3e} m, z = {:.3e} m",
+            mu[k],
+            (c[0][0] + c[1][0] + c[2][0]) / 3.0,
+            (c[0][1] + c[1][1] + c[2][1]) / 3.0
+        ));
+    }
+    let on_axis = mesh.axis_nodes();
+    let map = DofMap::new(x.len(), |i, c| {
+        if on_axis[i] && c == 0 {
+            Some(0.0)
+        } else {
+            None
+        }
+    });
+    let mut base = Assembler::new(&map, mesh.tri.len() * 78 + 64);
+    let mut diag = vec![0.0; map.n];
+    let mut element_ops = Vec::with_capacity(mesh.tri.len());
+    for (k, t) in mesh.tri.iter().enumerate() {
+        let qp = crate::fem::quadrature(&element_nodes(x, t))
+            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let m = d.mass[k];
+        let kv = viscous_matrix(&qp, mu[k]); // (1) viscous
+        let mut kp = penalty_divergence(&qp, num.penalty_factor * mu[k]); // (2) penalty
+        if num.grad_div_factor > 0.0 {
+            let kg = divergence_fluctuation(&qp, num.grad_div_factor * mu[k]);
+            for i in 0..12 {
+                for j in 0..12 {
+                    kp[i][j] += kg[i][j];
+                }
+            }
+        }
+        let vn = local(&d.v, t);
+        let mut ke = [[0.0; 12]; 12];
+        let mut fe = [0.0; 12];
+        for i in 0..12 {
+            for j in 0..12 {
+                ke[i][j] = m[i][j] / tau + kv[i][j] + kp[i][j]; // (3) inertia
+                fe[i] += m[i][j] / tau * vn[j];
+            }
+        }
+        for a in 0..12 {
+            if let Some(i) = map.index[t[a / 2]][a % 2] {
+                diag[i] += ke[a][a];
+            }
+        }
+        base.add_element(t, &ke, &fe);
+        element_ops.push((m, kv, kp));
+    }
+    // (4) surface tension on the free surface, semi-implicit; edges lying on the substrate
+    // enter with zero entries so that the assembly pattern stays that of the mesh topology
+    for (e, side) in &mesh.boundary {
+        if *side != Side::Surface {
+            continue;
+        }
+        let sigma = if d.in_contact[e[0]] && d.in_contact[e[2]] {
+            0.0
+        } else {
+            phys.surface_tension_N_m
+        };
+        let xe = [x[e[0]], x[e[1]], x[e[2]]];
+        let f = surface_tension_load(&xe, sigma);
+        let ks = surface_tension_matrix(&xe, sigma, tau);
+        for a in 0..3 {
+            for c in 0..2 {
+                let Some(i) = map.index[e[a]][c] else {
+                    continue;
+                };
+                base.rhs[i] += f[a][c];
+                for b in 0..3 {
+                    for c2 in 0..2 {
+                        let kv = ks[2 * a + c][2 * b + c2];
+                        match map.index[e[b]][c2] {
+                            Some(j) if j <= i => {
+                                base.triplets.push(faer::sparse::Triplet::new(i, j, kv))
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                diag[i] += ks[2 * a + c][2 * a + c];
+            }
+        }
+    }
+    // (5) contact and friction, iterated on the contact set
+    let mut contact = d.in_contact.clone();
+    let mut v;
+    let mut k_n = vec![0.0; x.len()];
+    let mut k_t = vec![0.0; x.len()];
+    let mut iterations = 0;
+    let mut iterate: Option<Vec<[f64; 2]>> = None;
+    // the contact set of the last solve (nodes added after it are captured within the gap)
+    let mut constrained = contact.clone();
+    loop {
+        iterations += 1;
+        let mut asm = Assembler {
+            map: &map,
+            triplets: base.triplets.clone(),
+            rhs: base.rhs.clone(),
+        };
+        for i in 0..x.len() {
+            if !contact[i] {
+                // zero entries keep the assembly pattern fixed while the contact set grows
+                asm.add_diagonal(i, 1, 0.0);
+                asm.add_diagonal(i, 0, 0.0);
+                continue;
+            }
+            let iz = map.index[i][1].unwrap();
+            k_n[i] = num.contact_factor * diag[iz];
+            let target = landing_velocity(x[i][1], d.v[i][1], tau);
+            asm.add_diagonal(i, 1, k_n[i]); // eq. (20)
+            asm.add_load(i, 1, k_n[i] * target);
+            if let Some(ir) = map.index[i][0] {
+                // F_n and v_t of the previous iterate (of the previous step at the first)
+                let (fn_i, vt) = match &iterate {
+                    Some(vi) => (k_n[i] * (target - vi[i][1]), vi[i][0].abs().max(1e-6)),
+                    None => (d.contact_force[i], d.v[i][0].abs().max(1e-6)),
+                };
+                let kmax = num.sticking_factor * num.contact_factor * diag[ir];
+                k_t[i] = match phys.wall {
+                    Wall::NoSlip => kmax, // the sticking limit of eq. (22)
+                    Wall::Coulomb { friction } => (friction * fn_i.abs() / vt).min(kmax), // eq. (21)-(22)
+                };
+                asm.add_diagonal(i, 0, k_t[i]);
+            }
+        }
+        let sol = solver.solve(&asm, d.topology).map_err(|e| e.0)?;
+        v = map.expand(&sol);
+        constrained.clone_from(&contact);
+        let mut added = false;
+        for i in 0..x.len() {
+            if !contact[i] && x[i][1] + tau * v[i][1] < num.contact_gap_over_d * diameter {
+                contact[i] = true;
+                added = true;
+            }
+        }
+        // iterate the regularised friction on the current normal forces until k_t settles
+        let friction_settled = matches!(phys.wall, Wall::NoSlip | Wall::Coulomb { friction: 0.0 })
+            || iterate.as_ref().is_some_and(|vi: &Vec<[f64; 2]>| {
+                (0..x.len())
+                    .filter(|&i| contact[i])
+                    .all(|i| (v[i][0] - vi[i][0]).abs() <= 1e-2 * v[i][0].abs().max(1e-2))
+            });
+        iterate = Some(v.clone());
+        if (!added && friction_settled) || iterations >= num.max_contact_iterations {
+            break;
+        }
+    }
+    let mut new = d.clone();
+    let mut energy = StepEnergy {
+        dissipation_W: vec![0.0; x.len()],
+        ..StepEnergy::default()
+    };
+    energy.solve_error = solver.forward_error_estimate;
+    let h_min = mesh.min_edge();
+    for i in 0..x.len() {
+        new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
+        new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
+        if contact[i] {
+            let target = landing_velocity(x[i][1], d.v[i][1], tau);
+            if constrained[i] {
+                energy.contact_violation = energy
+                    .contact_violation
+                    .max(tau * (v[i][1] - target).abs() / h_min);
+            }
+            new.contact_force[i] = -k_n[i] * (v[i][1] - target);
+            // work of the contact force over the step, −τ F_n v_z: it includes the landing of the
+            // node onto z = 0 (target ≠ 0), the inelastic loss of its normal momentum
+            energy.contact += tau * k_n[i] * (v[i][1] - target) * v[i][1];
+            energy.friction += tau * k_t[i] * v[i][0].powi(2);
+            new.mesh.x[i][1] = 0.0;
+        } else {
+            new.contact_force[i] = 0.0;
+        }
+        if on_axis[i] {
+            new.mesh.x[i][0] = 0.0;
+        }
+    }
+    for (k, t) in mesh.tri.iter().enumerate() {
+        let (m, kv, kp) = &element_ops[k];
+        let (a, b) = (local(&v, t), local(&d.v, t));
+        let mut dv = [0.0; 12];
+        for i in 0..12 {
+            dv[i] = a[i] - b[i];
+        }
+        let power = quad_form(kv, &a, &a) + quad_form(kp, &a, &a);
+        energy.dissipated += tau * power;
+        energy.numerical += 0.5 * quad_form(m, &dv, &dv);
+        // shared as the lumped capacity is (diagonal of the element mass)
+        let diag: [f64; 6] = std::array::from_fn(|n| m[2 * n][2 * n]);
+        let total: f64 = diag.iter().sum();
+        for n in 0..6 {
+            energy.dissipation_W[t[n]] += power * diag[n] / total;
+        }
+    }
+    new.v = v;
+    new.in_contact = contact;
+    new.t = d.t + tau;
+    // the new geometry must be valid
+    for t in &new.mesh.tri {
+        crate::fem::quadrature(&element_nodes(&new.mesh.x, t))
+            .map_err(|q| format!("element inverted at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+    }
+    Ok((new, energy))
+}
+
+/// Normal velocity a node in contact is held to: 0 on the substrate; a node captured within the
+/// gap above it keeps at most its own approach speed, `max(−z/τ, min(v_z, 0))`, and is placed on
+/// z = 0 at the end of the step. (Landing it within the step, −z/τ, pulled nodes down at
+/// hundreds of m/s when τ was small: the contact force then did positive work of ~8 % of the
+/// initial kinetic energy over an impact, lost again as numerical dissipation.)
+pub(crate) fn landing_velocity(z_m: f64, v_z_m_s: f64, tau_s: f64) -> f64 {
+    (-z_m / tau_s).max(v_z_m_s.min(0.0))
+}
+
+/// Advances `steps` fixed steps of size `tau` without remeshing or a stop criterion (for
+/// verification of the step itself).
+pub fn advance(
+    mut d: Droplet,
+    diameter: f64,
+    phys: &Physics,
+    num: &Numerics,
+    isothermal: Option<f64>,
+    tau: f64,
+    steps: usize,
+) -> Result<Droplet, String> {
+    let mut solver = CholeskySolver::default();
+    for _ in 0..steps {
+        let mu = element_viscosity(&d, phys, isothermal);
+        d = step(&d, diameter, tau, phys, num, &mu, &mut solver)?.0;
+    }
+    Ok(d)
+}
+
+/// Element pressures (Pa) of the droplet for a given viscosity field.
+pub fn pressures(d: &Droplet, mu: &[f64], num: &Numerics) -> Vec<f64> {
+    d.mesh
+        .tri
+        .iter()
+        .enumerate()
+        .map(|(k, t)| {
+            let qp = crate::fem::quadrature(&element_nodes(&d.mesh.x, t)).expect("valid mesh");
+            let ve = [
+                d.v[t[0]], d.v[t[1]], d.v[t[2]], d.v[t[3]], d.v[t[4]], d.v[t[5]],
+            ];
+            element_pressure(&qp, num.penalty_factor * mu[k], &ve)
+        })
+        .collect()
+}

@@ -1,0 +1,150 @@
+//! Numerical parameters of the impact solver: every setting, its default and the study that
+//! chose it (data/studies/README.md; `cargo run --release -p impact --example convergence`).
+//! A leaf: it depends on nothing else in the crate.
+
+use serde::{Deserialize, Serialize};
+
+/// Numerical parameters (chosen by the convergence study; defaults are its choice).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Element size of the initial sphere as a fraction of the diameter.
+    pub mesh_size_over_d: f64,
+    /// Smallest element size (fraction of d) the remesher may use across the thin splat.
+    pub min_size_over_d: f64,
+    /// Elements across the splat thickness the remesher aims for.
+    pub elements_across: f64,
+    /// κ/μ of the volumetric penalty.
+    pub penalty_factor: f64,
+    /// γ/μ of the grad-div stabilisation of the divergence inside each element.
+    pub grad_div_factor: f64,
+    /// k_n relative to the node's diagonal stiffness.
+    pub contact_factor: f64,
+    /// A node closer to the substrate than this (fraction of d) at the end of a step joins
+    /// the contact set (no air film is modelled).
+    pub contact_gap_over_d: f64,
+    /// Gas pockets under the splat (the lamella's underside between two contact regions)
+    /// lower than this (fraction of d) are closed at remeshing (no gas film is modelled).
+    pub pocket_height_over_d: f64,
+    /// k_max relative to k_n.
+    pub sticking_factor: f64,
+    /// C of τ = C h_min / |v|_max.
+    pub courant: f64,
+    pub dt_max_s: f64,
+    pub dt_min_s: f64,
+    /// Stop when the kinetic energy is below this fraction of the initial one.
+    pub kinetic_stop: f64,
+    /// Remesh when the minimum angle falls below this (degrees).
+    pub remesh_angle_deg: f64,
+    /// Remesh also when a boundary edge's midside node lies farther than this many chords from
+    /// the chord's midpoint (`Mesh::max_boundary_bulge`): at the contact line of a stiff,
+    /// mushy particle the midside node runs along the substrate with no vertex angle falling.
+    /// Off (`None`) by default: `scripts/impact_remesh_bulge.py` (data/studies/
+    /// impact-remesh-bulge.csv) found that 3-5 change no run, stiff or fluid, and that 2 lets
+    /// the Krieger–Dougherty 7 mm runs finish but changes n = 6 (+0.02 %) and stops n = 10
+    /// (Re 5300: an inverted element); the fluid runs' largest bulge is 1.0-3.5.
+    pub remesh_bulge: Option<f64>,
+    pub max_steps: usize,
+    /// Give up after this physical time (s).
+    pub t_max_s: f64,
+    /// Solves per step for the contact set and the friction iteration (at least 1).
+    pub max_contact_iterations: usize,
+    /// Stop when the step stays below this fraction of the first step …
+    pub stall_fraction: f64,
+    /// … for more than this many consecutive steps.
+    pub stall_steps: usize,
+    /// Regenerate the mesh whenever a vertex touches down (besides the angle criterion).
+    pub remesh_on_touchdown: bool,
+    /// Carry fields by L² projection (true) or nodal interpolation (false) when remeshing.
+    pub transfer_by_projection: bool,
+    /// Largest volume drift between two remeshes (relative) the run accepts: beyond it the
+    /// volumetric penalty is too weak for the flow and the run stops instead of restoring the
+    /// volume by hand. The default runs drift by ≤ 3e-4 (Table III n = 1); 2e-2 leaves ×60.
+    pub max_volume_drift: f64,
+    /// Largest forward-error estimate of a flow solve (one step of iterative refinement) the
+    /// run accepts; beyond it the run stops, naming the penalty and contact factors.
+    pub max_solve_error: f64,
+    /// Largest miss of the contact condition, τ |v_z − v_target| over the smallest edge, the
+    /// run accepts; beyond it the run stops, naming the contact penalty factor.
+    pub max_contact_violation: f64,
+    /// What a lamella sheet (`detect_sheet`) does to the run.
+    pub sheet: SheetAction,
+    /// Passes of the staggered mechanics–heat iteration per step (1: viscosity lagged).
+    pub coupling_iterations: usize,
+    /// Largest step of the heat-only phase after spreading (s) …
+    pub heat_dt_max_s: f64,
+    /// … whose step follows this largest nodal temperature change per step (K).
+    pub heat_dT_K: f64,
+    /// Give up solidifying after this physical time (s).
+    pub t_solid_max_s: f64,
+    /// Log steps and rejections on stderr.
+    pub trace: bool,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            mesh_size_over_d: 1.0 / 24.0,
+            min_size_over_d: 1.0 / 400.0,
+            elements_across: 4.0,
+            penalty_factor: 1e7,
+            grad_div_factor: 100.0,
+            contact_factor: 1e4,
+            contact_gap_over_d: 2e-4,
+            pocket_height_over_d: 1.0 / 100.0,
+            sticking_factor: 1.0,
+            courant: 0.2,
+            dt_max_s: 5e-9,
+            dt_min_s: 1e-14,
+            kinetic_stop: 1e-4,
+            remesh_angle_deg: 15.0,
+            remesh_bulge: None,
+            max_steps: 200_000,
+            t_max_s: 20e-6,
+            max_contact_iterations: 2,
+            stall_fraction: 1e-3,
+            stall_steps: 200,
+            remesh_on_touchdown: true,
+            transfer_by_projection: true,
+            max_volume_drift: 2e-2,
+            max_solve_error: 1e-6,
+            max_contact_violation: 1e-3,
+            sheet: SheetAction::Detach,
+            coupling_iterations: 2,
+            heat_dt_max_s: 1e-6,
+            heat_dT_K: 10.0,
+            t_solid_max_s: 1e-3,
+            trace: false,
+        }
+    }
+}
+
+/// What the run does when a lamella sheet forms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SheetAction {
+    /// End the run at the first sheet (attached or free): spreading has not ended, no ξ.
+    Stop,
+    /// Cut every free sheet (both faces free surface) off at its root as splashed mass
+    /// (`remesh::detach_sheet`), report it, and go on to the end of spreading; a sheet lying
+    /// on a slipping (Coulomb) wall ends the run as with `Stop`.
+    Detach,
+    /// Report the first sheet and follow it (until the numerics give up).
+    Continue,
+}
+
+impl SheetAction {
+    pub fn parse(s: &str) -> Result<SheetAction, String> {
+        match s {
+            "stop" => Ok(SheetAction::Stop),
+            "detach" => Ok(SheetAction::Detach),
+            "continue" => Ok(SheetAction::Continue),
+            _ => Err(format!("`{s}`: accepted stop, detach or continue")),
+        }
+    }
+}
+
+/// A run that spends more than a tenth of its steps on meshes with elements flatter than this
+/// (degrees) is reported as too laxly remeshed (at the default 15° the Table III runs' smallest
+/// angle is 8.5-13°, n = 10 4.9° for a step; `min_angle_deg` in `impact-table3-thermal.csv`).
+pub const LAX_REMESH_ANGLE_DEG: f64 = 5.0;

@@ -1,0 +1,294 @@
+//! When and how the droplet is remeshed: the size field (elements across the local splat
+//! thickness), regeneration from the boundary with the fields carried over (`remesh`), the
+//! unmelted-core marker kept by mass, and the remesh ledger (volume restored, kinetic energy and
+//! enthalpy changed by the transfers, sheets and outline loops cut).
+
+use crate::droplet::{
+    droplet_enthalpy, kinetic_energy, local, mass_with_density, nodal_masses, quad_form,
+    surface_energy, volume, Droplet,
+};
+use crate::flow::element_nodes;
+use crate::mesh::Side;
+use crate::model::Physics;
+use crate::numerics::Numerics;
+use crate::remesh;
+use crate::sheet::Splash;
+
+/// Element size of the remesher: the initial size, shrunk so that `elements_across` fit
+/// across the splat height.
+pub(crate) fn target_size(d: &Droplet, diameter: f64, num: &Numerics) -> f64 {
+    let height = d.mesh.x.iter().map(|p| p[1]).fold(0.0, f64::max);
+    (num.mesh_size_over_d * diameter)
+        .min(height / num.elements_across)
+        .max(num.min_size_over_d * diameter)
+}
+
+/// Regenerates the droplet's mesh and carries velocity, temperature and contact over.
+/// With `detach` = (thickness, length), a free sheet is cut off first (`remesh::detach_sheet`)
+/// and the droplet's volume target reduced by its volume. Returns the droplet, the relative
+/// volume change and what the regeneration did.
+pub fn remesh_droplet(
+    d: &Droplet,
+    diameter: f64,
+    density: f64,
+    num: &Numerics,
+    detach: Option<(f64, f64)>,
+) -> Result<(Droplet, f64, remesh::Regenerated), String> {
+    let h = target_size(d, diameter, num);
+    let contact = &d.in_contact;
+    let mesh = &d.mesh;
+    // corners: where the boundary changes side (the poles on the axis) and the contact line,
+    // the last substrate vertex before the free surface (counter-clockwise)
+    let mut corner = vec![false; mesh.x.len()];
+    let nb = mesh.boundary.len();
+    for k in 0..nb {
+        let (e, s) = mesh.boundary[k];
+        let (en, sn) = mesh.boundary[(k + 1) % nb];
+        if s != sn {
+            corner[e[2]] = true;
+        }
+        // the contact line, and where a free stretch lands on the substrate again (the far
+        // end of a gas pocket)
+        let on = |e: [usize; 3]| contact[e[0]] && contact[e[2]];
+        if s == Side::Surface && sn == Side::Surface && on(e) != on(en) {
+            corner[e[2]] = true;
+        }
+    }
+    // boundary spacing: `elements_across` elements over the local thickness of the splat
+    // (height of the free surface above the substrate at that radius), between the minimum
+    // size and h; finer still at the contact line
+    let free: Vec<[f64; 2]> = mesh
+        .boundary
+        .iter()
+        .filter(|(e, s)| *s == Side::Surface && !(contact[e[0]] && contact[e[2]]))
+        .map(|(e, _)| mesh.x[e[0]])
+        .collect();
+    let contact_line = mesh
+        .x
+        .iter()
+        .zip(contact)
+        .filter(|(_, c)| **c)
+        .map(|(p, _)| p[0])
+        .fold(0.0, f64::max);
+    let h_min = num.min_size_over_d * diameter;
+    let h0 = num.mesh_size_over_d * diameter;
+    let thickness_at = |r: f64| {
+        // the free surface above r: the highest free-surface point within h0 in r
+        free.iter()
+            .filter(|p| (p[0] - r).abs() <= h0)
+            .map(|p| p[1])
+            .fold(0.0, f64::max)
+            .max(h_min)
+    };
+    let size = |r: f64, z: f64| {
+        let local = if z <= 1e-9 * diameter {
+            thickness_at(r)
+        } else {
+            thickness_at(r).min(2.0 * z.max(h_min))
+        };
+        let dist = (r - contact_line).hypot(z);
+        let near_line = h_min.max(0.5 * dist);
+        (local / num.elements_across)
+            .min(near_line)
+            .clamp(h_min, h0)
+    };
+    // the new outline encloses the droplet's initial volume: what the steps let drift since the
+    // last remesh (the penalty's compressibility, nodes placed on z = 0 from the capture gap)
+    // is restored here and booked (`RemeshLog::volume_restored`)
+    let (new_mesh, done) = remesh::regenerate(
+        mesh,
+        &|i| corner[i],
+        &size,
+        h,
+        d.volume_m3,
+        num.pocket_height_over_d * diameter,
+        detach,
+    )
+    .map_err(|e| e.to_string())?;
+    let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
+    let fields = if !num.transfer_by_projection {
+        remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])
+    } else {
+        remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (&d.temperature, 1)])?
+    };
+    let n = new_mesh.x.len();
+    let eps = 1e-9 * diameter;
+    let in_contact: Vec<bool> = new_mesh.x.iter().map(|p| p[1] <= eps).collect();
+    let axis = new_mesh.axis_nodes();
+    let v: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            [
+                if axis[i] { 0.0 } else { fields[0][2 * i] },
+                fields[0][2 * i + 1],
+            ]
+        })
+        .collect();
+    // contact forces are re-estimated from the next step (lagged friction starts from zero)
+    for t in &new_mesh.tri {
+        crate::fem::quadrature(&element_nodes(&new_mesh.x, t)).map_err(|q| {
+            format!(
+                "remeshing produced an inverted element at r = {:.3e} m, z = {:.3e} m",
+                q.r, q.z
+            )
+        })?;
+    }
+    // uniform density on the new mesh: carrying the effective density ρ dV_ref/dV over was
+    // tried and fails (the P0 penalty lets quadrature-point volumes drift by tens of per cent
+    // within an element near the contact, so the carried field is not a density)
+    let density_q = vec![[density; 7]; new_mesh.tri.len()];
+    let (mass, ref_dv) = mass_with_density(&new_mesh, &density_q)?;
+    let marker: Vec<f64> = d
+        .unmelted
+        .iter()
+        .map(|&u| if u { 1.0 } else { 0.0 })
+        .collect();
+    let marker_new = remesh::transfer(mesh, &new_mesh, &[(&marker, 1)]).remove(0);
+    let solidified_s = remesh::transfer_nearest(mesh, &new_mesh, &d.solidified_s);
+    let new = Droplet {
+        mesh: new_mesh,
+        v,
+        temperature: fields[1].clone(),
+        unmelted: vec![false; n],
+        solidified_s,
+        in_contact,
+        contact_force: vec![0.0; n],
+        t: d.t,
+        topology: d.topology + 1,
+        mass,
+        density_q,
+        ref_dv,
+        volume_m3: d.volume_m3 - done.detached_m3,
+        substrate: d.substrate.clone(),
+    };
+    let mut new = new;
+    new.unmelted = marked_by_mass(&marker_new, &nodal_masses(&new), unmelted_mass(d));
+    // the restoration only: the detached volume is not a change of the droplet's volume
+    let change = (volume(&new.mesh) + done.detached_m3 - volume(&d.mesh)) / volume(&d.mesh);
+    Ok((new, change, done))
+}
+
+/// Mass (kg) of the material marked unmelted.
+pub(crate) fn unmelted_mass(d: &Droplet) -> f64 {
+    nodal_masses(d)
+        .iter()
+        .zip(&d.unmelted)
+        .filter(|(_, u)| **u)
+        .map(|(m, _)| m)
+        .sum()
+}
+
+/// The unmelted marker on a new mesh: the nodes where the interpolated old marker `phi` is
+/// highest, taken in that order while their mass stays within half a node of `target_kg`, the
+/// marked mass before the remesh. A 0/1 marker sampled at the nearest old node instead drifts
+/// (the core lost 10-40 % of its mass over a Table IV impact and left islands in the lamella);
+/// this keeps the marked mass to one node's and the interface at φ ≈ ½.
+pub(crate) fn marked_by_mass(phi: &[f64], mass: &[f64], target_kg: f64) -> Vec<bool> {
+    let mut order: Vec<usize> = (0..phi.len()).filter(|&i| phi[i] > 0.0).collect();
+    order.sort_by(|&a, &b| phi[b].total_cmp(&phi[a]).then(a.cmp(&b)));
+    let mut marked = vec![false; phi.len()];
+    let mut total = 0.0;
+    for i in order {
+        if total + 0.5 * mass[i] > target_kg {
+            break;
+        }
+        total += mass[i];
+        marked[i] = true;
+    }
+    marked
+}
+
+/// What remeshing did over a run.
+#[derive(Default)]
+pub(crate) struct RemeshLog {
+    pub(crate) count: usize,
+    pub(crate) max_volume_change: f64,
+    /// Σ |ΔV|/V of the restorations.
+    pub(crate) volume_restored: f64,
+    /// Kinetic energy before minus after, summed (J).
+    pub(crate) kinetic_lost_J: f64,
+    pub(crate) splash: Option<Splash>,
+    pub(crate) splashed_volume_m3: f64,
+    /// Loops cut off self-crossing outlines (`remesh::untangle`) and the volume they held (m³).
+    pub(crate) loops_cut: usize,
+    pub(crate) loop_volume_m3: f64,
+    /// Book the enthalpy the transfers change (thermal runs).
+    pub(crate) thermal: bool,
+    pub(crate) enthalpy_change_J: f64,
+    pub(crate) splashed_enthalpy_J: f64,
+}
+
+/// Remeshes and books the count, the volume change and the kinetic energy the transfer
+/// changed; returns the new droplet and its kinetic energy.
+pub(crate) fn remesh_accounted(
+    d: &Droplet,
+    diameter: f64,
+    phys: &Physics,
+    num: &Numerics,
+    log: &mut RemeshLog,
+    detach: bool,
+) -> Result<(Droplet, f64), String> {
+    let density = phys.density_kg_m3;
+    let ke_before = kinetic_energy(d);
+    let h_before = if log.thermal {
+        droplet_enthalpy(d, phys)
+    } else {
+        0.0
+    };
+    let cut = detach.then_some((
+        phys.sheet_thickness_m,
+        phys.sheet_aspect * phys.sheet_thickness_m,
+    ));
+    let (new, dv, done) = remesh_droplet(d, diameter, density, num, cut)?;
+    log.loops_cut += done.loops_cut;
+    log.loop_volume_m3 += done.loop_volume_m3;
+    if dv.abs() > num.max_volume_drift {
+        return Err(format!(
+            "the volume drifted by {:.2} % since the last remesh at t = {:.4e} s (accepted {:.1} %): the incompressibility penalty (penalty_factor = {:.1e}) is too weak for this flow",
+            100.0 * dv.abs(),
+            d.t,
+            100.0 * num.max_volume_drift,
+            num.penalty_factor
+        ));
+    }
+    let ke_after = kinetic_energy(&new);
+    let h_change = if log.thermal {
+        droplet_enthalpy(&new, phys) - h_before
+    } else {
+        0.0
+    };
+    if done.detached_m3 > 0.0 {
+        log.splashed_enthalpy_J -= h_change;
+        // the sheet's kinetic and surface energy leave with it (booked whole: the transfer's
+        // own change in this remesh, ~1e-4 of the initial, is included)
+        let sigma = phys.surface_tension_N_m;
+        let energy = ke_before - ke_after + surface_energy(d, sigma) - surface_energy(&new, sigma);
+        let s = log.splash.get_or_insert(Splash {
+            first_t_s: d.t,
+            ..Default::default()
+        });
+        s.count += 1;
+        s.energy_J += energy;
+        log.splashed_volume_m3 += done.detached_m3;
+        log.count += 1;
+        log.max_volume_change = log.max_volume_change.max(dv.abs());
+        log.volume_restored += dv.abs();
+        return Ok((new, ke_after));
+    }
+    if num.trace {
+        let (mg, _) = mass_with_density(&d.mesh, &vec![[density; 7]; d.mesh.tri.len()])?;
+        let ke_geom: f64 = d
+            .mesh
+            .tri
+            .iter()
+            .zip(&mg)
+            .map(|(t, m)| 0.5 * quad_form(m, &local(&d.v, t), &local(&d.v, t)))
+            .sum();
+        eprintln!("REMESH t {:.4e} ke_ref {ke_before:.4e} ke_geom {ke_geom:.4e} ke_after {ke_after:.4e} dv {dv:.3e}", d.t);
+    }
+    log.count += 1;
+    log.max_volume_change = log.max_volume_change.max(dv.abs());
+    log.volume_restored += dv.abs();
+    log.kinetic_lost_J += ke_before - ke_after;
+    log.enthalpy_change_J += h_change;
+    Ok((new, ke_after))
+}
