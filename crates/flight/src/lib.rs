@@ -11,6 +11,7 @@
 #![allow(non_snake_case)]
 
 pub mod analytical;
+pub mod choice;
 pub mod conduction;
 pub mod error;
 pub mod grid;

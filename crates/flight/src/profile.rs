@@ -56,7 +56,7 @@ pub struct Profile {
     /// Why that model ran (absent when the lumped particle was not tried: `--model
     /// conduction-1d`, or a prescribed surface temperature).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model_reason: Option<crate::run::ModelReason>,
+    pub model_reason: Option<crate::choice::ModelReason>,
     pub material: Material,
     pub stats: Stats,
     pub provenance: Provenance,

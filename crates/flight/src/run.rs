@@ -27,50 +27,7 @@ pub enum Gas {
     Jet { jet: Jet, offset_m: f64 },
 }
 
-/// Which heating model runs (`--model`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FlightModel {
-    /// The lumped particle when its error bound 1.5 Bi is within the tolerance, else
-    /// conduction-1d.
-    Auto,
-    /// One temperature for the whole particle (`lumped`): valid for Bi ≪ 1.
-    Lumped,
-    /// Radial conduction with melting (`solver`): always valid.
-    #[serde(rename = "conduction-1d")]
-    Conduction1d,
-}
-
-impl FlightModel {
-    pub fn parse(s: &str) -> Option<FlightModel> {
-        match s {
-            "auto" => Some(FlightModel::Auto),
-            "lumped" => Some(FlightModel::Lumped),
-            "conduction-1d" => Some(FlightModel::Conduction1d),
-            _ => None,
-        }
-    }
-}
-
-/// Why a model ran: the Biot number along the run and the error bound it implies.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ModelReason {
-    pub name: String,
-    pub reason: String,
-    /// Largest Biot number h_s (R/3)/k met by the lumped particle along the run.
-    pub biot_max: f64,
-    /// 1.5 Bi_max: the centre-to-surface lag relative to the driving temperature difference
-    /// that the lumped model leaves out (module `lumped`).
-    pub lumped_error_bound: f64,
-    /// Largest centre-to-surface difference |q_s| R/(2k) along the run (K).
-    pub internal_spread_K: f64,
-    /// The lumped temperature at impact is farther than the spread from the melting band
-    /// [T_S, T_L], so the melted fraction (0 or 1) is the conduction model's too.
-    pub melted_fraction_decided: bool,
-    /// The relative tolerance the choice was made for (`--model-tolerance`).
-    #[serde(alias = "tolerance")]
-    pub model_tolerance: f64,
-}
+pub use crate::choice::{FlightModel, ModelReason};
 
 /// Everything one particle run needs.
 #[derive(Debug, Clone)]
@@ -240,12 +197,6 @@ fn run_fixed(
         boiling_K: m.boiling_K,
         diameter_m: case.diameter_m,
     });
-    let decided = |l: &crate::lumped::LumpedRun| {
-        let t = l.solution.temperature_K[0];
-        t + l.internal_spread_K < m.solidus_K || t - l.internal_spread_K > m.liquidus_K
-    };
-    let accepted =
-        |l: &crate::lumped::LumpedRun| 1.5 * l.biot_max <= case.model_tolerance && decided(l);
     // under `auto`, one lumped run (~5 % of a conduction run) decides; its step tolerance
     // means what the conduction solver's does, so an accepted particle needs no
     // second, finer pass
@@ -263,30 +214,11 @@ fn run_fixed(
         }
         _ => None,
     };
-    let use_lumped = match (case.model, &lumped) {
-        (FlightModel::Lumped, _) => true,
-        (FlightModel::Auto, Some(l)) => accepted(l),
-        _ => false,
-    };
-    let model_reason = lumped.as_ref().map(|l| {
-        let b = 1.5 * l.biot_max;
-        let (name, reason) = match (case.model, use_lumped) {
-            (FlightModel::Auto, true) => ("lumped", format!("auto: Bi_max = {:.3e}, error bound 1.5 Bi = {b:.2e} within the tolerance {}, and the lumped {:.0} K lies more than the internal spread {:.0} K from the melting band", l.biot_max, case.model_tolerance, l.solution.temperature_K[0], l.internal_spread_K)),
-            (FlightModel::Auto, false) if b <= case.model_tolerance => ("conduction-1d", format!("auto: Bi_max = {:.3e} (error bound {b:.2e} within the tolerance {}), but the lumped {:.0} K lies within the internal spread {:.0} K of the melting band: the melted fraction needs the radial profile", l.biot_max, case.model_tolerance, l.solution.temperature_K[0], l.internal_spread_K)),
-            (FlightModel::Auto, false) => ("conduction-1d", format!("auto: Bi_max = {:.3e}, the lumped error bound 1.5 Bi = {b:.2e} exceeds the tolerance {}", l.biot_max, case.model_tolerance)),
-            (_, true) => ("lumped", format!("forced by --model lumped (Bi_max = {:.3e}: error bound {b:.2e}{})", l.biot_max, if b > 0.15 { ", outside its validity Bi < 0.1" } else { "" })),
-            (_, false) => ("conduction-1d", "forced".to_string()),
-        };
-        ModelReason {
-            name: name.into(),
-            reason,
-            biot_max: l.biot_max,
-            lumped_error_bound: b,
-            internal_spread_K: l.internal_spread_K,
-            melted_fraction_decided: decided(l),
-            model_tolerance: case.model_tolerance,
-        }
-    });
+    let use_lumped =
+        crate::choice::use_lumped(case.model, lumped.as_ref(), case.model_tolerance, m);
+    let model_reason = lumped
+        .as_ref()
+        .map(|l| crate::choice::reason(case.model, use_lumped, l, case.model_tolerance, m));
     let sol = match (use_lumped, lumped) {
         (true, Some(l)) => l.solution,
         _ => {

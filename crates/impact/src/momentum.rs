@@ -1,4 +1,4 @@
-//! The impact: time integration, contact with friction, remeshing and the energy budget.
+//! One flow step: the momentum balance with contact and friction, and its energy terms.
 //!
 //! Implicit step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1: backward Euler on the
 //! velocity, positions updated with the new velocity), assembled on the geometry of the start

@@ -5,7 +5,7 @@
 //! Precedence: defaults < scene file < flags given on the command line. Every value is checked
 //! (`Settings::validate`) and an error names the key, its flag, the value and the accepted range.
 
-use crate::model::{Physics, Wall};
+use crate::model::Wall;
 use crate::numerics::Numerics;
 use flight::error::{MAX_GAS_TEMPERATURE_K, MIN_TEMPERATURE_K};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -148,7 +148,9 @@ fn check(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
 }
 
 /// The substrate model named by the `substrate` key.
-fn substrate_material(name: &str) -> Result<Option<crate::substrate::SubstrateMaterial>, String> {
+pub(crate) fn substrate_material(
+    name: &str,
+) -> Result<Option<crate::substrate::SubstrateMaterial>, String> {
     use crate::substrate::SubstrateMaterial;
     match name {
         "heat-sink" => Ok(None),
@@ -281,54 +283,6 @@ impl Settings {
             None => Ok(flight::Material::zirconia()),
             Some(m) => flight::Material::load(m, std::path::Path::new(""))
                 .map_err(|e| format!("field `material` (--material) = \"{m}\": {e}")),
-        }
-    }
-
-    /// The particle of a run without profile input: uniform, or two-layer when
-    /// `melted_fraction` is given (None: the run reads flight profiles), of the `material`.
-    pub fn particle(&self) -> Option<crate::particle::Particle> {
-        use crate::particle::Particle;
-        let t0 = self.uniform_temperature_K?;
-        let (d, v) = (
-            self.diameter_m.unwrap_or(20e-6),
-            self.velocity_m_s.unwrap_or(180.0),
-        );
-        let p = match (self.melted_fraction, self.core_temperature_K) {
-            (Some(a), Some(t_core)) => Particle::two_layer(d, v, t0, a, t_core),
-            _ => Particle::uniform(d, v, t0),
-        };
-        Some(p.with_material(self.material().expect("validated")))
-    }
-
-    /// The physics of a run on particle `p`: its material's melt (viscosity law, solid
-    /// viscosity, density, and the surface tension at its mean initial temperature) unless a
-    /// key sets one, and the other keys.
-    pub fn physics(&self, p: &crate::particle::Particle) -> Physics {
-        let m = p.material;
-        let melt = m
-            .melt_or_paper()
-            .expect("checked when the particle was made");
-        Physics {
-            wall: self.friction,
-            density_kg_m3: melt.density_kg_m3,
-            viscosity_A_mPa_s: self.viscosity_A_mPa_s.unwrap_or(melt.viscosity_A_mPa_s),
-            viscosity_B_K: melt.viscosity_B_K,
-            solidus_K: m.solidus_K,
-            liquidus_K: m.liquidus_K,
-            solid_viscosity_Pa_s: self
-                .solid_viscosity_Pa_s
-                .unwrap_or(melt.solid_viscosity_Pa_s),
-            mushy_viscosity: crate::model::MushyViscosity::parse(&self.mushy_viscosity)
-                .expect("validated"),
-            surface_tension_N_m: self
-                .surface_tension_N_m
-                .unwrap_or_else(|| melt.surface_tension_at(p.mean_temperature_K())),
-            thermal: m,
-            alpha_c_W_m2K: self.alpha_c_W_m2K,
-            substrate_temperature_K: self.substrate_temperature_K,
-            gas_temperature_K: self.gas_temperature_K,
-            substrate: substrate_material(&self.substrate).expect("validated"),
-            ..Physics::default()
         }
     }
 
