@@ -16,8 +16,9 @@
 //! cargo run --release -p impact --example convergence -- heat-step OUT.csv
 //!     largest temperature change per step of the heat-only phase, thermal n = 1 (t_es)
 //! cargo run --release -p impact --example convergence -- pins OUT.csv
-//!     the three ξ pins of the tests (thermal n = 1, the two-layer 36 % particle, the 3.5 mm
-//!     flight particle), to the end of spreading, over d/16-d/48 × C = 0.2 / 0.1
+//!     the ξ pins of the tests (thermal n = 1; the two-layer 36 % particle at 40 µm and 20 µm;
+//!     the 3.5 mm flight particle, 40 µm, and flight's default 10 µm particle), to the end of
+//!     spreading, over d/16-d/48 × C = 0.2 / 0.1; SPLAT_PREFIX=CASE runs one case
 //! cargo run --release -p impact --example convergence -- coupling OUT.csv
 //!     passes of the staggered flow-heat coupling per step (1, 2, 4): thermal n = 1 and the
 //!     two-layer 36 % particle (Table IV)
@@ -142,6 +143,20 @@ fn flight_particle_3_5_mm() -> Particle {
     let table = flight::plasma::PlasmaTable::ar_h2();
     let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
     Particle::from_profile(&p, None, None, "3.5 mm profile").unwrap()
+}
+
+/// The 10 µm particle of flight's defaults (the shipped 13,000 K jet, on its axis): fully
+/// melted, its surface hotter than its centre.
+fn flight_particle_10_um() -> Particle {
+    use flight::run::{run_case, Case, Gas};
+    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
+    let case = Case {
+        diameter_m: 10e-6,
+        ..Case::reference(Gas::Jet { jet, offset_m: 0.0 })
+    };
+    let table = flight::plasma::PlasmaTable::ar_h2();
+    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    Particle::from_profile(&p, None, None, "10 um profile").unwrap()
 }
 
 fn main() {
@@ -287,10 +302,21 @@ fn main() {
                 particle: Some(flight_particle_3_5_mm()),
                 ..n1.clone()
             };
+            // the cheap pair the tests pin (a 40 µm particle costs the CI 4-8x more)
+            let layered_20 = Case {
+                two_layer: Some((0.36, 2800.0)),
+                ..n1.clone()
+            };
+            let flown_10 = Case {
+                particle: Some(flight_particle_10_um()),
+                ..n1.clone()
+            };
             for (name, case) in [
                 ("n1-thermal", n1),
                 ("two-layer-0.36", layered),
                 ("flight-3.5mm", flown),
+                ("two-layer-0.36-20um", layered_20),
+                ("flight-10um", flown_10),
             ] {
                 for n in [16.0, 20.0, 24.0, 32.0, 48.0] {
                     for c in [0.2, 0.1] {

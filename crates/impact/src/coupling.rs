@@ -5,6 +5,7 @@
 //! the solidification times.
 
 use crate::budget::HeatBudget;
+use crate::droplet::edge_on_substrate;
 use crate::droplet::{
     element_viscosity, mean_surface_temperature_K, nodal_masses, solid_fraction, Droplet,
 };
@@ -25,7 +26,7 @@ pub fn thermal_faces(d: &Droplet, phys: &Physics) -> Vec<Face> {
         .iter()
         .map(|(e, side)| match side {
             Side::Axis => Face::Insulated,
-            Side::Surface if d.in_contact[e[0]] && d.in_contact[e[2]] => Face::Convective {
+            Side::Surface if edge_on_substrate(&d.in_contact, e) => Face::Convective {
                 alpha_W_m2K: phys.alpha_c_W_m2K,
                 ambient_K: d
                     .substrate

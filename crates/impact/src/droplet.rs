@@ -53,8 +53,7 @@ pub fn mass_with_density(
     let mut masses = Vec::with_capacity(mesh.tri.len());
     let mut dvs = Vec::with_capacity(mesh.tri.len());
     for (t, rho) in mesh.tri.iter().zip(density_q) {
-        let qp = crate::fem::quadrature(&element_nodes(&mesh.x, t))
-            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let qp = crate::fem::quadrature(&element_nodes(&mesh.x, t)).map_err(|q| q.to_string())?;
         let mut m = [[0.0; 12]; 12];
         let mut dv = [0.0; 7];
         for (k, q) in qp.iter().enumerate() {
@@ -130,7 +129,7 @@ pub(crate) fn free_edges<'a>(d: &'a Droplet) -> impl Iterator<Item = [usize; 3]>
     d.mesh
         .boundary
         .iter()
-        .filter(move |(e, s)| *s == Side::Surface && !(d.in_contact[e[0]] && d.in_contact[e[2]]))
+        .filter(move |(e, s)| *s == Side::Surface && !edge_on_substrate(&d.in_contact, e))
         .map(|(e, _)| *e)
 }
 
@@ -245,4 +244,10 @@ pub fn spreading(d: &Droplet, diameter: f64) -> (f64, f64) {
         .map(|(p, _)| p[0])
         .fold(0.0, f64::max);
     (2.0 * rmax / diameter, 2.0 * rc / diameter)
+}
+
+/// A boundary edge (its three nodes, ends first and last) lies on the substrate when both its
+/// end vertices are in the contact set.
+pub fn edge_on_substrate(in_contact: &[bool], e: &[usize; 3]) -> bool {
+    in_contact[e[0]] && in_contact[e[2]]
 }

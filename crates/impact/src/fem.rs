@@ -75,6 +75,16 @@ pub struct Inverted {
     pub z: f64,
 }
 
+impl std::fmt::Display for Inverted {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(
+            f,
+            "inverted element at r = {:.3e} m, z = {:.3e} m",
+            self.r, self.z
+        )
+    }
+}
+
 /// Maps the 7 quadrature points onto the element; fails on a non-positive Jacobian.
 pub fn quadrature(x: &ElementNodes) -> Result<[QuadPoint; 7], Inverted> {
     let mut out = [QuadPoint {

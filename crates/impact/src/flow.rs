@@ -31,21 +31,6 @@ use crate::fem::{
 
 pub type ElementMatrix = [[f64; 12]; 12];
 
-/// Consistent mass matrix ∫ ρ N_a N_b δ_cd dV (kg).
-pub fn mass_matrix(qp: &[QuadPoint; 7], density: f64) -> ElementMatrix {
-    let mut m = [[0.0; 12]; 12];
-    for q in qp {
-        for a in 0..6 {
-            for b in 0..6 {
-                let v = density * q.n[a] * q.n[b] * q.dv;
-                m[2 * a][2 * b] += v;
-                m[2 * a + 1][2 * b + 1] += v;
-            }
-        }
-    }
-    m
-}
-
 /// Viscous matrix ∫ 2μ D(N_a e_c) : D(N_b e_d) dV (N s/m = kg/s).
 pub fn viscous_matrix(qp: &[QuadPoint; 7], viscosity: f64) -> ElementMatrix {
     let mut k = [[0.0; 12]; 12];

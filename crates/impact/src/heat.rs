@@ -96,8 +96,7 @@ pub fn conduction_matrix(qp: &[QuadPoint; 7], conductivity_W_mK: f64) -> [[f64; 
 pub fn lumped_volumes(mesh: &Mesh) -> Result<Vec<f64>, String> {
     let mut m = vec![0.0; mesh.x.len()];
     for t in &mesh.tri {
-        let qp = element_quadrature(&mesh.x, t)
-            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let qp = element_quadrature(&mesh.x, t).map_err(|q| q.to_string())?;
         let mut diag = [0.0; 6];
         let mut vol = 0.0;
         for q in &qp {
@@ -197,8 +196,7 @@ pub fn step(
     let mut k_trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(21 * mesh.tri.len());
     let mut k_elements = Vec::with_capacity(mesh.tri.len());
     for t in &mesh.tri {
-        let qp = element_quadrature(&mesh.x, t)
-            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let qp = element_quadrature(&mesh.x, t).map_err(|q| q.to_string())?;
         let ke = conduction_matrix(&qp, material.conductivity_W_mK);
         for a in 0..6 {
             for b in 0..6 {

@@ -25,6 +25,7 @@
 //!   growth of the contact set and this fixed point. The default wall is no-slip (`Wall`:
 //!   k_t = k_max, no iteration needed).
 
+use crate::droplet::edge_on_substrate;
 use crate::droplet::{element_viscosity, local, quad_form, Droplet};
 use crate::flow::{
     divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
@@ -86,8 +87,7 @@ pub(crate) fn step(
     let mut diag = vec![0.0; map.n];
     let mut element_ops = Vec::with_capacity(mesh.tri.len());
     for (k, t) in mesh.tri.iter().enumerate() {
-        let qp = crate::fem::quadrature(&element_nodes(x, t))
-            .map_err(|q| format!("inverted element at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
+        let qp = crate::fem::quadrature(&element_nodes(x, t)).map_err(|q| q.to_string())?;
         let m = d.mass[k];
         let kv = viscous_matrix(&qp, mu[k]); // (1) viscous
         let mut kp = penalty_divergence(&qp, num.penalty_factor * mu[k]); // (2) penalty
@@ -122,7 +122,7 @@ pub(crate) fn step(
         if *side != Side::Surface {
             continue;
         }
-        let sigma = if d.in_contact[e[0]] && d.in_contact[e[2]] {
+        let sigma = if edge_on_substrate(&d.in_contact, e) {
             0.0
         } else {
             phys.surface_tension_N_m

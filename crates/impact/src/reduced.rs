@@ -183,10 +183,13 @@ pub fn choose(regime: &Regime, tolerance: f64) -> (Model, String) {
     )
 }
 
+/// Madejski's asymptote: ξ → 1.2941 Re^0.2 as We → ∞ (eq. (1)).
+pub const MADEJSKI_ASYMPTOTE: f64 = 1.2941;
+
 /// ξ of eq. (1): 3ξ²/We + (ξ/1.2941)⁵/Re = 1, by bisection (the left side increases with ξ).
 pub fn madejski_xi(reynolds: f64, weber: f64) -> f64 {
-    let f = |x: f64| 3.0 * x * x / weber + (x / 1.2941).powi(5) / reynolds - 1.0;
-    let (mut lo, mut hi) = (0.0, 1.2941 * reynolds.powf(0.2) * 1.0001);
+    let f = |x: f64| 3.0 * x * x / weber + (x / MADEJSKI_ASYMPTOTE).powi(5) / reynolds - 1.0;
+    let (mut lo, mut hi) = (0.0, MADEJSKI_ASYMPTOTE * reynolds.powf(0.2) * 1.0001);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if f(mid) > 0.0 {

@@ -3,6 +3,7 @@
 //! unmelted-core marker kept by mass, and the remesh ledger (volume restored, kinetic energy and
 //! enthalpy changed by the transfers, sheets and outline loops cut).
 
+use crate::droplet::edge_on_substrate;
 use crate::droplet::{
     droplet_enthalpy, kinetic_energy, local, mass_with_density, nodal_masses, quad_form,
     surface_energy, volume, Droplet,
@@ -49,7 +50,7 @@ pub fn remesh_droplet(
         }
         // the contact line, and where a free stretch lands on the substrate again (the far
         // end of a gas pocket)
-        let on = |e: [usize; 3]| contact[e[0]] && contact[e[2]];
+        let on = |e: [usize; 3]| edge_on_substrate(contact, &e);
         if s == Side::Surface && sn == Side::Surface && on(e) != on(en) {
             corner[e[2]] = true;
         }
@@ -60,7 +61,7 @@ pub fn remesh_droplet(
     let free: Vec<[f64; 2]> = mesh
         .boundary
         .iter()
-        .filter(|(e, s)| *s == Side::Surface && !(contact[e[0]] && contact[e[2]]))
+        .filter(|(e, s)| *s == Side::Surface && !edge_on_substrate(contact, e))
         .map(|(e, _)| mesh.x[e[0]])
         .collect();
     let contact_line = mesh
@@ -125,12 +126,8 @@ pub fn remesh_droplet(
         .collect();
     // contact forces are re-estimated from the next step (lagged friction starts from zero)
     for t in &new_mesh.tri {
-        crate::fem::quadrature(&element_nodes(&new_mesh.x, t)).map_err(|q| {
-            format!(
-                "remeshing produced an inverted element at r = {:.3e} m, z = {:.3e} m",
-                q.r, q.z
-            )
-        })?;
+        crate::fem::quadrature(&element_nodes(&new_mesh.x, t))
+            .map_err(|q| format!("remeshing produced an {q}"))?;
     }
     // uniform density on the new mesh: carrying the effective density ρ dV_ref/dV over was
     // tried and fails (the P0 penalty lets quadrature-point volumes drift by tens of per cent

@@ -772,8 +772,7 @@ pub fn project(
     let columns: usize = fields.iter().map(|(_, s)| s).sum();
     let mut rhs = vec![vec![0.0; n]; columns];
     for t in &new.tri {
-        let qp = quadrature(&element_nodes(&new.x, t))
-            .map_err(|q| format!("inverted element at r = {:.3e}, z = {:.3e}", q.r, q.z))?;
+        let qp = quadrature(&element_nodes(&new.x, t)).map_err(|q| q.to_string())?;
         let mut ke = [[0.0; 12]; 12];
         for q in &qp {
             let (e, xi, eta) = locator.locate(old, [q.r, q.z]);

@@ -1,6 +1,7 @@
 //! Lamella sheets: a free film thinner than the rupture thickness running faster than the
 //! Taylor–Culick speed (`detect_sheet`), and the record of the sheets cut off (`Splash`).
 
+use crate::droplet::edge_on_substrate;
 use crate::droplet::Droplet;
 use crate::mesh::Side;
 use crate::model::Physics;
@@ -54,7 +55,7 @@ pub fn detect_sheet(
     let mut nodes = Vec::with_capacity(2 * d.mesh.boundary.len());
     let mut free = Vec::with_capacity(nodes.capacity());
     for (e, side) in &d.mesh.boundary {
-        let is_free = *side == Side::Surface && !(d.in_contact[e[0]] && d.in_contact[e[2]]);
+        let is_free = *side == Side::Surface && !edge_on_substrate(&d.in_contact, e);
         nodes.push(e[0]);
         nodes.push(e[1]);
         free.push(is_free && !d.in_contact[e[0]]);

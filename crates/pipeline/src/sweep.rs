@@ -324,7 +324,7 @@ pub fn write_xi_re(out: &Path) -> Result<Option<PathBuf>, String> {
             },
             Series {
                 name: "Madejski 1.2941 Re^0.2".into(),
-                points: line(1.2941),
+                points: line(impact::reduced::MADEJSKI_ASYMPTOTE),
                 style: Style::Dashed,
             },
             Series {

@@ -1,0 +1,231 @@
+//! # ξ with heat and solidification is pinned by self-convergence: n = 1, a two-layer particle, a flight particle
+//!
+//! Source: the convergence study of the three cases
+//! (`cargo run --release -p impact --example convergence -- pins OUT.csv`,
+//! data/studies/impact-pins.csv): each case to the end of spreading over d/16, d/20, d/24, d/32,
+//! d/48 × C = 0.2 / 0.1; the finest run (d/48, C = 0.1) is the reference. Stopping at the end of
+//! spreading (`t_solid_max_s = 0`) gives the ξ of a run to complete solidification: the
+//! heat-only phase after it does not move the outline (d/24, C = 0.2 of thermal n = 1: 3.24887
+//! both ways, data/studies/impact-coupling.csv).
+//! Cases (Table II reference conditions, no-slip wall, default numerics otherwise):
+//! - thermal n = 1 of Table III: 20 µm, 180 m/s, 3400 K;
+//! - the two-layer 36 % particle of Table IV: 40 µm, a molten shell at 3400 K over a solid core
+//!   at 2800 K of volume 0.64;
+//! - the 3.5 mm flight particle of Table IV: 40 µm from the shipped 13,000 K jet, 3.5 mm off
+//!   the axis (a molten shell over a mushy core), its profile as flight gives it.
+//!
+//! Asserted per case: ξ of d/16, d/20, d/24 (the default) × C = 0.2 (the default) and 0.1 within
+//! a band of the finest run, and halving C moving ξ by less than the band. The bands come from
+//! the study: ±0.3 % for n = 1 (the study's spread over all ten runs: BAND_N1's doc);
+//! the layered particles' bands are wider because the remesher's discrete decisions under the
+//! mushy shell move ξ by ~1 % under round-off (README "Round-off sensitivity"), and their
+//! constants say what the study measured.
+//!
+//! Claims of the README checked on the same runs:
+//! - the reduced models' error bounds (`Model::error_bound`) hold on n = 1 (madejski, energy
+//!   balance, fit against the pinned thermal ξ; fem-isothermal: the isothermal pin's 3.2649
+//!   against it) and on the two-layer particle (decoupled);
+//! - two coupling passes per step are converged: 4 passes move ξ of the two-layer particle by
+//!   less than COUPLING_BAND (one pass moves it by 1 %, data/studies/impact-coupling.csv).
+
+use impact::model::Physics;
+use impact::particle::Particle;
+use impact::scene::Settings;
+use impact::solver::{initial_droplet, run, Numerics};
+
+/// Finest run of the study (d/48, C = 0.1), thermal n = 1.
+const XI_N1: f64 = f64::NAN;
+/// Thermal n = 1: the band a converged ξ at the defaults must lie in (the issue's ±0.3 %; the
+/// study's ten runs lie within ±… % of the finest).
+const BAND_N1: f64 = 3e-3;
+/// Finest run of the study, the two-layer 36 % particle.
+const XI_TWO_LAYER: f64 = f64::NAN;
+/// Two-layer particle: the band.
+const BAND_TWO_LAYER: f64 = f64::NAN;
+/// Finest run of the study, the 3.5 mm flight particle.
+const XI_FLIGHT: f64 = f64::NAN;
+/// 3.5 mm flight particle: the band.
+const BAND_FLIGHT: f64 = f64::NAN;
+/// ξ of the isothermal n = 1 pinned by `reference_xi_is_pinned_by_self_convergence` (d/48,
+/// C = 0.1 of data/studies/impact-convergence.csv).
+const XI_N1_ISOTHERMAL: f64 = 3.2649;
+/// 2 against 4 coupling passes per step: the largest move of ξ that still calls 2 converged
+/// (measured 4e-6 on the two-layer particle; one pass: 1.0 %).
+const COUPLING_BAND: f64 = 1e-3;
+
+fn n1() -> Particle {
+    Particle::uniform(20e-6, 180.0, 3400.0)
+}
+
+fn two_layer() -> Particle {
+    Particle::two_layer(40e-6, 180.0, 3400.0, 0.36, 2800.0)
+}
+
+fn flight_particle_3_5_mm() -> Particle {
+    use flight::run::{run_case, Case, Gas};
+    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
+    let case = Case::reference(Gas::Jet {
+        jet,
+        offset_m: 0.0035,
+    });
+    let table = flight::plasma::PlasmaTable::ar_h2();
+    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    Particle::from_profile(&p, None, None, "3.5 mm profile").unwrap()
+}
+
+/// ξ at the end of spreading of a thermal run.
+fn spread_xi(p: &Particle, mesh_over_d: f64, courant: f64, coupling_passes: usize) -> f64 {
+    let phys = Physics::default();
+    let num = Numerics {
+        mesh_size_over_d: mesh_over_d,
+        courant,
+        coupling_iterations: coupling_passes,
+        t_solid_max_s: 0.0,
+        ..Numerics::default()
+    };
+    let d = initial_droplet(
+        p.diameter,
+        p.velocity,
+        &|r, z| p.temperature_at(r.hypot(z)),
+        phys.density_kg_m3,
+        &num,
+    )
+    .unwrap();
+    run(d, p.diameter, &phys, &num, None, 0)
+        .unwrap_or_else(|f| panic!("{}", f.message))
+        .xi
+}
+
+/// The six runs (d/16, d/20, d/24 × C = 0.2, 0.1), two at a time, asserted against `finest`
+/// within `band`; returns them as (mesh, C, ξ).
+fn pin(what: &str, p: &Particle, finest: f64, band: f64) -> Vec<(f64, f64, f64)> {
+    let settings: Vec<(f64, f64)> = [16.0, 20.0, 24.0]
+        .iter()
+        .flat_map(|&n| [(n, 0.2), (n, 0.1)])
+        .collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let out = std::sync::Mutex::new(vec![f64::NAN; settings.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some(&(n, c)) = settings.get(k) else {
+                    break;
+                };
+                let x = spread_xi(p, 1.0 / n, c, 2);
+                out.lock().unwrap()[k] = x;
+            });
+        }
+    });
+    let xis = out.into_inner().unwrap();
+    let runs: Vec<(f64, f64, f64)> = settings
+        .iter()
+        .zip(&xis)
+        .map(|(&(n, c), &x)| (n, c, x))
+        .collect();
+    for &(n, c, x) in &runs {
+        eprintln!(
+            "{what}, d/{n}, C = {c}: ξ = {x:.5} ({:+.3} % from {finest})",
+            100.0 * (x / finest - 1.0)
+        );
+    }
+    for &(n, c, x) in &runs {
+        assert!(
+            (x / finest - 1.0).abs() < band,
+            "{what}, d/{n}, C = {c}: ξ = {x}, finest {finest} ± {band}"
+        );
+    }
+    for pair in runs.chunks(2) {
+        let (a, b) = (pair[0].2, pair[1].2);
+        assert!(
+            (a / b - 1.0).abs() < band,
+            "{what}: halving C on d/{} moves ξ {a} → {b}",
+            pair[0].0
+        );
+    }
+    runs
+}
+
+/// ξ of a reduced model for this particle, through the result line.
+fn model_xi(p: &Particle, model: &str) -> f64 {
+    let settings = Settings {
+        model: model.into(),
+        ..Settings::default()
+    };
+    let (line, failure) = impact::particle::simulate(p, &settings, &[]);
+    assert!(failure.is_none(), "{model}: {failure:?}");
+    assert_eq!(line["model"]["name"], model, "{line}");
+    assert_eq!(
+        line["model"]["valid"], true,
+        "{model} must cover the case: {line}"
+    );
+    line["xi"].as_f64().unwrap()
+}
+
+/// A model's error against the thermal solver's pinned ξ is within its stated bound.
+fn within_bound(what: &str, model: impact::reduced::Model, xi: f64, solver: f64) {
+    let error = xi / solver - 1.0;
+    let bound = model.error_bound();
+    eprintln!(
+        "{what}: {} ξ = {xi:.4}, error {:+.1} % (bound {:.0} %)",
+        model.name(),
+        100.0 * error,
+        100.0 * bound
+    );
+    assert!(
+        error.abs() <= bound,
+        "{what}: {} error {error}",
+        model.name()
+    );
+}
+
+#[test]
+fn thermal_n1_xi_over_three_meshes_and_two_courant_numbers_and_the_reduced_models_bounds() {
+    use impact::reduced::Model;
+    pin("thermal n = 1", &n1(), XI_N1, BAND_N1);
+    let p = n1();
+    for m in [Model::Madejski, Model::EnergyBalance, Model::Fit] {
+        within_bound("thermal n = 1", m, model_xi(&p, m.name()), XI_N1);
+    }
+    within_bound(
+        "thermal n = 1",
+        Model::FemIsothermal,
+        XI_N1_ISOTHERMAL,
+        XI_N1,
+    );
+}
+
+#[test]
+fn two_layer_xi_over_three_meshes_and_two_courant_numbers_two_coupling_passes_and_the_decoupled_bound(
+) {
+    use impact::reduced::Model;
+    let p = two_layer();
+    let runs = pin("two-layer 0.36", &p, XI_TWO_LAYER, BAND_TWO_LAYER);
+    let default = runs
+        .iter()
+        .find(|r| r.0 == 24.0 && r.1 == 0.2)
+        .expect("the default run")
+        .2;
+    let four = spread_xi(&p, 1.0 / 24.0, 0.2, 4);
+    eprintln!("two-layer 0.36: 2 coupling passes ξ = {default:.6}, 4 passes {four:.6}");
+    assert!(
+        (default / four - 1.0).abs() < COUPLING_BAND,
+        "2 passes {default}, 4 passes {four}"
+    );
+    within_bound(
+        "two-layer 0.36",
+        Model::Decoupled,
+        model_xi(&p, "decoupled"),
+        XI_TWO_LAYER,
+    );
+}
+
+#[test]
+fn flight_particle_xi_over_three_meshes_and_two_courant_numbers() {
+    pin(
+        "3.5 mm flight particle",
+        &flight_particle_3_5_mm(),
+        XI_FLIGHT,
+        BAND_FLIGHT,
+    );
+}
