@@ -19,7 +19,7 @@
 //! 3.5 mm: within ±0.5 % of 3.4148) at 4-8 times the cost, too much for the test command.
 //!
 //! Asserted per case: ξ of d/16, d/20, d/24 (the default) × C = 0.2 (the default) and 0.1 within
-//! a band of the finest run (the two dearer particles without d/24 at C = 0.1: `LEAN_GRID`), and
+//! a band of the finest run (the two dearer particles on d/16 × C = 0.2, 0.1, d/20 and d/24 × C = 0.2: `LEAN_GRID`), and
 //! halving C moving ξ by less than the band. The bands come from
 //! the study (their constants say what it measured): ±0.3 % for n = 1 and the flight particle,
 //! whose ten runs each lie within ±0.08 %; ±5 % for the two-layer particle, whose ξ the
@@ -119,16 +119,9 @@ const FULL_GRID: [(f64, f64); 6] = [
     (24.0, 0.2),
     (24.0, 0.1),
 ];
-/// The same without d/24 at C = 0.1 (the dearest run: 1.5-2× the default's time): three meshes
-/// at the default C, the Courant number halved on two of them; for the particles whose runs cost
-/// 3-4× thermal n = 1's.
-const LEAN_GRID: [(f64, f64); 5] = [
-    (16.0, 0.2),
-    (16.0, 0.1),
-    (20.0, 0.2),
-    (20.0, 0.1),
-    (24.0, 0.2),
-];
+/// Three meshes at the default C and the Courant number halved on the coarsest: for the two
+/// particles whose runs cost 2-3× thermal n = 1's (the test command's time, README).
+const LEAN_GRID: [(f64, f64); 4] = [(16.0, 0.2), (16.0, 0.1), (20.0, 0.2), (24.0, 0.2)];
 
 /// The runs of `grid` (cells per d, C), two at a time, asserted against `finest` within
 /// `band`, and halving C at each mesh asserted to move ξ by less than `band`; returns them as
