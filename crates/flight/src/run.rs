@@ -103,6 +103,18 @@ impl Case {
     }
 }
 
+/// The profile of a particle of `diameter_m` (the reference case otherwise: zirconia from 300 K,
+/// `Case::reference`) flown through the shipped 13,000 K jet `offset_m` off its axis: the
+/// flight particles of the tests and studies.
+pub fn shipped_jet_profile(diameter_m: f64, offset_m: f64) -> Result<Profile> {
+    let jet = Jet::from_json(DEFAULT_JET, "data/jets/ar-h2-13000K.json")?;
+    let case = Case {
+        diameter_m,
+        ..Case::reference(Gas::Jet { jet, offset_m })
+    };
+    run_case(&case, &PlasmaTable::ar_h2(), &[], serde_json::Value::Null)
+}
+
 /// Runs one case; `inputs` is recorded as provenance. With a target melted fraction, the path
 /// offset is searched first ([`crate::inverse`]) and the profile at the offset found returned.
 pub fn run_case(

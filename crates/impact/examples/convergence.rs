@@ -134,28 +134,14 @@ fn row(case: &Case, num: &Numerics) -> String {
 /// The Table IV particle of the 3.5 mm flight path (40 µm, shipped 13,000 K jet, 3.5 mm off the
 /// axis: a molten shell over a mushy core).
 fn flight_particle_3_5_mm() -> Particle {
-    use flight::run::{run_case, Case, Gas};
-    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
-    let case = Case::reference(Gas::Jet {
-        jet,
-        offset_m: 0.0035,
-    });
-    let table = flight::plasma::PlasmaTable::ar_h2();
-    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    let p = flight::run::shipped_jet_profile(40e-6, 0.0035).unwrap();
     Particle::from_profile(&p, None, None, "3.5 mm profile").unwrap()
 }
 
 /// The 10 µm particle of flight's defaults (the shipped 13,000 K jet, on its axis): fully
 /// melted, its surface hotter than its centre.
 fn flight_particle_10_um() -> Particle {
-    use flight::run::{run_case, Case, Gas};
-    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
-    let case = Case {
-        diameter_m: 10e-6,
-        ..Case::reference(Gas::Jet { jet, offset_m: 0.0 })
-    };
-    let table = flight::plasma::PlasmaTable::ar_h2();
-    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    let p = flight::run::shipped_jet_profile(10e-6, 0.0).unwrap();
     Particle::from_profile(&p, None, None, "10 um profile").unwrap()
 }
 

@@ -27,20 +27,13 @@
 //! ξ_bulk 1.45 and failed it; on today's profile it does not, with or without the outline-loop
 //! cut (`remesh::untangle`): a jetting branch lies near these inputs (README, "Stiff particles").
 
-use flight::run::{run_case, Case, Gas};
 use impact::model::{MushyViscosity, Physics};
 use impact::particle::Particle;
 use impact::shape::{bulk_spreading, BULK_VOLUME_FRACTION};
 use impact::solver::{initial_droplet, run, Numerics};
 
 fn seven_mm_particle() -> Particle {
-    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
-    let case = Case::reference(Gas::Jet {
-        jet,
-        offset_m: 0.007,
-    });
-    let table = flight::plasma::PlasmaTable::ar_h2();
-    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    let p = flight::run::shipped_jet_profile(40e-6, 0.007).unwrap();
     assert!(
         (p.melted_fraction - 0.361).abs() < 0.005,
         "{}",

@@ -75,14 +75,7 @@ fn two_layer() -> Particle {
 }
 
 fn flight_particle_10_um() -> Particle {
-    use flight::run::{run_case, Case, Gas};
-    let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "jet").unwrap();
-    let case = Case {
-        diameter_m: 10e-6,
-        ..Case::reference(Gas::Jet { jet, offset_m: 0.0 })
-    };
-    let table = flight::plasma::PlasmaTable::ar_h2();
-    let p = run_case(&case, &table, &[], serde_json::Value::Null).unwrap();
+    let p = flight::run::shipped_jet_profile(10e-6, 0.0).unwrap();
     assert_eq!(p.melted_fraction, 1.0, "the fully melted default particle");
     Particle::from_profile(&p, None, None, "10 um profile").unwrap()
 }
