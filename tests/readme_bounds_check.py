@@ -129,21 +129,26 @@ def superscripts_to_e(text):
     return text
 
 
+def matching_paren(text, i):
+    """Index of the ")" closing the "(" at text[i] (len(text) when unbalanced)."""
+    depth, j = 0, i
+    while j < len(text):
+        if text[j] == "(":
+            depth += 1
+        elif text[j] == ")":
+            depth -= 1
+            if depth == 0:
+                return j
+        j += 1
+    return j
+
+
 def drop_measured(text):
     """Remove '(measured ...)' groups (balanced) and bare 'measured ...' clauses."""
     out, i = [], 0
     while i < len(text):
         if text[i] == "(" and re.match(r"\(\s*measured\b", text[i:]):
-            depth, j = 0, i
-            while j < len(text):
-                if text[j] == "(":
-                    depth += 1
-                elif text[j] == ")":
-                    depth -= 1
-                    if depth == 0:
-                        break
-                j += 1
-            i = j + 1
+            i = matching_paren(text, i) + 1
             out.append(" ")
             continue
         out.append(text[i])
@@ -428,15 +433,7 @@ def assert_lines(code_lines):
         starts.append(starts[-1] + len(line) + 1)
     lines = set()
     for m in ASSERT.finditer(text):
-        depth, j = 0, m.end() - 1
-        while j < len(text):
-            if text[j] == "(":
-                depth += 1
-            elif text[j] == ")":
-                depth -= 1
-                if depth == 0:
-                    break
-            j += 1
+        j = matching_paren(text, m.end() - 1)
         first = text.count("\n", 0, m.start()) + 1
         last = text.count("\n", 0, j) + 1
         lines.update(range(first, last + 1))
