@@ -1,6 +1,6 @@
-//! Numerical parameters of the impact solver: every setting, its default and the study that
-//! chose it (data/studies/README.md; `cargo run --release -p impact --example convergence`).
-//! A leaf: it depends on nothing else in the crate.
+//! Numerical parameters of the impact solver: every setting and its default; the studies that
+//! chose the defaults are in data/studies/README.md (`cargo run --release -p impact --example
+//! convergence`). A leaf: it depends on nothing else in the crate.
 
 use serde::{Deserialize, Serialize};
 
