@@ -40,7 +40,7 @@ impl EnergyBudget {
 }
 
 /// Heat budget of a thermal run (J).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct HeatBudget {
     pub initial_enthalpy_J: f64,
     pub enthalpy_J: f64,

@@ -245,7 +245,7 @@ impl Physics {
 /// hemisphere of its own volume, ξ_u = 2^{1/3} (1 − a)^{1/3} (eq. (39) for a = 0). The splat's
 /// ξ is the larger footprint. Eq. (2) holds for Re > 100 (Madejski): `valid` says whether the
 /// melted part's Reynolds number is in that range.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Decoupled {
     pub xi: f64,
     pub melted_fraction: f64,

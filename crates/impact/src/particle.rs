@@ -4,13 +4,17 @@
 
 use crate::droplet::{initial_droplet, spreading};
 use crate::model::Physics;
-use crate::record::frame_json;
+use crate::numerics::Numerics;
+use crate::output::{
+    ConductingSubstrate, Details, FemDetails, Frames, ImpactFailure, ImpactLine, ImpactOutcome,
+    ImpactResult, ModelReason, MushyLaw, OutlineLoops, Provenance, ReducedDetails, Status,
+    SubstrateReport, RESULT_SCHEMA,
+};
+use crate::record::Frame;
 use crate::reduced::Model;
 use crate::scene::{substrate_material, Settings};
 use flight::profile::{Profile, PROFILE_SCHEMA};
-
-/// Schema of a result line.
-pub const RESULT_SCHEMA: &str = "splat.impact-result/1";
+use serde::{Deserialize, Serialize};
 
 /// A particle to run: diameter, velocity, temperature as a function of distance from the centre.
 #[derive(Debug, Clone)]
@@ -20,9 +24,35 @@ pub struct Particle {
     pub radius_m: Vec<f64>,
     pub temperature_k: Vec<f64>,
     /// Where it came from (recorded in the provenance).
-    pub source: serde_json::Value,
+    pub source: Source,
     /// What it is made of: a flight profile's material, `--material`, or the paper's zirconia.
     pub material: flight::Material,
+}
+
+/// Where a particle came from, as the result's provenance records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Source {
+    Uniform {
+        uniform_temperature_K: f64,
+    },
+    TwoLayer {
+        two_layer: TwoLayer,
+    },
+    /// A flight profile: which input, its melted fraction and its diameter in flight (m).
+    Profile {
+        profile: String,
+        melted_fraction: f64,
+        diameter_in_flight_m: f64,
+    },
+}
+
+/// The two-layer particle's parameters (`Particle::two_layer`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TwoLayer {
+    pub shell_temperature_K: f64,
+    pub melted_fraction: f64,
+    pub core_temperature_K: f64,
 }
 
 impl Particle {
@@ -32,7 +62,9 @@ impl Particle {
             velocity: velocity_m_s,
             radius_m: vec![0.0],
             temperature_k: vec![temperature_K],
-            source: serde_json::json!({"uniform_temperature_K": temperature_K}),
+            source: Source::Uniform {
+                uniform_temperature_K: temperature_K,
+            },
             material: flight::Material::zirconia(),
         }
     }
@@ -69,8 +101,13 @@ impl Particle {
             velocity: velocity_m_s,
             radius_m,
             temperature_k,
-            source: serde_json::json!({"two_layer": {"shell_temperature_K": shell_temperature_K,
-                "melted_fraction": melted_fraction, "core_temperature_K": core_temperature_K}}),
+            source: Source::TwoLayer {
+                two_layer: TwoLayer {
+                    shell_temperature_K,
+                    melted_fraction,
+                    core_temperature_K,
+                },
+            },
             material: flight::Material::zirconia(),
         }
     }
@@ -139,8 +176,11 @@ impl Particle {
             velocity,
             radius_m: p.radius_m.iter().map(|r| r * scale).collect(),
             temperature_k: p.temperature_K.clone(),
-            source: serde_json::json!({"profile": what, "melted_fraction": p.melted_fraction,
-                "diameter_in_flight_m": p.diameter_m}),
+            source: Source::Profile {
+                profile: what.into(),
+                melted_fraction: p.melted_fraction,
+                diameter_in_flight_m: p.diameter_m,
+            },
             material: p.material,
         })
     }
@@ -193,11 +233,16 @@ impl Particle {
         self.volume_average(|t| if t >= t_k { 1.0 } else { 0.0 })
     }
 
-    /// The numbers the model choice looks at (`crate::reduced::Regime`).
+    /// The numbers the model choice, the result line and the charts look at
+    /// (`crate::reduced::Regime`), once per run: Re with the viscosity at the surface
+    /// temperature, the melt's.
     pub fn regime(&self, phys: &crate::model::Physics) -> crate::reduced::Regime {
-        let mu = phys.viscosity_Pa_s(self.temperature_at(0.5 * self.diameter));
+        let t_surface = self.temperature_at(0.5 * self.diameter);
+        let mu = phys.viscosity_Pa_s(t_surface);
         crate::reduced::Regime {
             reynolds: crate::model::reynolds(phys.density_kg_m3, self.velocity, self.diameter, mu),
+            viscosity_Pa_s: mu,
+            viscosity_temperature_K: t_surface,
             weber: crate::model::weber(
                 phys.density_kg_m3,
                 self.velocity,
@@ -293,7 +338,7 @@ pub fn simulate(
     p: &Particle,
     settings: &Settings,
     command: &[String],
-) -> (serde_json::Value, Option<String>) {
+) -> (ImpactLine, Option<String>) {
     simulate_with_progress(p, settings, command, &|_| {})
 }
 
@@ -303,17 +348,23 @@ pub fn simulate_with_progress(
     settings: &Settings,
     command: &[String],
     progress: &dyn Fn(&crate::solver::Progress),
-) -> (serde_json::Value, Option<String>) {
+) -> (ImpactLine, Option<String>) {
     let phys = settings.physics(p);
     let num = settings.numerics();
     let start = std::time::Instant::now();
-    let provenance = |extra: serde_json::Value| {
-        let mut v = serde_json::json!({"program": "impact", "version": env!("CARGO_PKG_VERSION"),
-            "command": command, "input": p.source});
-        if let (Some(o), serde_json::Value::Object(e)) = (v.as_object_mut(), extra) {
-            o.extend(e);
-        }
-        v
+    let provenance = |settings_used: Option<&Settings>, numerics: Option<&Numerics>| Provenance {
+        program: "impact".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        command: command.to_vec(),
+        input: p.source.clone(),
+        settings: settings_used.cloned(),
+        physics: settings_used.map(|_| phys),
+        numerics: numerics.copied(),
+    };
+    let failed = |failure: ImpactFailure, frames: Frames, last: Option<Frame>| ImpactLine {
+        outcome: ImpactOutcome::Failed(failure),
+        frames,
+        last_good_state: last,
     };
     // the model: forced by --isothermal or --model, else the cheapest within the tolerance
     let regime = p.regime(&phys);
@@ -326,16 +377,41 @@ pub fn simulate_with_progress(
         }
     };
     let (valid, range) = regime.covers(chosen);
-    // the mushy-viscosity law the run used, as the result line names it
-    let mushy_law = serde_json::json!({"law": phys.mushy_viscosity.name(),
-        "parameters": phys.mushy_viscosity, "source": phys.mushy_viscosity.source()});
     let reason = if valid {
         reason
     } else {
         format!("{reason}; OUTSIDE its stated range ({range}): the result is not to be trusted")
     };
-    let model_json = serde_json::json!({"name": chosen.name(), "reason": reason,
-        "valid": valid, "error_bound": chosen.error_bound(), "regime": regime});
+    let model_reason = ModelReason {
+        name: chosen,
+        reason,
+        valid,
+        error_bound: chosen.error_bound(),
+        regime,
+    };
+    // what every model reports; `details`, `xi`, the melted fraction and the time are its own
+    let result = |details: Details,
+                  xi: Option<f64>,
+                  melted: Option<f64>,
+                  status: Status,
+                  numerics: Option<&Numerics>| {
+        ImpactResult {
+            schema: RESULT_SCHEMA.into(),
+            status,
+            model: chosen,
+            model_reason: model_reason.clone(),
+            xi,
+            diameter_m: p.diameter,
+            velocity_m_s: p.velocity,
+            reynolds: regime.reynolds,
+            melted_fraction_initial: melted,
+            mushy_viscosity: MushyLaw::of(phys.mushy_viscosity),
+            wall_s: start.elapsed().as_secs_f64(),
+            provenance: provenance(Some(settings), numerics),
+            reference: settings.reference.clone(),
+            details,
+        }
+    };
     if matches!(
         chosen,
         Model::Madejski | Model::EnergyBalance | Model::Fit | Model::Decoupled
@@ -356,18 +432,25 @@ pub fn simulate_with_progress(
                 .xi
             }
         };
-        let line = serde_json::json!({
-            "schema": RESULT_SCHEMA, "status": "spread", "model": chosen.name(),
-            "model_reason": model_json, "xi": xi, "diameter_m": p.diameter,
-            "velocity_m_s": p.velocity, "reynolds": regime.reynolds, "weber": regime.weber,
-            "melted_fraction_initial": regime.melted_fraction,
-            "mushy_viscosity": mushy_law,
-            "energy_balance": balance,
-            "wall_s": start.elapsed().as_secs_f64(),
-            "provenance": provenance(serde_json::json!({"settings": settings, "physics": phys})),
-            "reference": settings.reference,
+        let details = Details::Reduced(ReducedDetails {
+            weber: regime.weber,
+            energy_balance: balance,
         });
-        return (line, None);
+        let r = result(
+            details,
+            Some(xi),
+            Some(regime.melted_fraction),
+            Status::Spread,
+            None,
+        );
+        return (
+            ImpactLine {
+                outcome: ImpactOutcome::Spread(Box::new(r)),
+                frames: Frames::Absent,
+                last_good_state: None,
+            },
+            None,
+        );
     }
     let drop = match initial_droplet(
         p.diameter,
@@ -379,25 +462,28 @@ pub fn simulate_with_progress(
         Ok(d) => d,
         Err(e) => {
             let why = format!("initial mesh failed: {e}");
-            let line = serde_json::json!({"schema": RESULT_SCHEMA, "failed": why, "provenance": provenance(serde_json::json!({}))});
-            return (line, Some(why));
+            let failure = ImpactFailure {
+                schema: RESULT_SCHEMA.into(),
+                failed: why.clone(),
+                last_good_t_s: None,
+                xi_at_failure: None,
+                provenance: provenance(None, None),
+                reference: settings.reference.clone(),
+            };
+            return (failed(failure, Frames::Absent, None), Some(why));
         }
     };
     let isothermal = (chosen == Model::FemIsothermal).then(|| p.temperature_at(0.5 * p.diameter));
-    let model = chosen.name();
-    let t0 = p.temperature_at(0.0);
-    let mu_ref = phys.viscosity_Pa_s(isothermal.unwrap_or(t0));
     let elements = drop.mesh.tri.len();
-    let frames_json = |frames: &[crate::droplet::Droplet]| {
+    let frames = |list: &[crate::droplet::Droplet]| {
         if settings.frames > 0 {
-            serde_json::Value::Array(
-                frames
-                    .iter()
-                    .map(|d| frame_json(d, &phys, isothermal))
+            Frames::List(
+                list.iter()
+                    .map(|d| Frame::of(d, &phys, isothermal))
                     .collect(),
             )
         } else {
-            serde_json::Value::Null
+            Frames::NotAsked
         }
     };
     match crate::solver::run_with_progress(
@@ -411,85 +497,82 @@ pub fn simulate_with_progress(
     ) {
         Ok(o) => {
             // a run stopped by the sheet criterion has not finished spreading: no ξ
-            let xi = |v: f64| {
-                if o.stopped_by_sheet {
-                    serde_json::Value::Null
-                } else {
-                    v.into()
-                }
-            };
-            let substrate = match &o.droplet.substrate {
-                Some(s) => serde_json::json!({
-                    "model": settings.substrate, "material": s.material,
-                    "received_J": s.received_J, "content_J": s.excess_enthalpy_J(),
-                    "lost_through_bottom_J": s.lost_bottom_J,
+            let spread = |v: f64| (!o.stopped_by_sheet).then_some(v);
+            let substrate = SubstrateReport {
+                model: settings.substrate.clone(),
+                conducting: o.droplet.substrate.as_ref().map(|s| ConductingSubstrate {
+                    material: s.material,
+                    received_J: s.received_J,
+                    content_J: s.excess_enthalpy_J(),
+                    lost_through_bottom_J: s.lost_bottom_J,
                 }),
-                None => serde_json::json!({"model": settings.substrate}),
             };
-            // at most ~200 points, the last one always
-            let surface_history = o.solidification.as_ref().map(|s| {
-                let h = &s.surface_temperature_history;
-                let mut v: Vec<[f64; 2]> =
-                    h.iter().step_by((h.len() / 200).max(1)).copied().collect();
-                if let Some(last) = h.last().filter(|l| v.last() != Some(l)) {
-                    v.push(*last);
-                }
-                v
-            });
-            let line = serde_json::json!({
-                "schema": RESULT_SCHEMA,
-                "status": if o.stopped_by_sheet { "lamella-sheet" } else { "spread" },
-                "sheet": o.sheet,
-                "splash": o.splash,
-                "model": model,
-                "model_reason": model_json,
-                "diameter_m": p.diameter,
-                "velocity_m_s": p.velocity,
-                "reynolds": crate::model::reynolds(phys.density_kg_m3, p.velocity, p.diameter, mu_ref),
-                "mushy_viscosity": mushy_law,
-                "xi": xi(o.xi),
-                "xi_contact": xi(o.xi_contact),
-                "xi_bulk": xi(o.xi_bulk),
-                "t_spread_s": xi(o.t_spread_s),
-                "xi_history": o.xi_history.iter().step_by((o.xi_history.len() / 200).max(1)).collect::<Vec<_>>(),
-                "volume_rel_error": o.volume_rel_error,
-                "volume_restored_rel": o.volume_restored_rel,
-                "max_remesh_volume_change": o.max_remesh_volume_change,
-                "outline_loops_cut": {"count": o.outline_loops_cut, "volume_rel": o.outline_loop_volume_rel},
-                "energy_budget": o.budget,
-                "energy_budget_closure_rel_error": o.budget.closure_rel_error(),
-                "heat_budget": o.heat,
-                "heat_budget_closure_rel_error": o.heat.map(|h| h.closure_rel_error()),
-                "melted_fraction_initial": o.solidification.as_ref().map(|s| 1.0 - s.initial_solid_fraction),
-                "decoupled_model": o.solidification.as_ref().map(|s| {
-                    crate::model::decoupled_xi(regime.reynolds, 1.0 - s.initial_solid_fraction, crate::model::PAPER_M)
+            let s = o.solidification.as_ref();
+            let details = FemDetails {
+                sheet: o.sheet,
+                splash: o.splash,
+                xi_contact: spread(o.xi_contact),
+                xi_bulk: spread(o.xi_bulk),
+                t_spread_s: spread(o.t_spread_s),
+                xi_history: at_most_200(&o.xi_history, false),
+                volume_rel_error: o.volume_rel_error,
+                volume_restored_rel: o.volume_restored_rel,
+                max_remesh_volume_change: o.max_remesh_volume_change,
+                outline_loops_cut: OutlineLoops {
+                    count: o.outline_loops_cut,
+                    volume_rel: o.outline_loop_volume_rel,
+                },
+                energy_budget: o.budget,
+                energy_budget_closure_rel_error: o.budget.closure_rel_error(),
+                heat_budget: o.heat,
+                heat_budget_closure_rel_error: o.heat.map(|h| h.closure_rel_error()),
+                decoupled_model: s.map(|s| {
+                    crate::model::decoupled_xi(
+                        regime.reynolds,
+                        1.0 - s.initial_solid_fraction,
+                        crate::model::PAPER_M,
+                    )
                 }),
-                "substrate": substrate,
-                "surface_temperature_history": surface_history,
-                "unmelted_core": crate::shape::core_shape(&o.droplet),
-                "fragmentation": crate::shape::fragmentation(o.sheet.as_ref()),
-                "t_solid_start_s": o.solidification.as_ref().and_then(|s| s.t_solid_start_s),
-                "t_first_node_solid_s": o.solidification.as_ref().and_then(|s| s.t_first_node_solid_s),
-                "t_solid_end_s": o.solidification.as_ref().and_then(|s| s.t_solid_end_s),
-                "solidification_unfinished": o.solidification.as_ref().and_then(|s| s.unfinished.clone()),
-                "heat_only_steps": o.solidification.as_ref().map(|s| s.heat_only_steps),
-                "steps": o.steps,
-                "rejected_steps": o.rejected_steps,
-                "remeshes": o.remeshes,
-                "factorizations": o.factorizations,
-                "warnings": o.warnings,
-                "min_angle_deg": o.min_angle_deg,
-                "max_boundary_bulge": o.max_boundary_bulge,
-                "max_solve_error_estimate": o.max_solve_error_estimate,
-                "max_contact_violation": o.max_contact_violation,
-                "wall_s": start.elapsed().as_secs_f64(),
-                "elements": o.droplet.mesh.tri.len(),
-                "initial_elements": elements,
-                "frames": frames_json(&o.frames),
-                "frames_spacing": (settings.frames > 0).then_some(crate::frames::SPACING),
-                "provenance": provenance(serde_json::json!({"settings": settings, "physics": phys, "numerics": num})),
-                "reference": settings.reference,
-            });
+                substrate,
+                surface_temperature_history: s
+                    .map(|s| at_most_200(&s.surface_temperature_history, true)),
+                unmelted_core: crate::shape::core_shape(&o.droplet),
+                fragmentation: crate::shape::fragmentation(o.sheet.as_ref()),
+                t_solid_start_s: s.and_then(|s| s.t_solid_start_s),
+                t_first_node_solid_s: s.and_then(|s| s.t_first_node_solid_s),
+                t_solid_end_s: s.and_then(|s| s.t_solid_end_s),
+                solidification_unfinished: s.and_then(|s| s.unfinished.clone()),
+                heat_only_steps: s.map(|s| s.heat_only_steps),
+                steps: o.steps,
+                rejected_steps: o.rejected_steps,
+                remeshes: o.remeshes,
+                factorizations: o.factorizations,
+                warnings: o.warnings.clone(),
+                min_angle_deg: o.min_angle_deg,
+                max_boundary_bulge: o.max_boundary_bulge,
+                max_solve_error_estimate: o.max_solve_error_estimate,
+                max_contact_violation: o.max_contact_violation,
+                elements: o.droplet.mesh.tri.len(),
+                initial_elements: elements,
+                frames_spacing: (settings.frames > 0).then(|| crate::frames::SPACING.to_string()),
+            };
+            let status = if o.stopped_by_sheet {
+                Status::LamellaSheet
+            } else {
+                Status::Spread
+            };
+            let r = result(
+                Details::FiniteElement(Box::new(details)),
+                spread(o.xi),
+                s.map(|s| 1.0 - s.initial_solid_fraction),
+                status,
+                Some(&num),
+            );
+            let line = ImpactLine {
+                outcome: ImpactOutcome::Spread(Box::new(r)),
+                frames: frames(&o.frames),
+                last_good_state: None,
+            };
             (line, None)
         }
         Err(f) => {
@@ -497,17 +580,28 @@ pub fn simulate_with_progress(
                 "numerical failure: {} (last good state at t = {:.4e} s)",
                 f.message, f.last_good.t
             );
-            let line = serde_json::json!({
-                "schema": RESULT_SCHEMA,
-                "failed": f.message,
-                "last_good_t_s": f.last_good.t,
-                "xi_at_failure": spreading(&f.last_good, p.diameter).0,
-                "last_good_state": frame_json(&f.last_good, &phys, isothermal),
-                "frames": frames_json(&f.frames),
-                "provenance": provenance(serde_json::json!({})),
-                "reference": settings.reference,
-            });
-            (line, Some(why))
+            let failure = ImpactFailure {
+                schema: RESULT_SCHEMA.into(),
+                failed: f.message.clone(),
+                last_good_t_s: Some(f.last_good.t),
+                xi_at_failure: Some(spreading(&f.last_good, p.diameter).0),
+                provenance: provenance(None, None),
+                reference: settings.reference.clone(),
+            };
+            let last = Frame::of(&f.last_good, &phys, isothermal);
+            (failed(failure, frames(&f.frames), Some(last)), Some(why))
         }
     }
+}
+
+/// Every k-th point of a history, k chosen for at most ~200 points; with `keep_last`, the
+/// last point always.
+fn at_most_200(h: &[[f64; 2]], keep_last: bool) -> Vec<[f64; 2]> {
+    let mut v: Vec<[f64; 2]> = h.iter().step_by((h.len() / 200).max(1)).copied().collect();
+    if keep_last {
+        if let Some(last) = h.last().filter(|l| v.last() != Some(l)) {
+            v.push(*last);
+        }
+    }
+    v
 }

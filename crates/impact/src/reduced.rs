@@ -19,10 +19,10 @@
 //! viscosity; at Re 3000-5300 they fail in some samples or move by up to 12 %: the model grid,
 //! `impact-model-grid.csv`, and Table III n = 10); beyond it, it still runs but the line says so.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A spreading model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Model {
     Madejski,
@@ -98,10 +98,15 @@ impl Model {
 }
 
 /// What decides the choice: the particle's dimensionless numbers and state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Regime {
-    /// ρ V d / μ at the surface temperature (the melt's).
+    /// ρ V d / μ at the surface temperature: the melt's, also for a partly melted particle,
+    /// whose solid core does not spread.
     pub reynolds: f64,
+    /// The μ of `reynolds` (Pa s) …
+    pub viscosity_Pa_s: f64,
+    /// … at this temperature (K): the particle's surface.
+    pub viscosity_temperature_K: f64,
     /// ρ V² d / σ.
     pub weber: f64,
     /// Volume fraction above the solidus (the paper's "melted").
@@ -224,6 +229,8 @@ mod tests {
     fn regime(reynolds: f64, weber: f64, melted_fraction: f64, liquid_fraction: f64) -> Regime {
         Regime {
             reynolds,
+            viscosity_Pa_s: f64::NAN, // not looked at by the choice
+            viscosity_temperature_K: f64::NAN,
             weber,
             melted_fraction,
             liquid_fraction,
@@ -339,7 +346,7 @@ pub struct Freezing {
 
 /// The energy-balance result: ξ, the frozen layer s* = s/d at the end of spreading, and the
 /// spreading time t_c = 8d/(3V) it is taken at.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EnergyBalance {
     pub xi: f64,
     pub frozen_layer_over_d: f64,
@@ -410,6 +417,8 @@ mod energy_balance_tests {
     fn energy_balance_limits_and_the_resistance_limited_layer() {
         let regime = Regime {
             reynolds: 529.0,
+            viscosity_Pa_s: f64::NAN, // not looked at by the balance
+            viscosity_temperature_K: f64::NAN,
             weber: 1e12,
             melted_fraction: 1.0,
             liquid_fraction: 1.0,

@@ -37,7 +37,7 @@
 
 use crate::droplet::{nodal_masses, Droplet};
 use crate::sheet::Sheet;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// q of ξ_bulk: the volume fraction the bulk footprint holds. 1 % left out is above the
 /// film volumes of the stiff particles (0.2-0.8 %, `data/studies/impact-table4.csv`) and costs a
@@ -79,7 +79,7 @@ pub fn bulk_spreading(d: &Droplet, diameter: f64, q: f64) -> f64 {
 }
 
 /// Shape of the unmelted core at the end of the run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CoreShape {
     /// V_c over the droplet's volume.
     pub volume_fraction: f64,
@@ -168,10 +168,10 @@ fn density_kg_m3(d: &Droplet, m: &[f64]) -> f64 {
 }
 
 /// The fragmentation flag of a result line.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fragmentation {
     pub flagged: bool,
-    pub criterion: &'static str,
+    pub criterion: String,
     /// When the first sheet was found (s).
     pub t_s: Option<f64>,
 }
@@ -182,7 +182,7 @@ pub const FRAGMENTATION_CRITERION: &str = "a film thinner than the rupture thick
 pub fn fragmentation(sheet: Option<&Sheet>) -> Fragmentation {
     Fragmentation {
         flagged: sheet.is_some(),
-        criterion: FRAGMENTATION_CRITERION,
+        criterion: FRAGMENTATION_CRITERION.to_string(),
         t_s: sheet.map(|s| s.t_s),
     }
 }

@@ -5,10 +5,10 @@ use crate::droplet::edge_on_substrate;
 use crate::droplet::Droplet;
 use crate::mesh::Side;
 use crate::model::Physics;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Sheets cut off over a run (`SheetAction::Detach`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Splash {
     pub count: usize,
     pub first_t_s: f64,
@@ -19,7 +19,7 @@ pub struct Splash {
 }
 
 /// A sheet: a film of the droplet thinner than the rupture thickness (`detect_sheet`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sheet {
     pub t_s: f64,
     /// 2 r / d of the sheet's innermost point (for a film ahead of the splat, its root) and

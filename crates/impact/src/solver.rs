@@ -26,7 +26,7 @@ use crate::linsys::CholeskySolver;
 use crate::model::{Physics, Wall};
 pub use crate::momentum::{advance, pressures};
 pub use crate::numerics::{Numerics, SheetAction, LAX_REMESH_ANGLE_DEG};
-pub use crate::record::frame_json;
+pub use crate::record::Frame;
 pub use crate::regrid::remesh_droplet;
 use crate::regrid::{remesh_accounted, RemeshLog};
 pub use crate::sheet::{detect_sheet, Sheet, Splash};

@@ -181,12 +181,10 @@ fn model_xi(p: &Particle, model: &str) -> f64 {
     };
     let (line, failure) = impact::particle::simulate(p, &settings, &[]);
     assert!(failure.is_none(), "{model}: {failure:?}");
-    assert_eq!(line["model"], model, "{line}");
-    assert_eq!(
-        line["model_reason"]["valid"], true,
-        "{model} must cover the case: {line}"
-    );
-    line["xi"].as_f64().unwrap()
+    let r = line.outcome.result().expect("a reduced model spreads");
+    assert_eq!(r.model.name(), model, "{line}");
+    assert!(r.model_reason.valid, "{model} must cover the case: {line}");
+    r.xi.unwrap()
 }
 
 /// A model's error against the thermal solver's pinned ξ is within its stated bound.

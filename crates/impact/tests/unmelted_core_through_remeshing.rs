@@ -25,9 +25,13 @@ fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
     let p = Particle::two_layer(20e-6, 180.0, 3400.0, 0.5, 2800.0);
     let (line, failed) = simulate(&p, &settings, &[]);
     assert!(failed.is_none(), "{failed:?}");
-    let core = &line["unmelted_core"];
-    let marked =
-        core["volume_fraction"].as_f64().unwrap() + core["stray_volume_fraction"].as_f64().unwrap();
+    let fem = line
+        .outcome
+        .result()
+        .and_then(|r| r.fem())
+        .expect("a finite-element run");
+    let core = fem.unmelted_core.expect("a solid core");
+    let marked = core.volume_fraction + core.stray_volume_fraction;
     // the initial marker: nodes below the solidus at t = 0, by nodal mass
     let d0 = initial_droplet(
         p.diameter,
@@ -46,17 +50,10 @@ fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
         .sum();
     let initial = solid / m.iter().sum::<f64>();
     assert!((initial - 0.5).abs() < 0.05, "{initial}");
-    assert!(
-        line["remeshes"].as_u64().unwrap() > 10,
-        "{}",
-        line["remeshes"]
-    );
+    assert!(fem.remeshes > 10, "{}", fem.remeshes);
     assert!(
         (marked - initial).abs() < 0.02,
         "marked {marked} against {initial} at impact"
     );
-    assert!(
-        core["stray_volume_fraction"].as_f64().unwrap() < 0.05,
-        "{core}"
-    );
+    assert!(core.stray_volume_fraction < 0.05, "{core:?}");
 }

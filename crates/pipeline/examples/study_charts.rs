@@ -86,6 +86,8 @@ fn main() {
         };
         let regime = impact::reduced::Regime {
             reynolds: re,
+            viscosity_Pa_s: f64::NAN, // not looked at by the balance
+            viscosity_temperature_K: f64::NAN,
             weber: we,
             melted_fraction: 1.0,
             liquid_fraction: 1.0,

@@ -17,13 +17,16 @@
 use crate::plot::{
     write_chart, write_field, write_mesh, write_mesh_snapshots, Chart, Series, Style,
 };
-use crate::vtk::{write_series, Frame, Run};
+use crate::vtk::{write_series, Run};
 use flight::error::{EXIT_INPUT, EXIT_IO, EXIT_NUMERICS};
 use flight::plasma::PlasmaTable;
 use flight::run::{build_cases, run_case, Case, Gas, Overrides};
+use impact::output::{ImpactLine, ImpactOutcome};
 use impact::particle::{simulate_with_progress, Particle};
+use impact::record::Frame;
+use impact::reduced::Model;
 use impact::scene::Settings;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 pub const SCENE_SCHEMA: &str = "splat.scene/1";
@@ -210,16 +213,73 @@ impl Scene {
     }
 }
 
+/// `summary.json` of a scene (schema `splat.summary/1`): its inputs, the flight profile, the
+/// impact's result (its line without the frames, which are in the VTK files) and the files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub schema: String,
+    pub name: String,
+    pub description: Option<String>,
+    pub status: SceneStatus,
+    /// The impact's diagnostic when it failed.
+    pub failed: Option<String>,
+    pub model: StageModels,
+    pub inputs: Inputs,
+    pub flight: Option<flight::profile::Profile>,
+    pub impact: ImpactOutcome,
+    pub reference: Option<serde_json::Value>,
+    pub frames_written: usize,
+    pub files: Vec<Option<String>>,
+}
+
+/// How a scene ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SceneStatus {
+    Spread,
+    LamellaSheet,
+    Failed,
+}
+
+/// The model each stage ran (none for a stage that did not run or failed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageModels {
+    pub flight: Option<String>,
+    pub impact: Option<Model>,
+}
+
+/// The scene's inputs as resolved: the flight case's and the impact settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub flight: Option<serde_json::Value>,
+    pub impact: Settings,
+}
+
+impl Summary {
+    /// The impact's result when the run spread.
+    pub fn result(&self) -> Option<&impact::output::ImpactResult> {
+        self.impact.result()
+    }
+
+    /// The melted fraction at impact: flight's, else the impact particle's.
+    pub fn melted_fraction(&self) -> Option<f64> {
+        match &self.flight {
+            Some(p) => Some(p.melted_fraction),
+            None => self.result().and_then(|r| r.melted_fraction_initial),
+        }
+    }
+}
+
 /// What a run produced.
 #[derive(Debug, Clone)]
 pub struct Outcome {
-    pub summary: serde_json::Value,
+    pub summary: Summary,
     pub files: Vec<PathBuf>,
     /// The impact failure, if any (the frames before it are written).
     pub failed: Option<String>,
 }
 
-fn write_json(v: &serde_json::Value, path: &Path) -> Result<(), String> {
+fn write_json(v: &impl Serialize, path: &Path) -> Result<(), String> {
     let tmp = path.with_extension("json.tmp");
     std::fs::write(&tmp, serde_json::to_string_pretty(v).expect("JSON"))
         .map_err(|e| format!("{}: {e}", tmp.display()))?;
@@ -293,7 +353,7 @@ pub fn execute_announcing(
     let mut files = vec![];
     // the finite-element models' views (the closed-form models have no frames)
     let mut frames_written = 0;
-    if line["frames"].as_array().is_some_and(|f| !f.is_empty()) {
+    if !line.all_frames().is_empty() {
         let (views, frames) = write_impact_views(&line, scene, dir).map_err(io_failure)?;
         files.extend(views);
         frames_written = frames;
@@ -378,25 +438,35 @@ pub fn execute_announcing(
             files.extend([dir.join("gas-history.png"), dir.join("gas-history.svg")]);
         }
     }
-    let mut impact_result = line.clone();
-    if let Some(o) = impact_result.as_object_mut() {
-        o.remove("frames");
-        o.remove("last_good_state");
-    }
-    let summary = serde_json::json!({
-        "schema": SUMMARY_SCHEMA,
-        "name": scene.name,
-        "description": scene.description,
-        "status": if failed.is_some() { "failed" } else { line["status"].as_str().unwrap_or("spread") },
-        "failed": failed,
-        "model": {"flight": profile.as_ref().map(|p| p.model.clone()), "impact": line["model"]},
-        "inputs": {"flight": scene.flight.as_ref().map(|f| &f.1), "impact": &scene.impact},
-        "flight": profile,
-        "impact": impact_result,
-        "reference": scene.reference,
-        "frames_written": frames_written,
-        "files": files.iter().map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned())).collect::<Vec<_>>(),
-    });
+    let status = match line.outcome.result() {
+        _ if failed.is_some() => SceneStatus::Failed,
+        Some(r) if r.status == impact::output::Status::LamellaSheet => SceneStatus::LamellaSheet,
+        _ => SceneStatus::Spread,
+    };
+    let summary = Summary {
+        schema: SUMMARY_SCHEMA.into(),
+        name: scene.name.clone(),
+        description: scene.description.clone(),
+        status,
+        failed: failed.clone(),
+        model: StageModels {
+            flight: profile.as_ref().map(|p| p.model.clone()),
+            impact: line.outcome.result().map(|r| r.model),
+        },
+        inputs: Inputs {
+            flight: scene.flight.as_ref().map(|f| f.1.clone()),
+            impact: scene.impact.clone(),
+        },
+        flight: profile,
+        // the frames are in the VTK files
+        impact: line.outcome,
+        reference: scene.reference.clone(),
+        frames_written,
+        files: files
+            .iter()
+            .map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect(),
+    };
     write_json(&summary, &dir.join("summary.json")).map_err(io_failure)?;
     files.push(dir.join("summary.json"));
     let outcome = Outcome {
@@ -413,22 +483,17 @@ pub fn execute_announcing(
 /// `mesh-final`, `mesh-snapshots`, `unmelted-core`, `solidification-time`; with the number of
 /// frames written.
 fn write_impact_views(
-    line: &serde_json::Value,
+    line: &ImpactLine,
     scene: &Scene,
     dir: &Path,
 ) -> Result<(Vec<PathBuf>, usize), String> {
     let mut files = vec![];
-    let run =
-        Run::from_result_line(&line.to_string()).map_err(|e| format!("impact frames: {e}"))?;
+    let run = Run::from_line(line).map_err(|e| format!("impact frames: {e}"))?;
     files.extend(write_series(&run.frames, 24, dir, &scene.name)?);
     // charts
-    let xi_points: Vec<(f64, f64)> = line["xi_history"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|p| Some((p[0].as_f64()? * 1e6, p[1].as_f64()?)))
-                .collect()
-        })
+    let fem = line.outcome.result().and_then(|r| r.fem());
+    let xi_points: Vec<(f64, f64)> = fem
+        .map(|f| f.xi_history.iter().map(|p| (p[0] * 1e6, p[1])).collect())
         .unwrap_or_default();
     let mut series = vec![Series {
         name: format!("{} (simulation)", scene.name),
@@ -468,9 +533,9 @@ fn write_impact_views(
     // the spreading on common axes: the frames nearest to 0, 0.1, 0.3 and 1 of the spreading
     // time (most of the change is early; the frames after spreading repeat the final shape)
     let spreading: Vec<&Frame> = {
-        let t_end = line["t_spread_s"]
-            .as_f64()
-            .or(line["last_good_t_s"].as_f64())
+        let t_end = fem
+            .and_then(|f| f.t_spread_s)
+            .or(line.outcome.failure().and_then(|f| f.last_good_t_s))
             .unwrap_or(0.0);
         let mut picks: Vec<&Frame> = vec![];
         for share in [0.0, 0.1, 0.3, 1.0] {

@@ -21,8 +21,8 @@
 //! paper's fit.
 
 use crate::plot::{write_chart, Chart, Series, Style};
-use crate::run::{execute_announcing, Failure, Scene};
-use serde::Deserialize;
+use crate::run::{execute_announcing, Failure, Scene, SceneStatus, StageModels, Summary};
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 pub const SWEEP_SCHEMA: &str = "splat.sweep/1";
@@ -176,29 +176,92 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-/// The short line a sweep prints for a scene.
-fn line(
-    name: &str,
-    point: &serde_json::Value,
-    summary: &serde_json::Value,
-    skipped: bool,
-    dir: &Path,
-) -> serde_json::Value {
-    serde_json::json!({
-        "schema": "splat.sweep-line/1",
-        "name": name,
-        "grid_point": point,
-        "status": summary["status"],
-        "failed": summary["failed"],
-        "skipped": skipped,
-        "xi": summary["impact"]["xi"],
-        "t_spread_s": summary["impact"]["t_spread_s"],
-        "reynolds": summary["impact"]["reynolds"],
-        "melted_fraction": summary["flight"]["melted_fraction"],
-        "model": summary["model"],
-        "reference": summary["reference"],
-        "summary": dir.join("summary.json"),
-    })
+/// The short line a sweep prints for a scene (schema `splat.sweep-line/1`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepLine {
+    pub schema: &'static str,
+    pub name: String,
+    /// The grid values of this scene (empty for a listed scene).
+    pub grid_point: serde_json::Value,
+    pub status: SceneStatus,
+    pub failed: Option<String>,
+    /// Whether the scene was skipped, its summary.json being there already.
+    pub skipped: bool,
+    pub xi: Option<f64>,
+    pub t_spread_s: Option<f64>,
+    pub reynolds: Option<f64>,
+    /// Flight's melted fraction (none without a flight stage).
+    pub melted_fraction: Option<f64>,
+    pub model: Option<StageModels>,
+    pub reference: Option<serde_json::Value>,
+    /// The scene's summary.json (none when the scene failed before writing one).
+    pub summary: Option<PathBuf>,
+}
+
+pub const SWEEP_LINE_SCHEMA: &str = "splat.sweep-line/1";
+
+impl SweepLine {
+    fn of(
+        name: &str,
+        point: &serde_json::Value,
+        s: &Summary,
+        skipped: bool,
+        dir: &Path,
+    ) -> SweepLine {
+        let r = s.result();
+        SweepLine {
+            schema: SWEEP_LINE_SCHEMA,
+            name: name.into(),
+            grid_point: point.clone(),
+            status: s.status,
+            failed: s.failed.clone(),
+            skipped,
+            xi: r.and_then(|r| r.xi),
+            t_spread_s: r.and_then(|r| r.fem()).and_then(|f| f.t_spread_s),
+            reynolds: r.map(|r| r.reynolds),
+            melted_fraction: s.flight.as_ref().map(|p| p.melted_fraction),
+            model: Some(s.model.clone()),
+            reference: s.reference.clone(),
+            summary: Some(dir.join("summary.json")),
+        }
+    }
+
+    /// A scene that failed before its summary (flight, or writing): the other keys are null.
+    fn failed_early(name: &str, point: &serde_json::Value, why: &str) -> SweepLine {
+        SweepLine {
+            schema: SWEEP_LINE_SCHEMA,
+            name: name.into(),
+            grid_point: point.clone(),
+            status: SceneStatus::Failed,
+            failed: Some(why.into()),
+            skipped: false,
+            xi: None,
+            t_spread_s: None,
+            reynolds: None,
+            melted_fraction: None,
+            model: None,
+            reference: None,
+            summary: None,
+        }
+    }
+}
+
+/// The summary.json of a finished scene, if `dir` has a readable one (a sweep skips that
+/// scene). One that does not read (another version's, a damaged file) is said on stderr, and
+/// the scene runs again.
+fn finished_summary(dir: &Path) -> Option<Summary> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).ok()?;
+    match serde_json::from_str::<Summary>(&text) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            eprintln!(
+                "pipeline: {} does not read as a summary ({e}): running the scene again",
+                path.display()
+            );
+            None
+        }
+    }
 }
 
 /// Runs the sweep's scenes of this shard on `jobs` threads, calling `emit` with each scene's
@@ -208,7 +271,7 @@ pub fn run(
     out: &Path,
     shard: (usize, usize),
     jobs: usize,
-    emit: &(dyn Fn(serde_json::Value) + Sync),
+    emit: &(dyn Fn(SweepLine) + Sync),
     progress: &(dyn Fn(&str, &str) + Sync),
 ) -> usize {
     let mine: Vec<&(Scene, serde_json::Value)> = scenes
@@ -223,23 +286,20 @@ pub fn run(
         for _ in 0..jobs.max(1) {
             s.spawn(|| loop {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                let Some((scene, point)) = mine.get(k) else { break };
+                let Some((scene, point)) = mine.get(k) else {
+                    break;
+                };
                 let dir = out.join(&scene.name);
-                let existing = std::fs::read_to_string(dir.join("summary.json"))
-                    .ok()
-                    .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
-                if let Some(summary) = existing {
+                if let Some(summary) = finished_summary(&dir) {
                     let _whole_line = crate::interrupt::writing();
-                    emit(line(&scene.name, point, &summary, true, &dir));
+                    emit(SweepLine::of(&scene.name, point, &summary, true, &dir));
                     continue;
                 }
                 // the line is printed while the scene's files are still guarded
-                let result = execute_announcing(
-                    scene,
-                    &dir,
-                    &|stage| progress(&scene.name, stage),
-                    &|o| emit(line(&scene.name, point, &o.summary, false, &dir)),
-                );
+                let result =
+                    execute_announcing(scene, &dir, &|stage| progress(&scene.name, stage), &|o| {
+                        emit(SweepLine::of(&scene.name, point, &o.summary, false, &dir))
+                    });
                 progress(&scene.name, "done");
                 match result {
                     Ok(o) => {
@@ -250,8 +310,7 @@ pub fn run(
                     Err(e) => {
                         failed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                         let _whole_line = crate::interrupt::writing();
-                        emit(serde_json::json!({"schema": "splat.sweep-line/1", "name": scene.name,
-                            "grid_point": point, "status": "failed", "failed": e.message, "skipped": false}));
+                        emit(SweepLine::failed_early(&scene.name, point, &e.message));
                     }
                 }
             });
@@ -266,15 +325,10 @@ pub fn write_xi_re(out: &Path) -> Result<Option<PathBuf>, String> {
     let mut sims = vec![];
     if let Ok(entries) = std::fs::read_dir(out) {
         for e in entries.flatten() {
-            let Ok(t) = std::fs::read_to_string(e.path().join("summary.json")) else {
+            let Some(s) = finished_summary(&e.path()) else {
                 continue;
             };
-            let Ok(s) = serde_json::from_str::<serde_json::Value>(&t) else {
-                continue;
-            };
-            if let (Some(re), Some(xi)) =
-                (s["impact"]["reynolds"].as_f64(), s["impact"]["xi"].as_f64())
-            {
+            if let Some((re, Some(xi))) = s.result().map(|r| (r.reynolds, r.xi)) {
                 sims.push((re, xi));
             }
         }

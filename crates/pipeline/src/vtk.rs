@@ -24,27 +24,7 @@ use vtkio::model::{
 };
 use vtkio::xml::Compressor;
 
-/// One snapshot as `impact --frames` prints it.
-#[derive(Debug, Clone, Deserialize)]
-pub struct Frame {
-    pub t_s: f64,
-    pub nodes_m: Vec<[f64; 2]>,
-    pub triangles_p2: Vec<[usize; 6]>,
-    pub velocity_m_s: Vec<[f64; 2]>,
-    #[serde(rename = "temperature_K")]
-    pub temperature_k: Vec<f64>,
-    pub in_contact: Vec<bool>,
-    /// Element viscosity (Pa s), one per triangle.
-    pub viscosity_Pa_s: Vec<f64>,
-    pub solidus_K: f64,
-    pub liquidus_K: f64,
-    /// Material below the solidus at impact, per node (older frames: derived from T < T_S).
-    #[serde(default)]
-    pub unmelted: Option<Vec<bool>>,
-    /// Time (s) the node's molten material fell below the solidus; null while molten.
-    #[serde(default)]
-    pub solidification_time_s: Option<Vec<Option<f64>>>,
-}
+pub use impact::record::Frame;
 
 /// The frames of one `impact` result line, and why the run failed if it did.
 #[derive(Debug, Clone)]
@@ -53,39 +33,47 @@ pub struct Run {
     pub failed: Option<String>,
 }
 
+/// What `pipeline vtk` reads of a result line: its schema, frames and failure, whatever else
+/// the line holds (a line of another impact version of this schema converts too).
+#[derive(Deserialize)]
+struct FramesOfLine {
+    schema: Option<String>,
+    failed: Option<String>,
+    #[serde(default)]
+    frames: Option<Vec<Frame>>,
+    #[serde(default)]
+    last_good_state: Option<Frame>,
+}
+
 impl Run {
     /// Reads one `splat.impact-result/1` line: its `frames`, or for a failed run the frames up to
     /// the failure followed by `last_good_state`. Every frame is validated.
     pub fn from_result_line(line: &str) -> Result<Run, String> {
-        let doc: serde_json::Value =
-            serde_json::from_str(line).map_err(|e| format!("not JSON ({e})"))?;
-        match doc.get("schema").and_then(|s| s.as_str()) {
-            Some("splat.impact-result/1") => {}
-            other => {
-                return Err(format!(
-                    "schema {other:?}: accepted \"splat.impact-result/1\" (the output of impact)"
-                ))
-            }
+        let doc: FramesOfLine =
+            serde_json::from_str(line).map_err(|e| format!("not an impact result line ({e})"))?;
+        if doc.schema.as_deref() != Some(impact::output::RESULT_SCHEMA) {
+            return Err(format!(
+                "schema {:?}: accepted \"{}\" (the output of impact)",
+                doc.schema,
+                impact::output::RESULT_SCHEMA
+            ));
         }
-        let parse = |v: &serde_json::Value, what: &str| -> Result<Frame, String> {
-            let f: Frame = serde_json::from_value(v.clone()).map_err(|e| format!("{what}: {e}"))?;
-            f.validate()?;
-            Ok(f)
-        };
-        let mut frames = vec![];
-        if let Some(list) = doc.get("frames").and_then(|f| f.as_array()) {
-            for (k, v) in list.iter().enumerate() {
-                frames.push(parse(v, &format!("frames[{k}]"))?);
-            }
+        let mut frames = doc.frames.unwrap_or_default();
+        if doc.failed.is_some() {
+            frames.extend(doc.last_good_state);
         }
-        let failed = doc
-            .get("failed")
-            .and_then(|f| f.as_str())
-            .map(str::to_string);
-        if failed.is_some() {
-            if let Some(last) = doc.get("last_good_state") {
-                frames.push(parse(last, "last_good_state")?);
-            }
+        Run::checked(frames, doc.failed)
+    }
+
+    /// The frames of an in-process result line (`impact::particle::simulate`).
+    pub fn from_line(line: &impact::output::ImpactLine) -> Result<Run, String> {
+        let frames = line.all_frames().into_iter().cloned().collect();
+        Run::checked(frames, line.outcome.failure().map(|f| f.failed.clone()))
+    }
+
+    fn checked(frames: Vec<Frame>, failed: Option<String>) -> Result<Run, String> {
+        for (k, f) in frames.iter().enumerate() {
+            f.validate().map_err(|e| format!("frames[{k}]: {e}"))?;
         }
         if frames.is_empty() {
             return Err("no frames: run impact with --frames N (N >= 1)".into());
@@ -94,107 +82,6 @@ impl Run {
             return Err("frame times t_s decrease".into());
         }
         Ok(Run { frames, failed })
-    }
-}
-
-impl Frame {
-    /// Checks sizes and indices, so that a malformed frame is an error, not a corrupt file.
-    pub fn validate(&self) -> Result<(), String> {
-        let n = self.nodes_m.len();
-        if self.velocity_m_s.len() != n
-            || self.temperature_k.len() != n
-            || self.in_contact.len() != n
-        {
-            return Err(format!(
-                "frame at t = {:e} s: {n} nodes but {} velocities, {} temperatures, {} contact flags",
-                self.t_s,
-                self.velocity_m_s.len(),
-                self.temperature_k.len(),
-                self.in_contact.len()
-            ));
-        }
-        let n_u = self.unmelted.as_ref().map_or(n, Vec::len);
-        let n_s = self.solidification_time_s.as_ref().map_or(n, Vec::len);
-        if n_u != n || n_s != n {
-            return Err(format!(
-                "frame at t = {:e} s: {n} nodes but {n_u} unmelted flags, {n_s} solidification times",
-                self.t_s
-            ));
-        }
-        if self.viscosity_Pa_s.len() != self.triangles_p2.len() {
-            return Err(format!(
-                "frame at t = {:e} s: {} triangles but {} viscosities",
-                self.t_s,
-                self.triangles_p2.len(),
-                self.viscosity_Pa_s.len()
-            ));
-        }
-        if let Some(t) = self.triangles_p2.iter().find(|t| t.iter().any(|&i| i >= n)) {
-            return Err(format!(
-                "frame at t = {:e} s: triangle {t:?} refers to a node beyond {n}",
-                self.t_s
-            ));
-        }
-        if !(self.solidus_K > 0.0 && self.liquidus_K >= self.solidus_K) {
-            return Err(format!(
-                "frame at t = {:e} s: solidus_K {} and liquidus_K {} must satisfy 0 < solidus_K <= liquidus_K",
-                self.t_s, self.solidus_K, self.liquidus_K
-            ));
-        }
-        if !self.nodes_m.iter().flatten().all(|v| v.is_finite()) {
-            return Err(format!(
-                "frame at t = {:e} s: non-finite node position",
-                self.t_s
-            ));
-        }
-        Ok(())
-    }
-
-    /// The unmelted marker per node (1/0).
-    pub fn unmelted_marker(&self) -> Vec<f64> {
-        match &self.unmelted {
-            Some(u) => u.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect(),
-            None => self
-                .temperature_k
-                .iter()
-                .map(|t| if *t < self.solidus_K { 1.0 } else { 0.0 })
-                .collect(),
-        }
-    }
-
-    /// Solidification time per node (s), NaN where the material is molten or was never molten.
-    pub fn solidification_times(&self) -> Vec<f64> {
-        match &self.solidification_time_s {
-            Some(t) => t.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
-            None => vec![f64::NAN; self.nodes_m.len()],
-        }
-    }
-
-    fn liquid_fraction(&self) -> Vec<f64> {
-        let w = (self.liquidus_K - self.solidus_K).max(1e-9);
-        self.temperature_k
-            .iter()
-            .map(|t| ((t - self.solidus_K) / w).clamp(0.0, 1.0))
-            .collect()
-    }
-
-    fn min_angles(&self) -> Vec<f64> {
-        self.triangles_p2
-            .iter()
-            .map(|t| {
-                let p = [self.nodes_m[t[0]], self.nodes_m[t[1]], self.nodes_m[t[2]]];
-                (0..3)
-                    .map(|k| {
-                        let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-                        let u = [b[0] - a[0], b[1] - a[1]];
-                        let v = [c[0] - a[0], c[1] - a[1]];
-                        let cos =
-                            (u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * v[0].hypot(v[1]));
-                        cos.clamp(-1.0, 1.0).acos().to_degrees()
-                    })
-                    .fold(180.0, f64::min)
-            })
-            .collect()
     }
 }
 
@@ -261,7 +148,7 @@ pub fn section(f: &Frame) -> Vtk {
         ],
         cell: vec![
             scalar("viscosity_Pa_s", f.viscosity_Pa_s.clone()),
-            scalar("min_angle_deg", f.min_angles()),
+            scalar("min_angle_deg", f.min_angles_deg()),
         ],
     };
     grid(points, connectivity, offsets, types, data)
@@ -369,7 +256,7 @@ pub fn revolved(f: &Frame, segments: usize) -> Vtk {
     }
     let lf = f.liquid_fraction();
     let (unmelted, solidified) = (f.unmelted_marker(), f.solidification_times());
-    let angles = f.min_angles();
+    let angles = f.min_angles_deg();
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let data = Attributes {
         point: vec![

@@ -24,7 +24,7 @@
 //! fail the per-point check (~10⁴ points).
 
 use impact::model::Physics;
-use impact::solver::{frame_json, initial_droplet, run, Numerics};
+use impact::solver::{initial_droplet, run, Numerics};
 use pipeline::vtk::Frame;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -66,17 +66,9 @@ fn impact_line() -> (String, Vec<Frame>) {
     };
     let drop = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
     let o = run(drop, 20e-6, &phys, &num, None, 8).unwrap_or_else(|f| panic!("{}", f.message));
-    let frames: Vec<serde_json::Value> = o
-        .frames
-        .iter()
-        .map(|d| frame_json(d, &phys, None))
-        .collect();
-    let parsed = frames
-        .iter()
-        .map(|f| serde_json::from_value(f.clone()).unwrap())
-        .collect();
+    let frames: Vec<Frame> = o.frames.iter().map(|d| Frame::of(d, &phys, None)).collect();
     let line = serde_json::json!({"schema": "splat.impact-result/1", "frames": frames}).to_string();
-    (line, parsed)
+    (line, frames)
 }
 
 fn pipeline_vtk(stdin: &str, out: &Path) -> std::process::Output {

@@ -158,8 +158,8 @@ fn sweep_reporter(quiet: bool, total: usize) -> impl Fn(&str, &str) + Sync {
     }
 }
 
-fn cell(v: &serde_json::Value, digits: usize) -> String {
-    v.as_f64().map_or("-".into(), |x| format!("{x:.digits$}"))
+fn cell(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |x| format!("{x:.digits$}"))
 }
 
 /// The short result table on stdout (`--json` prints the whole summary instead).
@@ -185,33 +185,34 @@ fn print_table_row(name: &str, r: &Result<pipeline::run::Outcome, pipeline::run:
     match r {
         Ok(o) => {
             let s = &o.summary;
-            let melted = if s["flight"].is_null() {
-                &s["impact"]["melted_fraction_initial"]
-            } else {
-                &s["flight"]["melted_fraction"]
+            let r = s.result();
+            let fem = r.and_then(|r| r.fem());
+            let us = |v: Option<f64>| v.map_or("-".into(), |t| format!("{:.3}", t * 1e6));
+            let liquid = match &s.flight {
+                Some(p) => Some(p.volume_fraction_above_liquidus),
+                None => r.map(|r| r.model_reason.regime.liquid_fraction),
             };
-            let us = |v: &serde_json::Value| {
-                v.as_f64().map_or("-".into(), |t| format!("{:.3}", t * 1e6))
+            let reference = |key: &str| {
+                s.reference
+                    .as_ref()
+                    .and_then(|v| v.get(key))
+                    .and_then(|v| v.as_f64())
             };
-            let liquid = if s["flight"].is_null() {
-                &s["impact"]["model_reason"]["regime"]["liquid_fraction"]
-            } else {
-                &s["flight"]["volume_fraction_above_liquidus"]
-            };
+            let status = serde_json::to_value(s.status).expect("a status serialises");
             println!(
                 "{:<24} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}  {} / {}",
                 name,
-                cell(melted, 3),
+                cell(s.melted_fraction(), 3),
                 cell(liquid, 3),
-                cell(&s["reference"]["melted_fraction"], 2),
-                cell(&s["impact"]["xi"], 3),
-                cell(&s["impact"]["xi_bulk"], 3),
-                cell(&s["reference"]["xi"], 2),
-                cell(&s["impact"]["decoupled_model"]["xi"], 2),
-                us(&s["impact"]["t_spread_s"]),
-                us(&s["impact"]["t_solid_end_s"]),
-                s["status"].as_str().unwrap_or("?"),
-                s["model"]["impact"].as_str().unwrap_or("?"),
+                cell(reference("melted_fraction"), 2),
+                cell(r.and_then(|r| r.xi), 3),
+                cell(fem.and_then(|f| f.xi_bulk), 3),
+                cell(reference("xi"), 2),
+                cell(fem.and_then(|f| f.decoupled_model).map(|d| d.xi), 2),
+                us(fem.and_then(|f| f.t_spread_s)),
+                us(fem.and_then(|f| f.t_solid_end_s)),
+                status.as_str().unwrap_or("?"),
+                s.model.impact.map_or("?", |m| m.name()),
             );
             if o.failed.is_some() {
                 EXIT_NUMERICS
@@ -313,11 +314,12 @@ fn main() {
                 fail(&format!("--jobs {jobs}: accepted 1 to 1024"), EXIT_INPUT);
             }
             let stdout = std::sync::Mutex::new(std::io::stdout());
-            let emit = |line: serde_json::Value| {
+            let emit = |line: pipeline::sweep::SweepLine| {
                 use std::io::Write;
                 // `sweep::run` holds `interrupt::writing()` while it emits
+                let text = serde_json::to_string(&line).expect("a sweep line serialises");
                 let mut out = stdout.lock().unwrap();
-                if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
+                if writeln!(out, "{text}").and_then(|_| out.flush()).is_err() {
                     std::process::exit(0); // reader closed the pipe
                 }
             };

@@ -1,0 +1,325 @@
+//! The typed result of one impact: the line (schema `splat.impact-result/1`) the `impact`
+//! binary prints, and what the pipeline keeps in-process, the same structs without a print and
+//! a parse between them.
+//!
+//! A line is an [`ImpactLine`]: the [`ImpactOutcome`] (a spread [`ImpactResult`], or an
+//! [`ImpactFailure`] with the last good state) and the [`Frame`]s that go with it. A result
+//! holds what every model reports, and [`Details`] what only the finite-element solver
+//! ([`FemDetails`]) or a closed-form model ([`ReducedDetails`]) does. The keys are those of the
+//! README's "Result line"; the test `result_schema_is_stable` holds them to a snapshot.
+
+use crate::budget::{EnergyBudget, HeatBudget};
+use crate::model::{Decoupled, MushyViscosity, Physics};
+use crate::numerics::Numerics;
+use crate::record::Frame;
+use crate::reduced::{EnergyBalance, Model, Regime};
+use crate::scene::Settings;
+use crate::shape::{CoreShape, Fragmentation};
+use crate::sheet::{Sheet, Splash};
+use crate::substrate::SubstrateMaterial;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// Schema of a result line.
+pub const RESULT_SCHEMA: &str = "splat.impact-result/1";
+
+/// One output line of `impact`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImpactLine {
+    #[serde(flatten)]
+    pub outcome: ImpactOutcome,
+    /// The snapshots (`--frames N`).
+    #[serde(default, skip_serializing_if = "Frames::is_absent")]
+    pub frames: Frames,
+    /// A failed run's last good state (the frames stop before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_good_state: Option<Frame>,
+}
+
+impl ImpactLine {
+    /// The frames of the line, for a failed run followed by its last good state.
+    pub fn all_frames(&self) -> Vec<&Frame> {
+        let mut v: Vec<&Frame> = self.frames.list().iter().collect();
+        v.extend(&self.last_good_state);
+        v
+    }
+}
+
+/// The line as the binary prints it: one JSON document.
+impl std::fmt::Display for ImpactLine {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = serde_json::to_string(self).map_err(|_| std::fmt::Error)?;
+        f.write_str(&text)
+    }
+}
+
+/// The snapshots of a line: a finite-element run's list, or null when none were asked for;
+/// a closed-form model and an initial-mesh failure have no key at all.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum Frames {
+    #[default]
+    Absent,
+    NotAsked,
+    List(Vec<Frame>),
+}
+
+impl Frames {
+    fn is_absent(&self) -> bool {
+        matches!(self, Frames::Absent)
+    }
+
+    /// The frames (none for `Absent` and `NotAsked`).
+    pub fn list(&self) -> &[Frame] {
+        match self {
+            Frames::List(v) => v,
+            _ => &[],
+        }
+    }
+}
+
+impl Serialize for Frames {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Frames::List(v) => v.serialize(s),
+            _ => s.serialize_none(),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Frames {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Frames, D::Error> {
+        Ok(match Option::<Vec<Frame>>::deserialize(d)? {
+            Some(v) => Frames::List(v),
+            None => Frames::NotAsked,
+        })
+    }
+}
+
+/// A run's outcome: spread (the splat), or failed (why, and where it stopped).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ImpactOutcome {
+    Failed(ImpactFailure),
+    Spread(Box<ImpactResult>),
+}
+
+impl ImpactOutcome {
+    pub fn result(&self) -> Option<&ImpactResult> {
+        match self {
+            ImpactOutcome::Spread(r) => Some(r),
+            ImpactOutcome::Failed(_) => None,
+        }
+    }
+
+    pub fn failure(&self) -> Option<&ImpactFailure> {
+        match self {
+            ImpactOutcome::Failed(f) => Some(f),
+            ImpactOutcome::Spread(_) => None,
+        }
+    }
+
+    pub fn schema(&self) -> &str {
+        match self {
+            ImpactOutcome::Spread(r) => &r.schema,
+            ImpactOutcome::Failed(f) => &f.schema,
+        }
+    }
+}
+
+/// How a run that spread ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Spreading ended (ξ is its final extent).
+    Spread,
+    /// A lamella sheet stopped the run before spreading ended (no ξ).
+    LamellaSheet,
+}
+
+/// What every model reports of a particle that spread.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImpactResult {
+    pub schema: String,
+    pub status: Status,
+    pub model: Model,
+    /// Why this model, and whether its range covers the particle.
+    pub model_reason: ModelReason,
+    /// Flattening ratio 2 r_max/d at the end of spreading (null when a sheet stopped the run).
+    pub xi: Option<f64>,
+    pub diameter_m: f64,
+    pub velocity_m_s: f64,
+    /// ρ V d / μ with the melt's viscosity: `model_reason.regime` names μ and its temperature.
+    pub reynolds: f64,
+    /// Volume fraction above the solidus at impact.
+    pub melted_fraction_initial: Option<f64>,
+    pub mushy_viscosity: MushyLaw,
+    pub wall_s: f64,
+    pub provenance: Provenance,
+    /// The scene's reference values, passed through.
+    pub reference: Option<serde_json::Value>,
+    #[serde(flatten)]
+    pub details: Details,
+}
+
+impl ImpactResult {
+    /// The finite-element run's details (None for a closed-form model).
+    pub fn fem(&self) -> Option<&FemDetails> {
+        match &self.details {
+            Details::FiniteElement(f) => Some(f),
+            Details::Reduced(_) => None,
+        }
+    }
+}
+
+/// The model-specific part of a result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Details {
+    FiniteElement(Box<FemDetails>),
+    Reduced(ReducedDetails),
+}
+
+/// A closed-form model's extra numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReducedDetails {
+    pub weber: f64,
+    /// The energy balance's layer and time (that model only).
+    pub energy_balance: Option<EnergyBalance>,
+}
+
+/// The model choice as the line reports it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelReason {
+    pub name: Model,
+    pub reason: String,
+    /// Whether the model's stated range covers the particle.
+    pub valid: bool,
+    /// The model's known relative error of ξ.
+    pub error_bound: f64,
+    pub regime: Regime,
+}
+
+/// The mushy-viscosity law the run used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MushyLaw {
+    pub law: String,
+    pub parameters: MushyViscosity,
+    pub source: String,
+}
+
+impl MushyLaw {
+    pub fn of(m: MushyViscosity) -> MushyLaw {
+        MushyLaw {
+            law: m.name().into(),
+            parameters: m,
+            source: m.source().into(),
+        }
+    }
+}
+
+/// Where a line came from: the program, the command and the particle, and what the run used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    pub program: String,
+    pub version: String,
+    pub command: Vec<String>,
+    pub input: crate::particle::Source,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settings: Option<Settings>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<Physics>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub numerics: Option<Numerics>,
+}
+
+/// The finite-element run's report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FemDetails {
+    /// The lamella sheet that stopped the run, or the first seen.
+    pub sheet: Option<Sheet>,
+    /// Sheets cut off as splash.
+    pub splash: Option<Splash>,
+    /// 2 r/d of the outermost substrate contact at the end of spreading.
+    pub xi_contact: Option<f64>,
+    /// 99 %-volume cylinder diameter over d (`shape::bulk_spreading`).
+    pub xi_bulk: Option<f64>,
+    /// End of spreading t_s (s).
+    pub t_spread_s: Option<f64>,
+    /// [t (s), ξ], at most ~200 points.
+    pub xi_history: Vec<[f64; 2]>,
+    pub volume_rel_error: f64,
+    pub volume_restored_rel: f64,
+    pub max_remesh_volume_change: f64,
+    pub outline_loops_cut: OutlineLoops,
+    pub energy_budget: EnergyBudget,
+    pub energy_budget_closure_rel_error: f64,
+    pub heat_budget: Option<HeatBudget>,
+    pub heat_budget_closure_rel_error: Option<f64>,
+    /// Eq. (40) on the run's melted fraction (thermal runs).
+    pub decoupled_model: Option<Decoupled>,
+    pub substrate: SubstrateReport,
+    /// Area-weighted mean free-surface temperature, [t (s), T (K)], at most ~200 points.
+    pub surface_temperature_history: Option<Vec<[f64; 2]>>,
+    pub unmelted_core: Option<CoreShape>,
+    pub fragmentation: Fragmentation,
+    pub t_solid_start_s: Option<f64>,
+    pub t_first_node_solid_s: Option<f64>,
+    pub t_solid_end_s: Option<f64>,
+    pub solidification_unfinished: Option<String>,
+    pub heat_only_steps: Option<usize>,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub remeshes: usize,
+    pub factorizations: usize,
+    pub warnings: Vec<String>,
+    pub min_angle_deg: f64,
+    pub max_boundary_bulge: f64,
+    pub max_solve_error_estimate: f64,
+    pub max_contact_violation: f64,
+    pub elements: usize,
+    pub initial_elements: usize,
+    /// How the frames were picked (`frames::SPACING`), when there are frames.
+    pub frames_spacing: Option<String>,
+}
+
+/// Loops cut off self-crossing outlines at remeshing, and the volume they held over the
+/// initial volume.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OutlineLoops {
+    pub count: usize,
+    pub volume_rel: f64,
+}
+
+/// The substrate model, and for a conducting substrate its ledger (J).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SubstrateReport {
+    /// `heat-sink`, `zirconia` or `steel`.
+    pub model: String,
+    #[serde(flatten)]
+    pub conducting: Option<ConductingSubstrate>,
+}
+
+/// The heat a conducting substrate took (J).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ConductingSubstrate {
+    pub material: SubstrateMaterial,
+    pub received_J: f64,
+    pub content_J: f64,
+    pub lost_through_bottom_J: f64,
+}
+
+/// A run that could not continue: why, and the state it reached.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImpactFailure {
+    pub schema: String,
+    /// The diagnostic.
+    pub failed: String,
+    /// Time of the last good state (s; none when the initial mesh failed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_good_t_s: Option<f64>,
+    /// ξ of the last good state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xi_at_failure: Option<f64>,
+    pub provenance: Provenance,
+    #[serde(default)]
+    pub reference: Option<serde_json::Value>,
+}
