@@ -15,7 +15,11 @@ use crate::linsys::CholeskySolver;
 use crate::mesh::Side;
 use crate::model::Physics;
 use crate::momentum::{step, StepEnergy};
-use crate::numerics::Numerics;
+use crate::numerics::{
+    Numerics, HEAT_STEP_RATIO_BOUNDS, SOLID_START_FRACTION, STEP_CUT,
+    VISCOSITY_CHANGE_FOR_ANOTHER_PASS,
+};
+use crate::problem::Problem;
 use serde::Serialize;
 
 /// Thermal condition of each boundary edge: the substrate (both end nodes in contact) is the
@@ -137,14 +141,12 @@ pub struct Solidification {
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub(crate) fn coupled_step(
     d: &Droplet,
-    diameter: f64,
     tau: f64,
-    phys: &Physics,
-    num: &Numerics,
-    isothermal: Option<f64>,
+    p: &Problem,
     solver: &mut CholeskySolver,
     heat_solver: &mut CholeskySolver,
 ) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {
+    let (diameter, phys, num, isothermal) = (p.diameter_m, p.phys, p.num, p.isothermal);
     let mut mu = element_viscosity(d, phys, isothermal);
     let mut pass = 0;
     loop {
@@ -162,7 +164,7 @@ pub(crate) fn coupled_step(
         let moved = mu
             .iter()
             .zip(&mu_new)
-            .any(|(a, b)| (b / a - 1.0).abs() > 0.05);
+            .any(|(a, b)| (b / a - 1.0).abs() > VISCOSITY_CHANGE_FOR_ANOTHER_PASS);
         if !moved || pass >= num.coupling_iterations {
             conduct_into_substrate(&mut nd, phys, tau);
             return Ok((nd, e, Some(h)));
@@ -225,18 +227,19 @@ pub(crate) fn solidify(
                 frames.offer(d);
                 out.heat_only_steps += 1;
                 if out.t_solid_start_s.is_none()
-                    && solid_fraction(d, phys) > out.initial_solid_fraction + 1e-3
+                    && solid_fraction(d, phys) > out.initial_solid_fraction + SOLID_START_FRACTION
                 {
                     out.t_solid_start_s = Some(d.t);
                 }
                 if out.t_first_node_solid_s.is_none() {
                     out.t_first_node_solid_s = first_node_solidified_s(d);
                 }
-                tau = (tau * (num.heat_dT_K / change.max(1e-9)).clamp(0.5, 1.5))
-                    .min(num.heat_dt_max_s);
+                let (lo, hi) = HEAT_STEP_RATIO_BOUNDS;
+                tau =
+                    (tau * (num.heat_dT_K / change.max(1e-9)).clamp(lo, hi)).min(num.heat_dt_max_s);
             }
             Err(m) => {
-                tau *= 0.5;
+                tau *= STEP_CUT;
                 if tau < num.dt_min_s {
                     return Err(format!("heat-only phase: {m}"));
                 }

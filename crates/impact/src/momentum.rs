@@ -33,7 +33,9 @@ use crate::flow::{
 use crate::linsys::{Assembler, CholeskySolver, DofMap};
 use crate::mesh::Side;
 use crate::model::{Physics, Wall};
-use crate::numerics::Numerics;
+use crate::numerics::{
+    Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL, FRICTION_SPEED_FLOOR_M_S,
+};
 use crate::surface::{surface_tension_load, surface_tension_matrix};
 
 /// Per-step energy terms.
@@ -182,8 +184,14 @@ pub(crate) fn step(
             if let Some(ir) = map.index[i][0] {
                 // F_n and v_t of the previous iterate (of the previous step at the first)
                 let (fn_i, vt) = match &iterate {
-                    Some(vi) => (k_n[i] * (target - vi[i][1]), vi[i][0].abs().max(1e-6)),
-                    None => (d.contact_force[i], d.v[i][0].abs().max(1e-6)),
+                    Some(vi) => (
+                        k_n[i] * (target - vi[i][1]),
+                        vi[i][0].abs().max(FRICTION_SPEED_FLOOR_M_S),
+                    ),
+                    None => (
+                        d.contact_force[i],
+                        d.v[i][0].abs().max(FRICTION_SPEED_FLOOR_M_S),
+                    ),
                 };
                 let kmax = num.sticking_factor * num.contact_factor * diag[ir];
                 k_t[i] = match phys.wall {
@@ -206,9 +214,10 @@ pub(crate) fn step(
         // iterate the regularised friction on the current normal forces until k_t settles
         let friction_settled = matches!(phys.wall, Wall::NoSlip | Wall::Coulomb { friction: 0.0 })
             || iterate.as_ref().is_some_and(|vi: &Vec<[f64; 2]>| {
-                (0..x.len())
-                    .filter(|&i| contact[i])
-                    .all(|i| (v[i][0] - vi[i][0]).abs() <= 1e-2 * v[i][0].abs().max(1e-2))
+                (0..x.len()).filter(|&i| contact[i]).all(|i| {
+                    (v[i][0] - vi[i][0]).abs()
+                        <= FRICTION_SETTLED_REL * v[i][0].abs().max(FRICTION_SETTLED_FLOOR_M_S)
+                })
             });
         iterate = Some(v.clone());
         if (!added && friction_settled) || iterations >= num.max_contact_iterations {

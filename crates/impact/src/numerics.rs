@@ -148,3 +148,51 @@ impl SheetAction {
 /// (degrees) is reported as too laxly remeshed (at the default 15° the Table III runs' smallest
 /// angle is 8.5-13°, n = 10 4.9° for a step; `min_angle_deg` in `impact-table3-thermal.csv`).
 pub const LAX_REMESH_ANGLE_DEG: f64 = 5.0;
+
+// The step control's constants. None of them was chosen by a study of its own: they set how a
+// run recovers from a rejected step, which is rare (0-12 rejections in a default-study run,
+// `rejected_steps` of every result line), not what it converges to; the Courant step C h/|v|
+// (`courant`, chosen by the convergence study) bounds every accepted step.
+
+/// After an accepted step the step factor grows back by this, towards 1 (the Courant step):
+/// from a halving back in three steps.
+pub const STEP_GROWTH: f64 = 1.25;
+/// A rejected step (inverted element, failed solve) cuts the step factor by this.
+pub const STEP_CUT: f64 = 0.5;
+/// Rejections in a row after which the mesh is regenerated instead of cutting further: a step
+/// that fails three times at 1/8 of its size usually has a degenerating element at the contact
+/// line, which a smaller step does not cure.
+pub const REJECTIONS_BEFORE_REMESH: usize = 3;
+/// The staggered step repeats the mechanics when the heat step moved any element viscosity by
+/// more than this (relative), up to `coupling_iterations` passes. Measured with it
+/// (data/studies/impact-coupling.csv, `thermal_xi_is_pinned_by_self_convergence`): 4 passes
+/// against 2 move ξ by 0.66 % on the 20 µm two-layer particle, 4e-6 on the 40 µm one; n = 1
+/// never moves its viscosities by this much.
+pub const VISCOSITY_CHANGE_FOR_ANOTHER_PASS: f64 = 0.05;
+/// The heat-only phase's step follows the largest nodal change ΔT as τ ← τ·(heat_dT_K/ΔT),
+/// the ratio kept within these bounds per step (no jump by more than 1.5×, no cut below ½).
+pub const HEAT_STEP_RATIO_BOUNDS: (f64, f64) = (0.5, 1.5);
+/// The Coulomb friction iteration has settled when no contact node's tangential velocity
+/// moved by more than this relative to it …
+pub const FRICTION_SETTLED_REL: f64 = 1e-2;
+/// … or to this speed (m/s), whichever is larger: a node at rest settles absolutely.
+pub const FRICTION_SETTLED_FLOOR_M_S: f64 = 1e-2;
+/// The tangential speed (m/s) below which eq. (21)'s k_t = c_f |F_n|/|v_t| uses this instead
+/// (a node at rest would give an infinite k_t; the sticking limit k_max caps it anyway).
+pub const FRICTION_SPEED_FLOOR_M_S: f64 = 1e-6;
+/// A thermal run's t_solid_start: the first time the solid fraction grew by this (of the
+/// volume) over the solid fraction at impact.
+pub const SOLID_START_FRACTION: f64 = 1e-3;
+/// The conducting substrate's grid (`substrate::Substrate::new`): rings of this fraction of d …
+pub const SUBSTRATE_RING_OVER_D: f64 = 0.01;
+/// … out to this many diameters (ξ up to 6) …
+pub const SUBSTRATE_RADIUS_OVER_D: f64 = 3.0;
+/// … with a top cell of this depth (m), below √(α_s τ) of the first steps (8-20 nm at
+/// τ = 1e-10 s), the cells growing downwards by this ratio, deep enough for the whole
+/// heat-only phase.
+pub const SUBSTRATE_TOP_CELL_M: f64 = 2e-9;
+pub const SUBSTRATE_CELL_GROWTH: f64 = 1.1;
+/// The remeshing warnings look at runs of at least this many steps: a run remeshed more often
+/// than every second step, or on flat elements (`LAX_REMESH_ANGLE_DEG`) in more than a tenth of
+/// its steps, is told so.
+pub const WARNING_MIN_STEPS: usize = 50;

@@ -5,13 +5,13 @@
 
 use crate::droplet::edge_on_substrate;
 use crate::droplet::{
-    droplet_enthalpy, kinetic_energy, local, mass_with_density, nodal_masses, quad_form,
-    surface_energy, volume, Droplet,
+    droplet_enthalpy, kinetic_energy, mass_with_density, nodal_masses, surface_energy, volume,
+    Droplet,
 };
 use crate::flow::element_nodes;
 use crate::mesh::Side;
-use crate::model::Physics;
 use crate::numerics::Numerics;
+use crate::problem::Problem;
 use crate::remesh;
 use crate::sheet::Splash;
 
@@ -218,12 +218,11 @@ pub(crate) struct RemeshLog {
 /// changed; returns the new droplet and its kinetic energy.
 pub(crate) fn remesh_accounted(
     d: &Droplet,
-    diameter: f64,
-    phys: &Physics,
-    num: &Numerics,
+    p: &Problem,
     log: &mut RemeshLog,
     detach: bool,
 ) -> Result<(Droplet, f64), String> {
+    let (diameter, phys, num) = (p.diameter_m, p.phys, p.num);
     let density = phys.density_kg_m3;
     let ke_before = kinetic_energy(d);
     let h_before = if log.thermal {
@@ -272,15 +271,7 @@ pub(crate) fn remesh_accounted(
         return Ok((new, ke_after));
     }
     if num.trace {
-        let (mg, _) = mass_with_density(&d.mesh, &vec![[density; 7]; d.mesh.tri.len()])?;
-        let ke_geom: f64 = d
-            .mesh
-            .tri
-            .iter()
-            .zip(&mg)
-            .map(|(t, m)| 0.5 * quad_form(m, &local(&d.v, t), &local(&d.v, t)))
-            .sum();
-        eprintln!("REMESH t {:.4e} ke_ref {ke_before:.4e} ke_geom {ke_geom:.4e} ke_after {ke_after:.4e} dv {dv:.3e}", d.t);
+        crate::trace::remesh(d, density, ke_before, ke_after, dv);
     }
     log.count += 1;
     log.max_volume_change = log.max_volume_change.max(dv.abs());

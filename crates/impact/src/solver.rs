@@ -24,8 +24,14 @@ pub use crate::droplet::{
 use crate::frames::Frames;
 use crate::linsys::CholeskySolver;
 use crate::model::{Physics, Wall};
+use crate::momentum::StepEnergy;
 pub use crate::momentum::{advance, pressures};
 pub use crate::numerics::{Numerics, SheetAction, LAX_REMESH_ANGLE_DEG};
+use crate::numerics::{
+    REJECTIONS_BEFORE_REMESH, SOLID_START_FRACTION, STEP_CUT, STEP_GROWTH, SUBSTRATE_CELL_GROWTH,
+    SUBSTRATE_RADIUS_OVER_D, SUBSTRATE_RING_OVER_D, SUBSTRATE_TOP_CELL_M, WARNING_MIN_STEPS,
+};
+use crate::problem::Problem;
 pub use crate::record::Frame;
 pub use crate::regrid::remesh_droplet;
 use crate::regrid::{remesh_accounted, RemeshLog};
@@ -139,408 +145,553 @@ pub fn run_with_progress(
     let speed0 = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
     let first_spacing_s = 2.0 * diameter / speed0.max(1e-9) / (4 * frames.max(1)) as f64;
     let mut rec = Frames::new(frames, isothermal.is_none(), first_spacing_s);
-    run_recording(d, diameter, phys, num, isothermal, &mut rec, progress).map_err(|mut f| {
+    let p = Problem {
+        diameter_m: diameter,
+        phys,
+        num,
+        isothermal,
+    };
+    run_recording(d, &p, &mut rec, progress).map_err(|mut f| {
         f.frames = rec.finish(None);
         f
     })
 }
 
+/// The loop: step size → coupled step → guards → books → sheet and remesh policy → record,
+/// until the kinetic energy has fallen to `kinetic_stop`; then the heat-only phase (thermal)
+/// and the outcome.
 fn run_recording(
     mut d: Droplet,
-    diameter: f64,
-    phys: &Physics,
-    num: &Numerics,
-    isothermal: Option<f64>,
+    p: &Problem,
     rec: &mut Frames,
     progress: &dyn Fn(&Progress),
 ) -> Result<Outcome, Failure> {
-    let fail = |m: String, d: &Droplet| Failure {
-        message: m,
-        last_good: Box::new(d.clone()),
-        frames: vec![],
-    };
-    let mut solver = CholeskySolver::default();
-    let v0 = volume(&d.mesh);
-    let ke0 = kinetic_energy(&d);
-    let mut budget = EnergyBudget {
-        initial_kinetic_J: ke0,
-        initial_surface_J: surface_energy(&d, phys.surface_tension_N_m),
-        ..Default::default()
-    };
-    let speed0 = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
-    let (mut steps, mut rejected) = (0, 0);
-    let thermal = isothermal.is_none();
-    d.unmelted = d.temperature.iter().map(|&t| t < phys.solidus_K).collect();
-    if let (true, Some(material)) = (isothermal.is_none(), phys.substrate) {
-        // rings of d/100 out to 3 d (ξ up to 6); deep enough for the whole heat-only phase;
-        // top cell 2 nm, below √(α_s τ) of the first steps (8-20 nm at τ = 1e-10 s)
-        d.substrate = Some(std::sync::Arc::new(crate::substrate::Substrate::new(
-            material,
-            phys.substrate_temperature_K,
-            3.0 * diameter,
-            0.01 * diameter,
-            num.t_solid_max_s,
-            2e-9,
-            1.1,
-        )));
-    }
-    let mut remesh_log = RemeshLog {
-        thermal,
-        ..RemeshLog::default()
-    };
-    let mut heat_solver = CholeskySolver::default();
-    let mut heat_budget = HeatBudget {
-        initial_enthalpy_J: if thermal {
-            droplet_enthalpy(&d, phys)
-        } else {
-            0.0
-        },
-        ..HeatBudget::default()
-    };
-    let mut solidification = Solidification {
-        initial_solid_fraction: solid_fraction(&d, phys),
-        ..Solidification::default()
-    };
-    let mut first_tau: Option<f64> = None;
-    let mut stalled_steps = 0usize;
-    let mut history = vec![[0.0, spreading(&d, diameter).0]];
-    let mut tau_factor = 1.0f64;
-    let mut ke = ke0;
-    let mut remeshed_for_failure = false;
-    let mut sheet: Option<Sheet> = None;
-    let mut attached_sheet: Option<Sheet> = None;
-    let mut last_rejection: Option<String> = None;
-    let mut consecutive_rejections = 0;
-    let mut last_contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
-    let mut kinetic_history = vec![];
-    let (mut max_solve_error, mut max_contact_violation) = (0.0f64, 0.0f64);
-    let mut worst_angle = d.mesh.min_angle_deg();
-    let mut worst_bulge = d.mesh.max_boundary_bulge();
-    let mut flat_steps = 0usize;
-    while ke > num.kinetic_stop * ke0 {
-        kinetic_history.push([d.t, ke]);
-        if steps >= num.max_steps || d.t > num.t_max_s {
-            let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
-            let ratio = vmax / speed0.max(1e-12);
-            let defaults = Numerics::default();
-            let cause = if num.max_steps < defaults.max_steps && steps >= num.max_steps {
-                // a budget set below the default is the user's: name it, do not diagnose
-                format!("the budget max_steps = {} (--max-steps) was set below the default {} and ran out while the splat was still spreading; raise it (the fastest node moves at {ratio:.1} times the impact speed, the smallest edge is {:.1e} of the diameter)", num.max_steps, defaults.max_steps, d.mesh.min_edge() / diameter)
-            } else {
-                format!("the fastest node moves at {ratio:.1} times the impact speed and the smallest edge is {:.1e} of the diameter: an unresolved fast thin feature (a contact-line jet at low viscosity, beyond the solver's verified Re ≤ {:.0})", d.mesh.min_edge() / diameter, crate::reduced::FEM_MAX_REYNOLDS)
-            };
-            return Err(fail(format!("spreading did not end within the step budget, {} steps / {:.2e} s (t = {:.3e} s, kinetic energy {:.2e} of the initial, ξ = {:.3}); {cause}", num.max_steps, num.t_max_s, d.t, ke / ke0, spreading(&d, diameter).0), &d));
-        }
+    let mut s = Spreading::start(&mut d, p);
+    while s.ke > p.num.kinetic_stop * s.ke0 {
+        s.kinetic_history.push([d.t, s.ke]);
+        s.check_budget(&d)?;
         rec.offer(&d);
-        let vmax = d.v.iter().map(|v| v[0].hypot(v[1])).fold(1e-12, f64::max);
-        let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * tau_factor;
+        let Some(tau) = s.next_step_size(&mut d)? else {
+            continue; // the mesh was regenerated for a step that had become too small
+        };
+        match coupled_step(&d, tau, p, &mut s.flow_solver, &mut s.heat_solver) {
+            Err(why) => s.reject(&mut d, tau, why)?,
+            Ok((next, energy, heat)) => {
+                s.guard(&d, &energy)?;
+                d = s.book(d, next, &energy, heat.as_ref(), progress)?;
+                match s.sheet_policy(&mut d)? {
+                    SheetVerdict::Stop => break,
+                    SheetVerdict::Remeshed => continue,
+                    SheetVerdict::Go => s.remesh_policy(&mut d)?,
+                }
+            }
+        }
+    }
+    s.finish(d, rec, progress)
+}
+
+/// What the sheet policy made of an accepted step.
+enum SheetVerdict {
+    /// No sheet to act on: go on (the remesh policy next).
+    Go,
+    /// A free sheet was cut off (the mesh is new).
+    Remeshed,
+    /// The run ends at the sheet (`SheetAction::Stop`, or a film on a slipping wall).
+    Stop,
+}
+
+/// The state of the spreading loop besides the droplet: solvers, step control, books,
+/// histories and what was seen.
+struct Spreading<'a> {
+    p: &'a Problem<'a>,
+    flow_solver: CholeskySolver,
+    heat_solver: CholeskySolver,
+    /// Initial volume (m³), kinetic energy (J) and fastest speed (m/s).
+    v0: f64,
+    ke0: f64,
+    speed0: f64,
+    /// Kinetic energy of the current state (J).
+    ke: f64,
+    budget: EnergyBudget,
+    heat_budget: HeatBudget,
+    solidification: Solidification,
+    remesh_log: RemeshLog,
+    steps: usize,
+    rejected: usize,
+    /// Step control: the factor on the Courant step (cut by rejections, grown back by
+    /// acceptances), the rejections in a row and the last one's reason, whether the mesh was
+    /// already regenerated for a too-small step.
+    tau_factor: f64,
+    consecutive_rejections: usize,
+    last_rejection: Option<String>,
+    remeshed_for_failure: bool,
+    /// The first step (s) and the steps in a row far below it (the stall guard).
+    first_tau: Option<f64>,
+    stalled_steps: usize,
+    history: Vec<[f64; 2]>,
+    kinetic_history: Vec<[f64; 2]>,
+    sheet: Option<Sheet>,
+    attached_sheet: Option<Sheet>,
+    last_contact_vertices: usize,
+    max_solve_error: f64,
+    max_contact_violation: f64,
+    worst_angle: f64,
+    worst_bulge: f64,
+    /// Steps on a mesh with elements flatter than `LAX_REMESH_ANGLE_DEG`.
+    flat_steps: usize,
+}
+
+fn contact_vertices(d: &Droplet) -> usize {
+    (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count()
+}
+
+fn fastest_speed(d: &Droplet, floor: f64) -> f64 {
+    d.v.iter().map(|v| v[0].hypot(v[1])).fold(floor, f64::max)
+}
+
+impl<'a> Spreading<'a> {
+    /// The books at impact; marks the unmelted material and lays a conducting substrate under
+    /// the droplet.
+    fn start(d: &mut Droplet, p: &'a Problem<'a>) -> Spreading<'a> {
+        let (phys, num, diameter) = (p.phys, p.num, p.diameter_m);
+        let ke0 = kinetic_energy(d);
+        let thermal = p.thermal();
+        d.unmelted = d.temperature.iter().map(|&t| t < phys.solidus_K).collect();
+        if let (true, Some(material)) = (thermal, phys.substrate) {
+            d.substrate = Some(std::sync::Arc::new(crate::substrate::Substrate::new(
+                material,
+                phys.substrate_temperature_K,
+                SUBSTRATE_RADIUS_OVER_D * diameter,
+                SUBSTRATE_RING_OVER_D * diameter,
+                num.t_solid_max_s,
+                SUBSTRATE_TOP_CELL_M,
+                SUBSTRATE_CELL_GROWTH,
+            )));
+        }
+        Spreading {
+            p,
+            flow_solver: CholeskySolver::default(),
+            heat_solver: CholeskySolver::default(),
+            v0: volume(&d.mesh),
+            ke0,
+            speed0: fastest_speed(d, 0.0),
+            ke: ke0,
+            budget: EnergyBudget {
+                initial_kinetic_J: ke0,
+                initial_surface_J: surface_energy(d, phys.surface_tension_N_m),
+                ..Default::default()
+            },
+            heat_budget: HeatBudget {
+                initial_enthalpy_J: if thermal {
+                    droplet_enthalpy(d, phys)
+                } else {
+                    0.0
+                },
+                ..HeatBudget::default()
+            },
+            solidification: Solidification {
+                initial_solid_fraction: solid_fraction(d, phys),
+                ..Solidification::default()
+            },
+            remesh_log: RemeshLog {
+                thermal,
+                ..RemeshLog::default()
+            },
+            steps: 0,
+            rejected: 0,
+            tau_factor: 1.0,
+            consecutive_rejections: 0,
+            last_rejection: None,
+            remeshed_for_failure: false,
+            first_tau: None,
+            stalled_steps: 0,
+            history: vec![[0.0, spreading(d, diameter).0]],
+            kinetic_history: vec![],
+            sheet: None,
+            attached_sheet: None,
+            last_contact_vertices: contact_vertices(d),
+            max_solve_error: 0.0,
+            max_contact_violation: 0.0,
+            worst_angle: d.mesh.min_angle_deg(),
+            worst_bulge: d.mesh.max_boundary_bulge(),
+            flat_steps: 0,
+        }
+    }
+
+    fn fail(&self, message: String, d: &Droplet) -> Failure {
+        Failure {
+            message,
+            last_good: Box::new(d.clone()),
+            frames: vec![],
+        }
+    }
+
+    /// Regenerates the mesh (cutting free sheets off with `detach`), booked.
+    fn remesh(&mut self, d: &mut Droplet, detach: bool) -> Result<(), String> {
+        let (new, ke) = remesh_accounted(d, self.p, &mut self.remesh_log, detach)?;
+        *d = new;
+        self.ke = ke;
+        Ok(())
+    }
+
+    /// Stops a run that has used its step budget or physical time while still spreading.
+    fn check_budget(&self, d: &Droplet) -> Result<(), Failure> {
+        let (num, diameter) = (self.p.num, self.p.diameter_m);
+        if self.steps < num.max_steps && d.t <= num.t_max_s {
+            return Ok(());
+        }
+        let ratio = fastest_speed(d, 0.0) / self.speed0.max(1e-12);
+        let defaults = Numerics::default();
+        let cause = if num.max_steps < defaults.max_steps && self.steps >= num.max_steps {
+            // a budget set below the default is the user's: name it, do not diagnose
+            format!("the budget max_steps = {} (--max-steps) was set below the default {} and ran out while the splat was still spreading; raise it (the fastest node moves at {ratio:.1} times the impact speed, the smallest edge is {:.1e} of the diameter)", num.max_steps, defaults.max_steps, d.mesh.min_edge() / diameter)
+        } else {
+            format!("the fastest node moves at {ratio:.1} times the impact speed and the smallest edge is {:.1e} of the diameter: an unresolved fast thin feature (a contact-line jet at low viscosity, beyond the solver's verified Re ≤ {:.0})", d.mesh.min_edge() / diameter, crate::reduced::FEM_MAX_REYNOLDS)
+        };
+        Err(self.fail(format!("spreading did not end within the step budget, {} steps / {:.2e} s (t = {:.3e} s, kinetic energy {:.2e} of the initial, ξ = {:.3}); {cause}", num.max_steps, num.t_max_s, d.t, self.ke / self.ke0, spreading(d, diameter).0), d))
+    }
+
+    /// τ = min(C h_min/|v|_max, τ_max) times the step factor; stops a stalled run; below τ_min
+    /// regenerates the mesh once (None: go round again) and then stops.
+    fn next_step_size(&mut self, d: &mut Droplet) -> Result<Option<f64>, Failure> {
+        let num = self.p.num;
+        let vmax = fastest_speed(d, 1e-12);
+        let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * self.tau_factor;
         // stall: a step that stays far below the first one means an unresolved thin feature
         // (an ejecta sheet at the contact line); stop instead of crawling on
-        let tau_first = *first_tau.get_or_insert(tau);
-        stalled_steps = if tau < num.stall_fraction * tau_first {
-            stalled_steps + 1
+        let tau_first = *self.first_tau.get_or_insert(tau);
+        self.stalled_steps = if tau < num.stall_fraction * tau_first {
+            self.stalled_steps + 1
         } else {
             0
         };
-        if stalled_steps > num.stall_steps {
-            return Err(fail(
+        if self.stalled_steps > num.stall_steps {
+            return Err(self.fail(
                 format!(
                     "time step stalled below {:.1e} of the first one ({tau:.2e} s) for {} steps at t = {:.4e} s: an unresolved thin feature, likely an ejecta sheet at the contact line (ξ = {:.3})",
-                    num.stall_fraction, num.stall_steps, d.t, spreading(&d, diameter).0
+                    num.stall_fraction, num.stall_steps, d.t, spreading(d, self.p.diameter_m).0
                 ),
-                &d,
+                d,
             ));
         }
-        if num.trace && (steps % 20 == 0 || tau < 1e-12) {
-            let imax = (0..d.v.len())
-                .max_by(|&a, &b| {
-                    d.v[a][0]
-                        .hypot(d.v[a][1])
-                        .total_cmp(&d.v[b][0].hypot(d.v[b][1]))
-                })
-                .unwrap();
-            eprintln!("t {:.4e} tau {tau:.3e} h_min {:.3e} vmax {vmax:.1} at ({:.3e}, {:.3e}) v=({:.1},{:.1}) contact {} vertex {} elements {} xi {:.4} ke {:.3e}", d.t, d.mesh.min_edge(), d.mesh.x[imax][0], d.mesh.x[imax][1], d.v[imax][0], d.v[imax][1], d.in_contact[imax], imax < d.mesh.vertices, d.mesh.tri.len(), spreading(&d, diameter).0, ke / ke0);
+        if num.trace && (self.steps % crate::trace::STEP_LOG_INTERVAL == 0 || tau < 1e-12) {
+            crate::trace::step(d, self.p.diameter_m, tau, vmax, self.ke / self.ke0);
         }
-        if tau < num.dt_min_s {
-            if !remeshed_for_failure {
-                (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
-                    .map_err(|m| fail(m, &d))?;
-                remeshed_for_failure = true;
-                tau_factor = 1.0;
-                continue;
-            }
-            return Err(fail(
+        if tau >= num.dt_min_s {
+            return Ok(Some(tau));
+        }
+        if !self.remeshed_for_failure {
+            self.remesh(d, false).map_err(|m| self.fail(m, d))?;
+            self.remeshed_for_failure = true;
+            self.tau_factor = 1.0;
+            return Ok(None);
+        }
+        Err(self.fail(
+            format!(
+                "time step fell below {:.1e} s at t = {:.4e} s; last rejection: {}",
+                num.dt_min_s,
+                d.t,
+                self.last_rejection.as_deref().unwrap_or("none")
+            ),
+            d,
+        ))
+    }
+
+    /// A failed step: cut the step factor; after `REJECTIONS_BEFORE_REMESH` in a row,
+    /// regenerate the mesh instead.
+    fn reject(&mut self, d: &mut Droplet, tau: f64, why: String) -> Result<(), Failure> {
+        if self.p.num.trace {
+            crate::trace::rejection(d, tau, &why);
+        }
+        self.last_rejection = Some(why.clone());
+        self.rejected += 1;
+        self.tau_factor *= STEP_CUT;
+        self.consecutive_rejections += 1;
+        if self.consecutive_rejections == REJECTIONS_BEFORE_REMESH {
+            // a failing step usually means a degenerating element at the contact line:
+            // regenerate the mesh instead of cutting the step further
+            self.remesh(d, false).map_err(|m| {
+                self.fail(
+                    format!(
+                        "step cut {REJECTIONS_BEFORE_REMESH} times, then remeshing failed ({m}); last rejection: {why}"
+                    ),
+                    d,
+                )
+            })?;
+            self.tau_factor = 1.0;
+        }
+        Ok(())
+    }
+
+    /// The guards of an accepted step: the flow solve's forward error and the contact
+    /// condition's miss, each within its accepted bound, or the run stops naming the factor.
+    fn guard(&mut self, d: &Droplet, e: &StepEnergy) -> Result<(), Failure> {
+        let num = self.p.num;
+        self.max_solve_error = self.max_solve_error.max(e.solve_error);
+        if e.solve_error > num.max_solve_error {
+            // a smaller step conditions the system better (M/τ grows), but only by
+            // crawling: κ/μ = 1e13 needed steps 100× below the Courant step
+            return Err(self.fail(
                 format!(
-                    "time step fell below {:.1e} s at t = {:.4e} s; last rejection: {}",
-                    num.dt_min_s,
-                    d.t,
-                    last_rejection.as_deref().unwrap_or("none")
+                    "flow system ill-conditioned at t = {:.4e} s: estimated relative error of the velocity {:.1e} (accepted {:.0e}); the penalty factor κ/μ = {:.1e} or the contact factor {:.1e} is too large",
+                    d.t, e.solve_error, num.max_solve_error, num.penalty_factor, num.contact_factor
                 ),
+                d,
+            ));
+        }
+        self.max_contact_violation = self.max_contact_violation.max(e.contact_violation);
+        if e.contact_violation > num.max_contact_violation {
+            return Err(self.fail(
+                format!(
+                    "contact condition missed by {:.1e} of the smallest element over a step at t = {:.4e} s (accepted {:.0e}): the contact penalty factor {:.1e} is too small",
+                    e.contact_violation, d.t, num.max_contact_violation, num.contact_factor
+                ),
+                d,
+            ));
+        }
+        Ok(())
+    }
+
+    /// Books an accepted step (energy and heat, step control, histories, solidification
+    /// times, progress) and returns the new state.
+    fn book(
+        &mut self,
+        d: Droplet,
+        next: Droplet,
+        e: &StepEnergy,
+        heat: Option<&crate::heat::StepHeat>,
+        progress: &dyn Fn(&Progress),
+    ) -> Result<Droplet, Failure> {
+        let (phys, num) = (self.p.phys, self.p.num);
+        if let Some(h) = heat {
+            self.heat_budget.to_substrate_J += h.convected_J;
+            self.heat_budget.radiated_J += h.radiated_J;
+            self.heat_budget.dissipation_J += h.generated_J;
+        }
+        self.budget.dissipated_J += e.dissipated;
+        self.budget.friction_J += e.friction;
+        self.budget.contact_J += e.contact;
+        self.budget.numerical_J += e.numerical;
+        if num.trace {
+            let (sigma, ke0) = (phys.surface_tension_N_m, self.budget.initial_kinetic_J);
+            crate::trace::energy(&d, &next, self.ke, e, sigma, ke0);
+        }
+        let d = next;
+        self.steps += 1;
+        self.tau_factor = (self.tau_factor * STEP_GROWTH).min(1.0);
+        self.remeshed_for_failure = false;
+        self.consecutive_rejections = 0;
+        self.ke = kinetic_energy(&d);
+        if !self.ke.is_finite() {
+            return Err(self.fail(
+                format!("non-finite kinetic energy at t = {:.4e} s", d.t),
                 &d,
             ));
         }
-        let coupled = coupled_step(
-            &d,
-            diameter,
-            tau,
-            phys,
-            num,
-            isothermal,
-            &mut solver,
-            &mut heat_solver,
-        );
-        match coupled {
-            Ok((nd, e, h)) => {
-                if let Some(h) = h {
-                    heat_budget.to_substrate_J += h.convected_J;
-                    heat_budget.radiated_J += h.radiated_J;
-                    heat_budget.dissipation_J += h.generated_J;
-                }
-                max_solve_error = max_solve_error.max(e.solve_error);
-                if e.solve_error > num.max_solve_error {
-                    // a smaller step conditions the system better (M/τ grows), but only by
-                    // crawling: κ/μ = 1e13 needed steps 100× below the Courant step
-                    return Err(fail(
-                        format!(
-                            "flow system ill-conditioned at t = {:.4e} s: estimated relative error of the velocity {:.1e} (accepted {:.0e}); the penalty factor κ/μ = {:.1e} or the contact factor {:.1e} is too large",
-                            d.t, e.solve_error, num.max_solve_error, num.penalty_factor, num.contact_factor
-                        ),
-                        &d,
-                    ));
-                }
-                max_contact_violation = max_contact_violation.max(e.contact_violation);
-                if e.contact_violation > num.max_contact_violation {
-                    return Err(fail(
-                        format!(
-                            "contact condition missed by {:.1e} of the smallest element over a step at t = {:.4e} s (accepted {:.0e}): the contact penalty factor {:.1e} is too small",
-                            e.contact_violation, d.t, num.max_contact_violation, num.contact_factor
-                        ),
-                        &d,
-                    ));
-                }
-                budget.dissipated_J += e.dissipated;
-                budget.friction_J += e.friction;
-                budget.contact_J += e.contact;
-                budget.numerical_J += e.numerical;
-                if num.trace {
-                    let ke1 = kinetic_energy(&nd);
-                    let ds = surface_energy(&nd, phys.surface_tension_N_m)
-                        - surface_energy(&d, phys.surface_tension_N_m);
-                    let res = ke1 - ke + ds + e.dissipated + e.friction + e.contact + e.numerical;
-                    if res.abs() > 1e-4 * budget.initial_kinetic_J {
-                        eprintln!("ENERGY t {:.4e} residual {:.3e} of KE0 (dke {:.3e} ds {:.3e} diss {:.3e} num {:.3e} contact {:.3e})", d.t, res / budget.initial_kinetic_J, (ke1 - ke) / budget.initial_kinetic_J, ds / budget.initial_kinetic_J, e.dissipated / budget.initial_kinetic_J, e.numerical / budget.initial_kinetic_J, e.contact / budget.initial_kinetic_J);
-                    }
-                }
-                d = nd;
-                steps += 1;
-                tau_factor = (tau_factor * 1.25).min(1.0);
-                remeshed_for_failure = false;
-                consecutive_rejections = 0;
-                ke = kinetic_energy(&d);
-                if !ke.is_finite() {
-                    return Err(fail(
-                        format!("non-finite kinetic energy at t = {:.4e} s", d.t),
-                        &d,
-                    ));
-                }
-                let xi_now = spreading(&d, diameter).0;
-                progress(&Progress {
-                    phase: "spreading",
-                    t_s: d.t,
-                    xi: xi_now,
-                    steps,
-                    fraction: ((ke0 / ke.max(1e-300)).ln() / (1.0 / num.kinetic_stop).ln())
-                        .clamp(0.0, 1.0),
-                });
-                history.push([d.t, xi_now]);
-                if thermal {
-                    solidification
-                        .surface_temperature_history
-                        .push([d.t, mean_surface_temperature_K(&d)]);
-                }
-                if thermal
-                    && solidification.t_solid_start_s.is_none()
-                    && solid_fraction(&d, phys) > solidification.initial_solid_fraction + 1e-3
-                {
-                    solidification.t_solid_start_s = Some(d.t);
-                }
-                if thermal && solidification.t_first_node_solid_s.is_none() {
-                    solidification.t_first_node_solid_s = first_node_solidified_s(&d);
-                }
-                if num.sheet == SheetAction::Detach {
-                    if let Some(found) = detect_sheet(&d, diameter, phys, true) {
-                        sheet.get_or_insert(found);
-                        (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, true)
-                            .map_err(|m| fail(m, &d))?;
-                        last_contact_vertices =
-                            (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
-                        continue;
-                    }
-                    // a film this thin lying on a slipping (Coulomb) wall cannot be cut off:
-                    // the run ends there, as with `Stop`. On a no-slip wall a thin film on the
-                    // substrate is the lamella itself, resolved by the remesher's size field
-                    if matches!(phys.wall, Wall::Coulomb { .. }) {
-                        if let Some(found) = detect_sheet(&d, diameter, phys, false) {
-                            attached_sheet = Some(found);
-                            break;
-                        }
-                    }
-                } else if sheet.is_none() {
-                    sheet = detect_sheet(&d, diameter, phys, false);
-                    if sheet.is_some() && num.sheet == SheetAction::Stop {
-                        break;
-                    }
-                }
-                let contact_vertices = (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
-                let touched_down =
-                    contact_vertices > last_contact_vertices && num.remesh_on_touchdown;
-                last_contact_vertices = contact_vertices;
-                let angle = d.mesh.min_angle_deg();
-                worst_angle = worst_angle.min(angle);
-                if angle < LAX_REMESH_ANGLE_DEG {
-                    flat_steps += 1;
-                }
-                let bulge = d.mesh.max_boundary_bulge();
-                worst_bulge = worst_bulge.max(bulge);
-                let bulged = num.remesh_bulge.is_some_and(|limit| bulge > limit);
-                if touched_down || angle < num.remesh_angle_deg || bulged {
-                    (d, ke) = remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
-                        .map_err(|m| fail(m, &d))?;
-                    last_contact_vertices =
-                        (0..d.mesh.vertices).filter(|&i| d.in_contact[i]).count();
-                }
+        let xi_now = spreading(&d, self.p.diameter_m).0;
+        progress(&Progress {
+            phase: "spreading",
+            t_s: d.t,
+            xi: xi_now,
+            steps: self.steps,
+            fraction: ((self.ke0 / self.ke.max(1e-300)).ln() / (1.0 / num.kinetic_stop).ln())
+                .clamp(0.0, 1.0),
+        });
+        self.history.push([d.t, xi_now]);
+        if self.p.thermal() {
+            let s = &mut self.solidification;
+            s.surface_temperature_history
+                .push([d.t, mean_surface_temperature_K(&d)]);
+            if s.t_solid_start_s.is_none()
+                && solid_fraction(&d, phys) > s.initial_solid_fraction + SOLID_START_FRACTION
+            {
+                s.t_solid_start_s = Some(d.t);
             }
-            Err(message) => {
-                last_rejection = Some(message.clone());
-                if num.trace {
-                    eprintln!(
-                        "step rejected at t = {:.4e} s, τ = {tau:.3e} s: {message}",
-                        d.t
-                    );
-                }
-                rejected += 1;
-                tau_factor *= 0.5;
-                consecutive_rejections += 1;
-                if consecutive_rejections == 3 {
-                    // a failing step usually means a degenerating element at the contact line:
-                    // regenerate the mesh instead of cutting the step further
-                    (d, ke) =
-                        remesh_accounted(&d, diameter, phys, num, &mut remesh_log, false)
-                            .map_err(|m| {
-                                fail(
-                                    format!(
-                                        "step cut 3 times, then remeshing failed ({m}); last rejection: {message}"
-                                    ),
-                                    &d,
-                                )
-                            })?;
-                    tau_factor = 1.0;
-                }
+            if s.t_first_node_solid_s.is_none() {
+                s.t_first_node_solid_s = first_node_solidified_s(&d);
             }
         }
+        Ok(d)
     }
-    let spread_end_t = d.t;
-    let (xi, xi_contact) = spreading(&d, diameter);
-    let xi_bulk = crate::shape::bulk_spreading(&d, diameter, crate::shape::BULK_VOLUME_FRACTION);
-    if thermal && !(sheet.is_some() && num.sheet == SheetAction::Stop) && attached_sheet.is_none() {
-        let tau_last = history
-            .len()
-            .checked_sub(2)
-            .map_or(num.dt_max_s, |k| d.t - history[k][0]);
-        rec.end_spreading(&d, tau_last);
-        solidify(
-            &mut d,
-            phys,
-            num,
-            tau_last,
-            &mut heat_solver,
-            &mut heat_budget,
-            &mut solidification,
-            rec,
-            &|t_s, fraction| {
-                progress(&Progress {
-                    phase: "solidifying",
-                    t_s,
-                    xi,
-                    steps,
-                    fraction,
-                })
-            },
-        )
-        .map_err(|m| fail(m, &d))?;
+
+    /// Lamella sheets (`detect_sheet`) by `SheetAction`: a free one cut off (`Detach`), the
+    /// run ended at one (`Stop`, or a film on a slipping wall under `Detach`), or followed.
+    fn sheet_policy(&mut self, d: &mut Droplet) -> Result<SheetVerdict, Failure> {
+        let (phys, num, diameter) = (self.p.phys, self.p.num, self.p.diameter_m);
+        if num.sheet == SheetAction::Detach {
+            if let Some(found) = detect_sheet(d, diameter, phys, true) {
+                self.sheet.get_or_insert(found);
+                self.remesh(d, true).map_err(|m| self.fail(m, d))?;
+                self.last_contact_vertices = contact_vertices(d);
+                return Ok(SheetVerdict::Remeshed);
+            }
+            // a film this thin lying on a slipping (Coulomb) wall cannot be cut off: the run
+            // ends there, as with `Stop`. On a no-slip wall a thin film on the substrate is the
+            // lamella itself, resolved by the remesher's size field
+            if matches!(phys.wall, Wall::Coulomb { .. }) {
+                if let Some(found) = detect_sheet(d, diameter, phys, false) {
+                    self.attached_sheet = Some(found);
+                    return Ok(SheetVerdict::Stop);
+                }
+            }
+        } else if self.sheet.is_none() {
+            self.sheet = detect_sheet(d, diameter, phys, false);
+            if self.sheet.is_some() && num.sheet == SheetAction::Stop {
+                return Ok(SheetVerdict::Stop);
+            }
+        }
+        Ok(SheetVerdict::Go)
     }
-    if thermal {
-        heat_budget.enthalpy_J = droplet_enthalpy(&d, phys);
-        heat_budget.remesh_J = -remesh_log.enthalpy_change_J;
-        heat_budget.splashed_J = remesh_log.splashed_enthalpy_J;
+
+    /// Regenerates the mesh when a vertex touched down, the smallest angle fell below
+    /// `remesh_angle_deg` or a boundary edge bulged beyond `remesh_bulge`; books the mesh
+    /// quality seen.
+    fn remesh_policy(&mut self, d: &mut Droplet) -> Result<(), Failure> {
+        let num = self.p.num;
+        let contact = contact_vertices(d);
+        let touched_down = contact > self.last_contact_vertices && num.remesh_on_touchdown;
+        self.last_contact_vertices = contact;
+        let angle = d.mesh.min_angle_deg();
+        self.worst_angle = self.worst_angle.min(angle);
+        if angle < LAX_REMESH_ANGLE_DEG {
+            self.flat_steps += 1;
+        }
+        let bulge = d.mesh.max_boundary_bulge();
+        self.worst_bulge = self.worst_bulge.max(bulge);
+        let bulged = num.remesh_bulge.is_some_and(|limit| bulge > limit);
+        if touched_down || angle < num.remesh_angle_deg || bulged {
+            self.remesh(d, false).map_err(|m| self.fail(m, d))?;
+            self.last_contact_vertices = contact_vertices(d);
+        }
+        Ok(())
     }
-    budget.remesh_J = remesh_log.kinetic_lost_J;
-    let splash = remesh_log.splash.map(|mut s| {
-        s.volume_fraction = remesh_log.splashed_volume_m3 / v0;
-        s
-    });
-    budget.splashed_J = splash.map_or(0.0, |s| s.energy_J);
-    budget.kinetic_J = ke;
-    budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
-    let vol = volume(&d.mesh);
-    let mut warnings = vec![];
-    if steps >= 50 && 2 * remesh_log.count > steps {
-        // remesh-angle study (`convergence remesh-angle`): 15° remeshes every 8th step; from 30°
-        // every step, at twice the cost, each remesh restoring the volume (the drift the
-        // volume guard watches is then never seen) and re-projecting the temperature
-        warnings.push(format!(
-            "remeshed {} times in {} steps: the remeshing threshold {}° is above the minimum angle a fresh mesh keeps for one step (cost, diffusion of the transferred fields, and the volume drift guard blinded); the default is 15°",
-            remesh_log.count, steps, num.remesh_angle_deg
-        ));
+
+    /// After spreading: the heat-only phase (thermal runs not ended by a sheet), the closing
+    /// books, the warnings and the outcome.
+    fn finish(
+        mut self,
+        mut d: Droplet,
+        rec: &mut Frames,
+        progress: &dyn Fn(&Progress),
+    ) -> Result<Outcome, Failure> {
+        let (phys, num, diameter) = (self.p.phys, self.p.num, self.p.diameter_m);
+        let thermal = self.p.thermal();
+        let spread_end_t = d.t;
+        let (xi, xi_contact) = spreading(&d, diameter);
+        let xi_bulk =
+            crate::shape::bulk_spreading(&d, diameter, crate::shape::BULK_VOLUME_FRACTION);
+        let stopped_by_sheet = self.attached_sheet.is_some()
+            || (num.sheet == SheetAction::Stop && self.sheet.is_some());
+        if thermal && !stopped_by_sheet {
+            let history = &self.history;
+            let tau_last = history
+                .len()
+                .checked_sub(2)
+                .map_or(num.dt_max_s, |k| d.t - history[k][0]);
+            rec.end_spreading(&d, tau_last);
+            let steps = self.steps;
+            solidify(
+                &mut d,
+                phys,
+                num,
+                tau_last,
+                &mut self.heat_solver,
+                &mut self.heat_budget,
+                &mut self.solidification,
+                rec,
+                &|t_s, fraction| {
+                    progress(&Progress {
+                        phase: "solidifying",
+                        t_s,
+                        xi,
+                        steps,
+                        fraction,
+                    })
+                },
+            )
+            .map_err(|m| self.fail(m, &d))?;
+        }
+        let log = &self.remesh_log;
+        if thermal {
+            self.heat_budget.enthalpy_J = droplet_enthalpy(&d, phys);
+            self.heat_budget.remesh_J = -log.enthalpy_change_J;
+            self.heat_budget.splashed_J = log.splashed_enthalpy_J;
+        }
+        let v0 = self.v0;
+        let mut budget = self.budget;
+        budget.remesh_J = log.kinetic_lost_J;
+        let splash = log.splash.map(|mut s| {
+            s.volume_fraction = log.splashed_volume_m3 / v0;
+            s
+        });
+        budget.splashed_J = splash.map_or(0.0, |s| s.energy_J);
+        budget.kinetic_J = self.ke;
+        budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
+        let vol = volume(&d.mesh);
+        Ok(Outcome {
+            min_angle_deg: self.worst_angle,
+            max_boundary_bulge: self.worst_bulge,
+            warnings: self.warnings(),
+            xi,
+            xi_contact,
+            xi_bulk,
+            t_spread_s: spread_end_t,
+            heat: thermal.then_some(self.heat_budget),
+            solidification: thermal.then(|| self.solidification.clone()),
+            xi_history: std::mem::take(&mut self.history),
+            kinetic_history: std::mem::take(&mut self.kinetic_history),
+            volume_initial_m3: v0,
+            // the droplet's volume plus what was cut off, against the initial
+            volume_rel_error: (vol + log.splashed_volume_m3 - v0) / v0,
+            max_remesh_volume_change: log.max_volume_change,
+            volume_restored_rel: log.volume_restored,
+            outline_loops_cut: log.loops_cut,
+            outline_loop_volume_rel: log.loop_volume_m3 / v0,
+            budget,
+            steps: self.steps,
+            rejected_steps: self.rejected,
+            remeshes: log.count,
+            factorizations: self.flow_solver.numeric_count,
+            max_solve_error_estimate: self.max_solve_error,
+            max_contact_violation: self.max_contact_violation,
+            frames: std::mem::replace(rec, Frames::new(0, false, 1.0)).finish(Some(&d)),
+            droplet: d,
+            sheet: self.attached_sheet.or(self.sheet),
+            stopped_by_sheet,
+            splash,
+        })
     }
-    if steps >= 50 && flat_steps * 10 > steps {
-        // remesh-angle study: at a 2° threshold 1346 steps against 815 at 15° (1.5× the time),
-        // the flat elements setting the Courant step. A single step can flatten an element
-        // from above the threshold to below 5° (n = 10 at the default: 4.9° once), so the
-        // warning needs a tenth of the steps on such a mesh
-        warnings.push(format!(
-            "{flat_steps} of {steps} steps ran on a mesh with elements flatter than {LAX_REMESH_ANGLE_DEG}° (down to {worst_angle:.1}°; remeshing threshold {}°): they shrink the step and cost time; the default is 15°",
-            num.remesh_angle_deg
-        ));
+
+    /// Conditions that did not stop the run but that a user should know of.
+    fn warnings(&self) -> Vec<String> {
+        let (num, log, steps) = (self.p.num, &self.remesh_log, self.steps);
+        let mut warnings = vec![];
+        if steps >= WARNING_MIN_STEPS && 2 * log.count > steps {
+            // remesh-angle study (`convergence remesh-angle`): 15° remeshes every 8th step; from
+            // 30° every step, at twice the cost, each remesh restoring the volume (the drift the
+            // volume guard watches is then never seen) and re-projecting the temperature
+            warnings.push(format!(
+                "remeshed {} times in {} steps: the remeshing threshold {}° is above the minimum angle a fresh mesh keeps for one step (cost, diffusion of the transferred fields, and the volume drift guard blinded); the default is 15°",
+                log.count, steps, num.remesh_angle_deg
+            ));
+        }
+        if steps >= WARNING_MIN_STEPS && self.flat_steps * 10 > steps {
+            // remesh-angle study: at a 2° threshold 1346 steps against 815 at 15° (1.5× the
+            // time), the flat elements setting the Courant step. A single step can flatten an
+            // element from above the threshold to below 5° (n = 10 at the default: 4.9° once),
+            // so the warning needs a tenth of the steps on such a mesh
+            warnings.push(format!(
+                "{} of {steps} steps ran on a mesh with elements flatter than {LAX_REMESH_ANGLE_DEG}° (down to {:.1}°; remeshing threshold {}°): they shrink the step and cost time; the default is 15°",
+                self.flat_steps, self.worst_angle, num.remesh_angle_deg
+            ));
+        }
+        if log.loops_cut > 0 {
+            warnings.push(format!(
+                "{} loop(s) cut off self-crossing outlines at remeshing (the film folding at the contact line), holding {:.1e} of the volume, restored over the free surface",
+                log.loops_cut,
+                log.loop_volume_m3 / self.v0
+            ));
+        }
+        warnings
     }
-    if remesh_log.loops_cut > 0 {
-        warnings.push(format!(
-            "{} loop(s) cut off self-crossing outlines at remeshing (the film folding at the contact line), holding {:.1e} of the volume, restored over the free surface",
-            remesh_log.loops_cut,
-            remesh_log.loop_volume_m3 / v0
-        ));
-    }
-    Ok(Outcome {
-        min_angle_deg: worst_angle,
-        max_boundary_bulge: worst_bulge,
-        warnings,
-        xi,
-        xi_contact,
-        xi_bulk,
-        t_spread_s: spread_end_t,
-        heat: thermal.then_some(heat_budget),
-        solidification: thermal.then_some(solidification),
-        xi_history: history,
-        kinetic_history,
-        volume_initial_m3: v0,
-        // the droplet's volume plus what was cut off, against the initial
-        volume_rel_error: (vol + remesh_log.splashed_volume_m3 - v0) / v0,
-        max_remesh_volume_change: remesh_log.max_volume_change,
-        volume_restored_rel: remesh_log.volume_restored,
-        outline_loops_cut: remesh_log.loops_cut,
-        outline_loop_volume_rel: remesh_log.loop_volume_m3 / v0,
-        budget,
-        steps,
-        rejected_steps: rejected,
-        remeshes: remesh_log.count,
-        factorizations: solver.numeric_count,
-        max_solve_error_estimate: max_solve_error,
-        max_contact_violation,
-        frames: std::mem::replace(rec, Frames::new(0, false, 1.0)).finish(Some(&d)),
-        droplet: d,
-        sheet: attached_sheet.or(sheet),
-        stopped_by_sheet: attached_sheet.is_some()
-            || (num.sheet == SheetAction::Stop && sheet.is_some()),
-        splash,
-    })
 }

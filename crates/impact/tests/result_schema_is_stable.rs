@@ -92,7 +92,10 @@ fn lines() -> Vec<(&'static str, ImpactLine)> {
     );
     vec![
         ("madejski", run(&uniform, &model("madejski"), false)),
-        ("energy-balance", run(&uniform, &model("energy-balance"), false)),
+        (
+            "energy-balance",
+            run(&uniform, &model("energy-balance"), false),
+        ),
         ("decoupled", run(&two_layer, &model("decoupled"), false)),
         ("fem-thermal, conducting substrate, frames", thermal),
         ("fem-isothermal, heat sink, no frames", isothermal),
@@ -162,7 +165,8 @@ fn result_schema_is_stable() {
             text.push_str(&format!("{name} | {k}\n"));
         }
     }
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/result-schema.txt");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/result-schema.txt");
     if std::env::var_os("SPLAT_UPDATE_SNAPSHOTS").is_some() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, &text).unwrap();
