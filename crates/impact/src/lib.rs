@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod model;
 pub mod momentum;
 pub mod numerics;
+pub mod outline;
 pub mod output;
 pub mod particle;
 pub mod problem;
