@@ -4,7 +4,8 @@
 //! Three samples of one run each (a run is several seconds); quote the median.
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 
 fn main() {
     divan::main();
@@ -17,9 +18,8 @@ fn reference_case_to_end_of_spreading() -> f64 {
         wall: impact::model::Wall::NoSlip,
         ..Physics::default()
     };
-    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    run(d, 20e-6, &phys, &num, Some(3400.0), 0)
-        .map_err(|f| f.message)
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, true, 0)
         .unwrap()
         .xi
 }
@@ -30,9 +30,8 @@ fn reference_case_to_end_of_spreading() -> f64 {
 fn reference_case_thermal_to_complete_solidification() -> f64 {
     let num = Numerics::default();
     let phys = Physics::default();
-    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    run(d, 20e-6, &phys, &num, None, 0)
-        .map_err(|f| f.message)
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, false, 0)
         .unwrap()
         .solidification
         .and_then(|s| s.t_solid_end_s)

@@ -32,7 +32,7 @@
 
 use impact::model::{Physics, Wall};
 use impact::particle::Particle;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::solver::{run, Numerics};
 use std::io::Write;
 
 const HEADER: &str = "xi,xi_contact,t_spread_s,volume_rel_error,energy_closure,remesh_kinetic_rel,splashed_volume_fraction,steps,remeshes,wall_s,status,t_solid_end_s,heat_only_steps,solve_error_estimate,contact_violation,xi_bulk";
@@ -78,14 +78,7 @@ fn row(case: &Case, num: &Numerics) -> String {
         (None, None) => Particle::uniform(case.diameter_m, case.velocity_m_s, 3400.0),
     };
     let dia = particle.diameter;
-    let d = initial_droplet(
-        dia,
-        particle.velocity,
-        &|r, z| particle.temperature_at(r.hypot(z)),
-        phys.density_kg_m3,
-        num,
-    )
-    .unwrap();
+    let d = particle.droplet(&phys, num).unwrap();
     let isothermal = (!case.thermal).then_some(3400.0);
     match run(d, dia, &phys, num, isothermal, 0) {
         Ok(o) if o.stopped_by_sheet => {

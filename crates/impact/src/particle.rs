@@ -266,6 +266,40 @@ impl Particle {
         }
     }
 
+    /// The droplet of this particle on the initial mesh of `num` (the sphere resting on the
+    /// substrate, moving down at its velocity, its temperature profile on the nodes).
+    pub fn droplet(
+        &self,
+        phys: &Physics,
+        num: &Numerics,
+    ) -> Result<crate::droplet::Droplet, String> {
+        initial_droplet(
+            self.diameter,
+            self.velocity,
+            &|r, z| self.temperature_at(r.hypot(z)),
+            phys.density_kg_m3,
+            num,
+        )
+    }
+
+    /// The finite-element run of this particle alone (no model choice, no result line):
+    /// isothermal at its surface temperature, or thermal; `frames` as for `solver::run`. The
+    /// one builder of the tests, benchmarks and studies; a failure is its message (the last
+    /// good state is `solver::run`'s to give).
+    pub fn solve(
+        &self,
+        phys: &Physics,
+        num: &Numerics,
+        isothermal: bool,
+        frames: usize,
+    ) -> Result<crate::solver::Outcome, String> {
+        let d = self
+            .droplet(phys, num)
+            .map_err(|e| format!("initial mesh failed: {e}"))?;
+        let t0 = isothermal.then(|| self.temperature_at(0.5 * self.diameter));
+        crate::solver::run(d, self.diameter, phys, num, t0, frames).map_err(|f| f.message)
+    }
+
     /// Temperature (K) at distance `rho` (m) from the centre, linear between profile nodes.
     pub fn temperature_at(&self, rho: f64) -> f64 {
         let r = &self.radius_m;
@@ -452,13 +486,7 @@ pub fn simulate_with_progress(
             None,
         );
     }
-    let drop = match initial_droplet(
-        p.diameter,
-        p.velocity,
-        &|r, z| p.temperature_at(r.hypot(z)),
-        phys.density_kg_m3,
-        &num,
-    ) {
+    let drop = match p.droplet(&phys, &num) {
         Ok(d) => d,
         Err(e) => {
             let why = format!("initial mesh failed: {e}");

@@ -15,7 +15,8 @@
 //!   under the same resistance draws less heat.
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 use impact::substrate::SubstrateMaterial;
 
 fn freeze(substrate: Option<SubstrateMaterial>) -> impact::solver::Outcome {
@@ -27,8 +28,9 @@ fn freeze(substrate: Option<SubstrateMaterial>) -> impact::solver::Outcome {
         mesh_size_over_d: 1.0 / 12.0,
         ..Numerics::default()
     };
-    let d0 = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    run(d0, 20e-6, &phys, &num, None, 0).unwrap_or_else(|f| panic!("{}", f.message))
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, false, 0)
+        .unwrap_or_else(|m| panic!("{m}"))
 }
 
 #[test]

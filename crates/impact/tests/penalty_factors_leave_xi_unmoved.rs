@@ -18,7 +18,8 @@
 //! lock), and the κ = 1e9 run no longer spreads (the test fails).
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 
 /// The README's bound on ξ over the volumetric penalty range 1e3-1e9.
 const VOLUMETRIC_BAND: f64 = 2e-3;
@@ -27,9 +28,9 @@ const CONTACT_BAND: f64 = 1e-4;
 
 fn xi(num: Numerics) -> f64 {
     let phys = Physics::default();
-    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    run(d, 20e-6, &phys, &num, Some(3400.0), 0)
-        .unwrap_or_else(|f| panic!("{}", f.message))
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, true, 0)
+        .unwrap_or_else(|m| panic!("{m}"))
         .xi
 }
 

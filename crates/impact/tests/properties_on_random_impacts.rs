@@ -14,7 +14,8 @@
 //! - every frame's elements keep their corner orientation (positive signed area).
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 use proptest::prelude::*;
 
 #[path = "../../../tests/shared/proptest_seed.rs"]
@@ -32,9 +33,9 @@ proptest! {
         let phys = Physics { viscosity_A_mPa_s: a, ..Physics::default() };
         let num = Numerics { mesh_size_over_d: 0.1, ..Numerics::default() };
         let d = d_um * 1e-6;
-        let d0 = initial_droplet(d, v, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-        let o = run(d0, d, &phys, &num, Some(3400.0), 6)
-            .map_err(|f| TestCaseError::fail(f.message))?;
+        let o = Particle::uniform(d, v, 3400.0)
+            .solve(&phys, &num, true, 6)
+            .map_err(TestCaseError::fail)?;
         prop_assert!(o.volume_rel_error.abs() < 5e-3, "volume {}", o.volume_rel_error);
         let ke0 = o.budget.initial_kinetic_J;
         for w in o.kinetic_history.windows(2) {

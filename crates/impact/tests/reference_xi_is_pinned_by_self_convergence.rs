@@ -15,7 +15,8 @@
 //! finest, stays inside. Measured: +0.007 … +0.062 % over the six runs.
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 
 /// The finest run of the convergence study (d/48, C = 0.1).
 const XI_FINEST: f64 = 3.2649;
@@ -29,9 +30,9 @@ fn xi(mesh_over_d: f64, courant: f64) -> f64 {
         courant,
         ..Numerics::default()
     };
-    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    run(d, 20e-6, &phys, &num, Some(3400.0), 0)
-        .unwrap_or_else(|f| panic!("{}", f.message))
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, true, 0)
+        .unwrap_or_else(|m| panic!("{m}"))
         .xi
 }
 

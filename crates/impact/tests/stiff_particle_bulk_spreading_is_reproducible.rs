@@ -30,7 +30,7 @@
 use impact::model::{MushyViscosity, Physics};
 use impact::particle::Particle;
 use impact::shape::{bulk_spreading, BULK_VOLUME_FRACTION};
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::solver::Numerics;
 
 fn seven_mm_particle() -> Particle {
     let p = flight::run::shipped_jet_profile(40e-6, 0.007).unwrap();
@@ -59,15 +59,13 @@ fn bulk_xi(
         t_solid_max_s: 0.0,
         ..Numerics::default()
     };
-    let d0 = initial_droplet(
-        p.diameter,
-        p.velocity * speed_factor,
-        &|r, z| p.temperature_at(r.hypot(z)),
-        phys.density_kg_m3,
-        &num,
-    )
-    .unwrap();
-    let o = run(d0, p.diameter, &phys, &num, None, 0).unwrap_or_else(|f| panic!("{}", f.message));
+    let faster = Particle {
+        velocity: p.velocity * speed_factor,
+        ..p.clone()
+    };
+    let o = faster
+        .solve(&phys, &num, false, 0)
+        .unwrap_or_else(|m| panic!("{m}"));
     assert!(!o.stopped_by_sheet);
     // the outcome's own value, and the same measure taken again from its final droplet
     let again = bulk_spreading(&o.droplet, p.diameter, BULK_VOLUME_FRACTION);

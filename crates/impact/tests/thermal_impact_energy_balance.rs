@@ -17,7 +17,8 @@
 //! What each bound catches (from the measured budget): the remesh term booked with the wrong
 //! sign leaves a closure of 1.2e-3; a balance without the latent heat misses by 47 %.
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, volume, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 
 #[test]
 fn reference_impact_freezes_with_a_closed_heat_budget_and_its_latent_heat_released() {
@@ -26,9 +27,10 @@ fn reference_impact_freezes_with_a_closed_heat_budget_and_its_latent_heat_releas
         mesh_size_over_d: 1.0 / 12.0,
         ..Numerics::default()
     };
-    let d0 = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    let v0 = volume(&d0.mesh);
-    let o = run(d0, 20e-6, &phys, &num, None, 0).unwrap_or_else(|f| panic!("{}", f.message));
+    let o = Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, false, 0)
+        .unwrap_or_else(|m| panic!("{m}"));
+    let v0 = o.volume_initial_m3;
     let heat = o.heat.unwrap();
     let s = o.solidification.unwrap();
     let out = heat.to_substrate_J + heat.radiated_J;

@@ -35,7 +35,7 @@
 use impact::model::Physics;
 use impact::particle::Particle;
 use impact::scene::Settings;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::solver::Numerics;
 
 /// Finest run of the study (d/48, C = 0.1), thermal n = 1.
 const XI_N1: f64 = 3.24776;
@@ -90,16 +90,8 @@ fn spread_xi(p: &Particle, mesh_over_d: f64, courant: f64, coupling_passes: usiz
         t_solid_max_s: 0.0,
         ..Numerics::default()
     };
-    let d = initial_droplet(
-        p.diameter,
-        p.velocity,
-        &|r, z| p.temperature_at(r.hypot(z)),
-        phys.density_kg_m3,
-        &num,
-    )
-    .unwrap();
-    run(d, p.diameter, &phys, &num, None, 0)
-        .unwrap_or_else(|f| panic!("{}", f.message))
+    p.solve(&phys, &num, false, 0)
+        .unwrap_or_else(|m| panic!("{m}"))
         .xi
 }
 

@@ -13,7 +13,7 @@
 
 use impact::particle::{simulate, Particle};
 use impact::scene::Settings;
-use impact::solver::{initial_droplet, nodal_masses};
+use impact::solver::nodal_masses;
 
 #[test]
 fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
@@ -33,14 +33,9 @@ fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
     let core = fem.unmelted_core.expect("a solid core");
     let marked = core.volume_fraction + core.stray_volume_fraction;
     // the initial marker: nodes below the solidus at t = 0, by nodal mass
-    let d0 = initial_droplet(
-        p.diameter,
-        p.velocity,
-        &|r, z| p.temperature_at(r.hypot(z)),
-        5550.0,
-        &settings.numerics(),
-    )
-    .unwrap();
+    let d0 = p
+        .droplet(&settings.physics(&p), &settings.numerics())
+        .unwrap();
     let m = nodal_masses(&d0);
     let solid: f64 = m
         .iter()

@@ -21,7 +21,8 @@
 //! 4.8e-6 V; a contact penalty 10⁻³ of the default slips at 3.5e-3 V and fails).
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::particle::Particle;
+use impact::solver::Numerics;
 
 #[test]
 fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
@@ -33,9 +34,8 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         wall: impact::model::Wall::NoSlip,
         ..Physics::default()
     };
-    let d = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    let o = run(d, 20e-6, &phys, &num, Some(3400.0), 24)
-        .map_err(|f| f.message)
+    let o = Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, true, 24)
         .unwrap();
     eprintln!(
         "xi {:.4} t_s {:.3e} volume {:.2e} restored {:.2e} closure {:.2e} remeshes {} budget {:?}",

@@ -24,7 +24,7 @@
 //! fail the per-point check (~10⁴ points).
 
 use impact::model::Physics;
-use impact::solver::{initial_droplet, run, Numerics};
+use impact::solver::Numerics;
 use pipeline::vtk::Frame;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -64,8 +64,9 @@ fn impact_line() -> (String, Vec<Frame>) {
         t_solid_max_s: 0.0,
         ..Numerics::default()
     };
-    let drop = initial_droplet(20e-6, 180.0, &|_, _| 3400.0, phys.density_kg_m3, &num).unwrap();
-    let o = run(drop, 20e-6, &phys, &num, None, 8).unwrap_or_else(|f| panic!("{}", f.message));
+    let o = impact::particle::Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, false, 8)
+        .unwrap_or_else(|m| panic!("{m}"));
     let frames: Vec<Frame> = o.frames.iter().map(|d| Frame::of(d, &phys, None)).collect();
     let line = serde_json::json!({"schema": "splat.impact-result/1", "frames": frames}).to_string();
     (line, frames)
