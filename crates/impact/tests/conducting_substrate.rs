@@ -35,9 +35,16 @@ fn freeze(substrate: Option<SubstrateMaterial>) -> impact::solver::Outcome {
 
 #[test]
 fn substrate_heat_is_booked_and_freezing_orders_by_effusivity() {
-    let sink = freeze(None);
-    let steel = freeze(Some(SubstrateMaterial::steel()));
-    let zirconia = freeze(Some(SubstrateMaterial::zirconia()));
+    // the three runs at once
+    let [sink, steel, zirconia] = std::thread::scope(|s| {
+        [
+            None,
+            Some(SubstrateMaterial::steel()),
+            Some(SubstrateMaterial::zirconia()),
+        ]
+        .map(|m| s.spawn(move || freeze(m)))
+        .map(|h| h.join().unwrap())
+    });
     let t_es =
         |o: &impact::solver::Outcome| o.solidification.as_ref().unwrap().t_solid_end_s.unwrap();
     for o in [&steel, &zirconia] {

@@ -35,12 +35,17 @@ fn run(threads: &str) -> serde_json::Value {
 
 #[test]
 fn thermal_impact_is_bit_identical_across_runs_and_thread_counts() {
-    let one = run("1");
+    // the three runs at once (separate processes: nothing shared but the machine)
+    let [one, again, two] = std::thread::scope(|s| {
+        ["1", "1", "2"]
+            .map(|threads| s.spawn(move || run(threads)))
+            .map(|h| h.join().unwrap())
+    });
     assert!(
         one["t_solid_end_s"].as_f64().is_some(),
         "ran to complete solidification"
     );
     let text = one.to_string();
-    assert_eq!(text, run("1").to_string(), "two runs on one thread differ");
-    assert_eq!(text, run("2").to_string(), "one and two threads differ");
+    assert_eq!(text, again.to_string(), "two runs on one thread differ");
+    assert_eq!(text, two.to_string(), "one and two threads differ");
 }

@@ -69,9 +69,16 @@ fn auto_picks_six_models_for_six_scenes_and_says_why() {
             "fem-thermal",
         ),
     ];
-    for (args, model) in cases {
-        let line = impact(args);
-        assert_eq!(line["model"], model, "{args:?}");
+    // the runs at once (separate processes), checked in order
+    let lines: Vec<serde_json::Value> = std::thread::scope(|s| {
+        let handles: Vec<_> = cases
+            .iter()
+            .map(|(args, _)| s.spawn(|| impact(args)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for ((args, model), line) in cases.iter().zip(lines) {
+        assert_eq!(line["model"], *model, "{args:?}");
         let why = &line["model_reason"];
         assert_eq!(why["valid"], true);
         assert!(

@@ -108,7 +108,7 @@ const FULL_GRID: [(f64, f64); 6] = [
 /// particles whose runs cost 2-3× thermal n = 1's (the test command's time, README).
 const LEAN_GRID: [(f64, f64); 4] = [(16.0, 0.2), (16.0, 0.1), (20.0, 0.2), (24.0, 0.2)];
 
-/// The runs of `grid` (cells per d, C), two at a time, asserted against `finest` within
+/// The runs of `grid` (cells per d, C; the dearest last), two at a time, asserted against `finest` within
 /// `band`, and halving C at each mesh asserted to move ξ by less than `band`; returns them as
 /// (mesh, C, ξ).
 fn pin(
@@ -124,10 +124,13 @@ fn pin(
     std::thread::scope(|s| {
         for _ in 0..2 {
             s.spawn(|| loop {
-                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                let Some(&(n, c)) = settings.get(k) else {
+                // the dearest runs (finest mesh, smallest C: the end of the grid) first, so
+                // that the last run to finish is a cheap one and no core waits long idle
+                let taken = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some(k) = settings.len().checked_sub(taken + 1) else {
                     break;
                 };
+                let (n, c) = settings[k];
                 let x = spread_xi(p, 1.0 / n, c, 2);
                 out.lock().unwrap()[k] = x;
             });

@@ -31,6 +31,8 @@ use std::path::{Path, PathBuf};
 
 pub const SCENE_SCHEMA: &str = "splat.scene/1";
 pub const SUMMARY_SCHEMA: &str = "splat.summary/1";
+/// Frames per scene of the default study: the VTK series' time resolution (ParaView's slider).
+pub const DEFAULT_STUDY_FRAMES: usize = 40;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -605,13 +607,14 @@ fn write_impact_views(
 /// particles on the paths searched for them (inverse flight) under both mushy laws, the paper's
 /// two-layer structure of its 83 % and 36 % particles (impact only), and the reference
 /// impact n = 1 of Table III (uniform 3400 K, 20 µm, 180 m/s). `mesh_size_over_d` overrides the
-/// impact's initial mesh size (tests use a coarse one).
-pub fn default_study(mesh_size_over_d: Option<f64>) -> Result<Vec<Scene>, Failure> {
+/// impact's initial mesh size (tests use a coarse one); `frames` per scene
+/// (`DEFAULT_STUDY_FRAMES`; the tests take fewer).
+pub fn default_study(mesh_size_over_d: Option<f64>, frames: usize) -> Result<Vec<Scene>, Failure> {
     let jet = flight::jet::Jet::from_json(flight::run::DEFAULT_JET, "embedded 13,000 K jet")
         .map_err(|e| bad(e.to_string()))?;
     let impact = Settings {
         mesh_size_over_d,
-        frames: 40,
+        frames,
         ..Settings::default()
     };
     let mut scenes = vec![];

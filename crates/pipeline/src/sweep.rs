@@ -246,6 +246,93 @@ impl SweepLine {
     }
 }
 
+/// Schema of the sweep table (`pipeline sweep --csv`).
+pub const SWEEP_TABLE_SCHEMA: &str = "splat.sweep-table/1";
+
+/// Writes the sweep's lines as a table: a provenance header (`#` lines: schema, version,
+/// commit, command), then one row per line in the order given, columns `name`, one `grid.KEY`
+/// per grid key, `status`, `failed`, `skipped`, `xi`, `t_spread_s`, `reynolds`,
+/// `melted_fraction`, `model_flight`, `model_impact`, `reference` (JSON), `summary`; an absent
+/// value is an empty cell. Written to a temporary name and renamed: never half a table.
+pub fn write_csv(lines: &[SweepLine], path: &Path, command: &[String]) -> Result<(), String> {
+    let mut keys: Vec<String> = lines
+        .iter()
+        .filter_map(|l| l.grid_point.as_object())
+        .flat_map(|o| o.keys().cloned())
+        .collect();
+    keys.sort();
+    keys.dedup();
+    let mut text = format!(
+        "# {SWEEP_TABLE_SCHEMA}: one row per scene (pandas: read_csv(path, comment=\"#\"))\n\
+         # splat {} (commit {})\n# command: {}\n",
+        env!("CARGO_PKG_VERSION"),
+        env!("SPLAT_COMMIT"),
+        command.join(" ")
+    )
+    .into_bytes();
+    {
+        let mut w = csv::Writer::from_writer(&mut text);
+        let mut header: Vec<String> = vec!["name".into()];
+        header.extend(keys.iter().map(|k| format!("grid.{k}")));
+        header.extend(
+            [
+                "status",
+                "failed",
+                "skipped",
+                "xi",
+                "t_spread_s",
+                "reynolds",
+                "melted_fraction",
+                "model_flight",
+                "model_impact",
+                "reference",
+                "summary",
+            ]
+            .map(String::from),
+        );
+        w.write_record(&header).map_err(|e| e.to_string())?;
+        // numbers as in the JSON lines (shortest round trip, exponent for small ones)
+        let num =
+            |v: Option<f64>| v.map_or(String::new(), |x| serde_json::Value::from(x).to_string());
+        for l in lines {
+            let mut row = vec![l.name.clone()];
+            for k in &keys {
+                row.push(match l.grid_point.get(k) {
+                    Some(serde_json::Value::String(s)) => s.clone(),
+                    Some(v) => v.to_string(),
+                    None => String::new(),
+                });
+            }
+            let status = serde_json::to_value(l.status).expect("a status serialises");
+            let model = l.model.as_ref();
+            row.extend([
+                status.as_str().unwrap_or_default().to_string(),
+                l.failed.clone().unwrap_or_default(),
+                l.skipped.to_string(),
+                num(l.xi),
+                num(l.t_spread_s),
+                num(l.reynolds),
+                num(l.melted_fraction),
+                model.and_then(|m| m.flight.clone()).unwrap_or_default(),
+                model
+                    .and_then(|m| m.impact)
+                    .map_or(String::new(), |m| m.name().into()),
+                l.reference
+                    .as_ref()
+                    .map_or(String::new(), |r| r.to_string()),
+                l.summary
+                    .as_ref()
+                    .map_or(String::new(), |p| p.display().to_string()),
+            ]);
+            w.write_record(&row).map_err(|e| e.to_string())?;
+        }
+        w.flush().map_err(|e| e.to_string())?;
+    }
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, &text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// The summary.json of a finished scene, if `dir` has a readable one (a sweep skips that
 /// scene). One that does not read (another version's, a damaged file) is said on stderr, and
 /// the scene runs again.

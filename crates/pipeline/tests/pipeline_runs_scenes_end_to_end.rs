@@ -97,7 +97,12 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
 fn default_study_writes_summaries_vtk_and_charts_for_ten_scenes() {
     let dir = scratch("default-study");
     std::fs::create_dir_all(&dir).unwrap();
-    let out = pipeline(&["--quiet", "--mesh-size-over-d", "0.0625"], &dir);
+    // d/16 and 4 frames a scene: the study's wiring, not its accuracy (the ξ pins hold that);
+    // the VTK files of the default 40 frames are a quarter of the study's time at d/16
+    let out = pipeline(
+        &["--quiet", "--mesh-size-over-d", "0.0625", "--frames", "4"],
+        &dir,
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
@@ -349,12 +354,41 @@ fn sweep_over_a_grid_is_shardable_resumable_and_goes_past_a_failure() {
     let g3 = la.iter().find(|l| l["name"] == "g-0003").unwrap();
     assert_eq!(g3["grid_point"]["impact.velocity_m_s"], 180);
     assert_eq!(g3["grid_point"]["impact.diameter_m"], 30e-6);
-    // resumed: everything exists, nothing runs again
-    let again = sweep(&[]);
+    // resumed: everything exists, nothing runs again; the table has every scene in scene
+    // order, the provenance above it, and the lines' values
+    let again = sweep(&["--csv", "table.csv"]);
     let l = lines(&again);
     assert_eq!(l.len(), 5);
     assert!(l.iter().all(|x| x["skipped"] == true), "{l:?}");
     assert!(is_png(&dir.join("out/xi-re.png")));
+    let table = std::fs::read_to_string(dir.join("table.csv")).unwrap();
+    let mut rows = table.lines();
+    assert!(rows.next().unwrap().starts_with("# splat.sweep-table/1"));
+    let version = rows.next().unwrap();
+    assert!(
+        version.starts_with(&format!("# splat {} (commit ", env!("CARGO_PKG_VERSION"))),
+        "{version}"
+    );
+    assert!(rows.next().unwrap().contains("sweep sweep.json --out out"));
+    assert_eq!(
+        rows.next().unwrap(),
+        "name,grid.impact.diameter_m,grid.impact.velocity_m_s,status,failed,skipped,xi,t_spread_s,reynolds,melted_fraction,model_flight,model_impact,reference,summary"
+    );
+    let body: Vec<Vec<&str>> = rows.map(|r| r.split(',').collect()).collect();
+    let names: Vec<&str> = body.iter().map(|r| r[0]).collect();
+    assert_eq!(names, ["starved", "g-0000", "g-0001", "g-0002", "g-0003"]);
+    let g3_row = &body[4];
+    let grid: Vec<f64> = g3_row[1..3].iter().map(|x| x.parse().unwrap()).collect();
+    assert_eq!(grid, [30e-6, 180.0]);
+    let xi_g3 = l.iter().find(|x| x["name"] == "g-0003").unwrap()["xi"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(
+        g3_row[6].parse::<f64>().unwrap(),
+        xi_g3,
+        "the table's ξ is the line's"
+    );
+    assert_eq!(body[0][3], "failed");
 }
 
 /// Determinism: the same sweep on one and on two worker threads writes the same results, the

@@ -31,6 +31,9 @@ struct Cli {
     /// Initial impact mesh size as a fraction of d for the default study [impact's default].
     #[arg(long = "mesh-size-over-d")]
     mesh_size_over_d: Option<f64>,
+    /// Frames (VTK time steps) per scene of the default study, 1 to 1000.
+    #[arg(long, default_value_t = pipeline::run::DEFAULT_STUDY_FRAMES)]
+    frames: usize,
     /// No progress on stderr (it is also off when stderr is not a terminal).
     #[arg(long, global = true)]
     quiet: bool,
@@ -67,6 +70,10 @@ enum Command {
         /// Scenes run at once [the number of cores].
         #[arg(long)]
         jobs: Option<usize>,
+        /// Also write the lines as a table (CSV, schema splat.sweep-table/1) to this file once
+        /// every scene of this shard has run, headed by the version, commit and command.
+        #[arg(long)]
+        csv: Option<PathBuf>,
     },
     /// Prints a runnable example file on stdout and what each of its keys means on stderr:
     /// `pipeline example scene > my-scene.json`.
@@ -241,7 +248,13 @@ fn main() {
                     );
                 }
             }
-            let scenes = pipeline::run::default_study(cli.mesh_size_over_d)
+            if !(1..=1000).contains(&cli.frames) {
+                fail(
+                    &format!("--frames {}: accepted 1 to 1000", cli.frames),
+                    EXIT_INPUT,
+                );
+            }
+            let scenes = pipeline::run::default_study(cli.mesh_size_over_d, cli.frames)
                 .unwrap_or_else(|e| fail(&e.message, e.code));
             pipeline::run::prepare_out_dir(&cli.out).unwrap_or_else(|e| fail(&e.message, e.code));
             // the scenes on both cores, results in scene order
@@ -305,19 +318,31 @@ fn main() {
             out,
             shard,
             jobs,
+            csv,
         }) => {
             let scenes = pipeline::sweep::load(&file).unwrap_or_else(|e| fail(&e.message, e.code));
             pipeline::run::prepare_out_dir(&out).unwrap_or_else(|e| fail(&e.message, e.code));
+            if let Some(path) = csv.as_ref().filter(|p| p.is_dir()) {
+                fail(
+                    &format!(
+                        "--csv {}: a directory; accepted a file path",
+                        path.display()
+                    ),
+                    EXIT_IO,
+                );
+            }
             let jobs =
                 jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if !(1..=1024).contains(&jobs) {
                 fail(&format!("--jobs {jobs}: accepted 1 to 1024"), EXIT_INPUT);
             }
             let stdout = std::sync::Mutex::new(std::io::stdout());
+            let table = std::sync::Mutex::new(vec![]);
             let emit = |line: pipeline::sweep::SweepLine| {
                 use std::io::Write;
                 // `sweep::run` holds `interrupt::writing()` while it emits
                 let text = serde_json::to_string(&line).expect("a sweep line serialises");
+                table.lock().unwrap().push(line);
                 let mut out = stdout.lock().unwrap();
                 if writeln!(out, "{text}").and_then(|_| out.flush()).is_err() {
                     std::process::exit(0); // reader closed the pipe
@@ -329,6 +354,19 @@ fn main() {
             let failed = pipeline::sweep::run(&scenes, &out, (i, n), jobs, &emit, &progress);
             if let Err(e) = pipeline::sweep::write_xi_re(&out) {
                 eprintln!("pipeline: ξ-Re chart not written: {e}");
+            }
+            if let Some(path) = &csv {
+                // scene order, whatever the order the scenes finished in
+                let order: std::collections::HashMap<&str, usize> = scenes
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (s, _))| (s.name.as_str(), k))
+                    .collect();
+                let mut lines = table.into_inner().unwrap();
+                lines.sort_by_key(|l| order.get(l.name.as_str()).copied());
+                let command: Vec<String> = std::env::args().collect();
+                pipeline::sweep::write_csv(&lines, path, &command)
+                    .unwrap_or_else(|e| fail(&format!("--csv: {e}"), EXIT_IO));
             }
             if failed > 0 {
                 fail(

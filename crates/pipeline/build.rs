@@ -1,0 +1,23 @@
+//! Records the commit the binary is built from (`SPLAT_COMMIT`, for the provenance of sweep
+//! tables): `git rev-parse --short=12 HEAD`, or "unknown" outside a git checkout.
+
+fn main() {
+    let commit = std::process::Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "unknown".into());
+    println!("cargo:rustc-env=SPLAT_COMMIT={commit}");
+    // a new commit moves HEAD's branch ref
+    for path in [
+        "../../.git/HEAD",
+        "../../.git/refs/heads",
+        "../../.git/packed-refs",
+    ] {
+        println!("cargo:rerun-if-changed={path}");
+    }
+}
