@@ -54,6 +54,7 @@ pub const SWEEP_KEYS: &str = "\
 splat.sweep/1 keys (pipeline sweep FILE --out OUT):
   schema   \"splat.sweep/1\" (required)
   name     the sweep's name [default the file's stem]
+  description free text: what the sweep studies
   scenes   scene files (paths relative to this file) or inline scene objects, run as they are
   base     a scene object the grid varies
   grid     dotted keys of the base scene, each with a list of values: their Cartesian

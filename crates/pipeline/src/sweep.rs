@@ -35,6 +35,9 @@ const TABLE3: &str = include_str!("../../../data/reference/table3.csv");
 struct SweepFile {
     schema: String,
     name: Option<String>,
+    /// Free text: what the sweep studies.
+    #[allow(dead_code)]
+    description: Option<String>,
     #[serde(default)]
     scenes: Vec<serde_json::Value>,
     base: Option<serde_json::Value>,
@@ -188,12 +191,17 @@ pub struct SweepLine {
     /// Whether the scene was skipped, its summary.json being there already.
     pub skipped: bool,
     pub xi: Option<f64>,
+    pub xi_bulk: Option<f64>,
     pub t_spread_s: Option<f64>,
+    /// End of solidification t_es (s; thermal runs that solidified).
+    pub t_solid_end_s: Option<f64>,
     pub reynolds: Option<f64>,
     /// Flight's melted fraction (none without a flight stage).
     pub melted_fraction: Option<f64>,
     pub model: Option<StageModels>,
     pub reference: Option<serde_json::Value>,
+    /// The impact's wall time (s) when it spread: this run's, or the earlier one's when skipped.
+    pub wall_s: Option<f64>,
     /// The scene's summary.json (none when the scene failed before writing one).
     pub summary: Option<PathBuf>,
 }
@@ -217,7 +225,10 @@ impl SweepLine {
             failed: s.failed.clone(),
             skipped,
             xi: r.and_then(|r| r.xi),
+            xi_bulk: r.and_then(|r| r.fem()).and_then(|f| f.xi_bulk),
             t_spread_s: r.and_then(|r| r.fem()).and_then(|f| f.t_spread_s),
+            t_solid_end_s: r.and_then(|r| r.fem()).and_then(|f| f.t_solid_end_s),
+            wall_s: r.map(|r| r.wall_s),
             reynolds: r.map(|r| r.reynolds),
             melted_fraction: s.flight.as_ref().map(|p| p.melted_fraction),
             model: Some(s.model.clone()),
@@ -236,7 +247,10 @@ impl SweepLine {
             failed: Some(why.into()),
             skipped: false,
             xi: None,
+            xi_bulk: None,
             t_spread_s: None,
+            t_solid_end_s: None,
+            wall_s: None,
             reynolds: None,
             melted_fraction: None,
             model: None,
@@ -251,9 +265,9 @@ pub const SWEEP_TABLE_SCHEMA: &str = "splat.sweep-table/1";
 
 /// Writes the sweep's lines as a table: a provenance header (`#` lines: schema, version,
 /// commit, command), then one row per line in the order given, columns `name`, one `grid.KEY`
-/// per grid key, `status`, `failed`, `skipped`, `xi`, `t_spread_s`, `reynolds`,
-/// `melted_fraction`, `model_flight`, `model_impact`, `reference` (JSON), `summary`; an absent
-/// value is an empty cell. Written to a temporary name and renamed: never half a table.
+/// per grid key, `status`, `failed`, `skipped`, `xi`, `xi_bulk`, `t_spread_s`,
+/// `t_solid_end_s`, `reynolds`, `melted_fraction`, `model_flight`, `model_impact`, `wall_s`,
+/// `reference` (JSON), `summary`; an absent value is an empty cell. Written to a temporary name and renamed: never half a table.
 pub fn write_csv(lines: &[SweepLine], path: &Path, command: &[String]) -> Result<(), String> {
     let mut keys: Vec<String> = lines
         .iter()
@@ -280,11 +294,14 @@ pub fn write_csv(lines: &[SweepLine], path: &Path, command: &[String]) -> Result
                 "failed",
                 "skipped",
                 "xi",
+                "xi_bulk",
                 "t_spread_s",
+                "t_solid_end_s",
                 "reynolds",
                 "melted_fraction",
                 "model_flight",
                 "model_impact",
+                "wall_s",
                 "reference",
                 "summary",
             ]
@@ -310,13 +327,16 @@ pub fn write_csv(lines: &[SweepLine], path: &Path, command: &[String]) -> Result
                 l.failed.clone().unwrap_or_default(),
                 l.skipped.to_string(),
                 num(l.xi),
+                num(l.xi_bulk),
                 num(l.t_spread_s),
+                num(l.t_solid_end_s),
                 num(l.reynolds),
                 num(l.melted_fraction),
                 model.and_then(|m| m.flight.clone()).unwrap_or_default(),
                 model
                     .and_then(|m| m.impact)
                     .map_or(String::new(), |m| m.name().into()),
+                num(l.wall_s),
                 l.reference
                     .as_ref()
                     .map_or(String::new(), |r| r.to_string()),

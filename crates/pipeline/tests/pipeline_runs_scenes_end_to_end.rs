@@ -372,7 +372,7 @@ fn sweep_over_a_grid_is_shardable_resumable_and_goes_past_a_failure() {
     assert!(rows.next().unwrap().contains("sweep sweep.json --out out"));
     assert_eq!(
         rows.next().unwrap(),
-        "name,grid.impact.diameter_m,grid.impact.velocity_m_s,status,failed,skipped,xi,t_spread_s,reynolds,melted_fraction,model_flight,model_impact,reference,summary"
+        "name,grid.impact.diameter_m,grid.impact.velocity_m_s,status,failed,skipped,xi,xi_bulk,t_spread_s,t_solid_end_s,reynolds,melted_fraction,model_flight,model_impact,wall_s,reference,summary"
     );
     let body: Vec<Vec<&str>> = rows.map(|r| r.split(',').collect()).collect();
     let names: Vec<&str> = body.iter().map(|r| r[0]).collect();
