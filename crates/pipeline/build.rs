@@ -1,9 +1,11 @@
 //! Records the commit the binary is built from (`SPLAT_COMMIT`, for the provenance of sweep
-//! tables): `git rev-parse --short=12 HEAD`, or "unknown" outside a git checkout.
+//! tables): `git describe --always --dirty --abbrev=12`, the commit HEAD pointed to when the
+//! build script last ran, `-dirty` when the working tree had changes then; "unknown" outside a
+//! git checkout.
 
 fn main() {
     let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
+        .args(["describe", "--always", "--dirty", "--abbrev=12"])
         .output()
         .ok()
         .filter(|o| o.status.success())
@@ -12,11 +14,12 @@ fn main() {
         .filter(|s| !s.is_empty())
         .unwrap_or_else(|| "unknown".into());
     println!("cargo:rustc-env=SPLAT_COMMIT={commit}");
-    // a new commit moves HEAD's branch ref
+    // a new commit moves HEAD's branch ref; staging and committing rewrite the index
     for path in [
         "../../.git/HEAD",
         "../../.git/refs/heads",
         "../../.git/packed-refs",
+        "../../.git/index",
     ] {
         println!("cargo:rerun-if-changed={path}");
     }
