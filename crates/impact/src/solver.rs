@@ -142,7 +142,7 @@ pub fn run_with_progress(
 ) -> Result<Outcome, Failure> {
     // the first spacing: a quarter frame if spreading lasted the two diameters' travel time
     // (it doubles as long as spreading goes on)
-    let speed0 = d.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+    let speed0 = fastest_speed(&d, 0.0);
     let first_spacing_s = 2.0 * diameter / speed0.max(1e-9) / (4 * frames.max(1)) as f64;
     let mut rec = Frames::new(frames, isothermal.is_none(), first_spacing_s);
     let p = Problem {
@@ -637,7 +637,7 @@ impl<'a> Spreading<'a> {
             xi_bulk,
             t_spread_s: spread_end_t,
             heat: thermal.then_some(self.heat_budget),
-            solidification: thermal.then(|| self.solidification.clone()),
+            solidification: thermal.then(|| std::mem::take(&mut self.solidification)),
             xi_history: std::mem::take(&mut self.history),
             kinetic_history: std::mem::take(&mut self.kinetic_history),
             volume_initial_m3: v0,
