@@ -15,6 +15,22 @@
 //! residual, in kelvin (`|residual_i| · K-per-unit / C_i`), is below `newton_tol_K`, so the heat
 //! booked from the stage fluxes matches the enthalpy gained to that residual.
 //!
+//! Only the surface row is nonlinear within a branch of T(H) (the flux q_s(T_N)); the interior
+//! rows are linear. So after each Newton update the interior rows hold to round-off and the
+//! surface row keeps the residual of the linearised flux. That residual is removed at once by a
+//! scalar Newton iteration along the interior null direction w (rows 0..N−1 of (C − γτJ) w = 0,
+//! w_N = 1: moving along w leaves every interior residual unchanged):
+//!
+//! ```text
+//! φ(s) = C_N (Z_N + s − Z_N*) − γτ [G_{N−1/2} (T_{N−1}(Z_{N−1} + s w_{N−1}) − T_N(Z_N + s)) + R² q_s(t, T_N)] = 0
+//! Z ← Z + s w
+//! ```
+//!
+//! Each scalar iteration costs one surface flux, not a sweep over the nodes; a stage then
+//! typically converges at its second evaluation (one linear solve) instead of its third. The
+//! converged test is always the full residual, so a node that changed branch falls back to
+//! the ordinary Newton iteration.
+//!
 //! A prescribed surface temperature (verification) replaces row N by `Z_N = X(T_s)`; the surface
 //! heat is then what node N conducts inwards, `−F_N`, and node N takes no part in errors.
 
@@ -22,8 +38,13 @@ use crate::grid::SphereGrid;
 use crate::latent::Method;
 use crate::material::{EnthalpyLaw, Material};
 use crate::operator::{ImplicitOperator, Stage, StageFailure, SurfaceHeat};
-use crate::surface::SurfaceCondition;
+use crate::surface::{GasSide, SurfaceCondition, SurfaceModel};
 use std::f64::consts::PI;
+
+/// Most scalar iterations of the surface correction per Newton update: from the linearised
+/// flux's residual (~1e-3 K on the paper's paths) Newton reaches 1e-9 K in one or two; a
+/// correction that has not converged by then is left to the next full iteration.
+const SURFACE_ITERATIONS: usize = 4;
 
 /// A tridiagonal matrix (row i: `lower[i]` at column i−1, `diag[i]`, `upper[i]` at i+1).
 #[derive(Debug, Clone, Default)]
@@ -78,6 +99,8 @@ struct Factorization {
     multiplier: Vec<f64>,
     inv_pivot: Vec<f64>,
     upper: Vec<f64>,
+    /// The interior null direction w (module doc): `w_N = 1`, `w_i = −upper_i w_{i+1} / pivot_i`.
+    surface_direction: Vec<f64>,
     valid: bool,
 }
 
@@ -117,6 +140,9 @@ pub struct SphereConduction<'a> {
     jacobian_dtdx: Vec<f64>,
     factors: Factorization,
     rhs: Vec<f64>,
+    /// The gas side of the surface flux at the last time evaluated (a stage's Newton
+    /// iterations share their time).
+    gas: Option<GasSide>,
 }
 
 impl<'a> SphereConduction<'a> {
@@ -152,6 +178,19 @@ impl<'a> SphereConduction<'a> {
             factors: Factorization::default(),
             jacobian_dtdx: vec![0.0; n],
             rhs: vec![0.0; n],
+            gas: None,
+        }
+    }
+
+    /// The gas side at `time_s`, computed once per time.
+    fn gas_side(&mut self, model: &SurfaceModel, time_s: f64) -> GasSide {
+        match self.gas {
+            Some(g) if g.time_s == time_s => g,
+            _ => {
+                let g = model.gas_side(time_s);
+                self.gas = Some(g);
+                g
+            }
         }
     }
 
@@ -191,7 +230,8 @@ impl<'a> SphereConduction<'a> {
         let area = self.grid.surface_area();
         match self.surface {
             SurfaceCondition::Flux(model) => {
-                let s = model.flux(time_s, self.temp[n]);
+                let gas = self.gas_side(model, time_s);
+                let s = model.flux_from(&gas, self.temp[n]);
                 rate[n] += area * s.total();
                 self.d_surface = area * s.derivative;
                 SurfaceHeat::of_flux(&s, 4.0 * PI * area)
@@ -245,6 +285,7 @@ impl<'a> SphereConduction<'a> {
             f.multiplier.resize(n, 0.0);
             f.inv_pivot.resize(n, 0.0);
             f.upper.resize(n, 0.0);
+            f.surface_direction.resize(n, 0.0);
         }
         let j = &self.jacobian;
         for i in if rows_unchanged { n - 1 } else { 0 }..n {
@@ -265,7 +306,72 @@ impl<'a> SphereConduction<'a> {
                 f.inv_pivot[i] = 1.0 / (diag - w * f.upper[i - 1]);
             }
         }
+        if !rows_unchanged {
+            // rows 0..N−1 after elimination: pivot_i w_i + upper_i w_{i+1} = 0
+            let w = &mut f.surface_direction;
+            w[n - 1] = 1.0;
+            for i in (0..n - 1).rev() {
+                w[i] = -f.upper[i] * f.inv_pivot[i] * w[i + 1];
+            }
+        }
         f.valid = true;
+    }
+
+    /// T(X) and dT/dX of one unknown.
+    #[inline]
+    fn temperature_of(&self, x: f64) -> (f64, f64) {
+        match self.method {
+            Method::Enthalpy => self.law.temperature(x),
+            Method::ApparentCapacity => (x, 1.0),
+        }
+    }
+
+    /// Removes the surface row's residual after a Newton update by the scalar iteration along
+    /// the interior null direction w of the factors (module doc); each iteration costs one
+    /// surface flux. Leaves `z` unchanged when the surface temperature is prescribed.
+    fn correct_surface(&mut self, stage: &Stage<'_>, z: &mut [f64]) {
+        let SurfaceCondition::Flux(model) = self.surface else {
+            return;
+        };
+        let gas = self.gas_side(model, stage.time_s);
+        let n = z.len() - 1;
+        let w = &self.factors.surface_direction;
+        let (g, area, gt) = (
+            self.conductance[n - 1],
+            self.grid.surface_area(),
+            stage.gamma_tau_s,
+        );
+        let c_n = stage.capacity[n];
+        let mut s = 0.0;
+        for _ in 0..SURFACE_ITERATIONS {
+            let (t_n, d_n) = self.temperature_of(z[n] + s);
+            let (t_m, d_m) = self.temperature_of(z[n - 1] + s * w[n - 1]);
+            let q = model.flux_from(&gas, t_n);
+            let phi =
+                c_n * (z[n] + s - stage.z_star[n]) - gt * (g * (t_m - t_n) + area * q.total());
+            if !(phi.abs() * self.kelvin_per_unit >= self.newton_tol_K * c_n) {
+                break; // converged, or NaN (left to the full residual to report)
+            }
+            let slope = c_n - gt * (g * (d_m * w[n - 1] - d_n) + area * q.derivative * d_n);
+            let step = -phi / slope;
+            s = match self.method {
+                Method::Enthalpy => self.law.limited(z[n] + s, step) - z[n],
+                Method::ApparentCapacity => s + step,
+            };
+        }
+        if s == 0.0 || !s.is_finite() {
+            return;
+        }
+        // along w no node may cross a kink (the interior would not stay linear): then the
+        // correction is left out and the next full iteration goes on
+        if self.method == Method::Enthalpy
+            && (0..n).any(|i| self.law.limited(z[i], s * w[i]) != z[i] + s * w[i])
+        {
+            return;
+        }
+        for i in 0..=n {
+            z[i] += s * w[i];
+        }
     }
 
     /// The exact Jacobian ∂F/∂X at `x` (for the finite-difference check).
@@ -344,10 +450,15 @@ impl ImplicitOperator for SphereConduction<'_> {
                     reason: "singular Newton matrix".into(),
                 });
             }
+            // a node stopped at a kink changes branch: the interior is then not linear over
+            // the update, and the surface correction waits for the next iteration
+            let mut same_branches = true;
             match self.method {
                 Method::Enthalpy => {
                     for i in 0..n {
+                        let target = z[i] + self.rhs[i];
                         z[i] = self.law.limited(z[i], self.rhs[i]);
+                        same_branches &= z[i] == target;
                     }
                 }
                 Method::ApparentCapacity => {
@@ -355,6 +466,9 @@ impl ImplicitOperator for SphereConduction<'_> {
                         z[i] += self.rhs[i];
                     }
                 }
+            }
+            if same_branches {
+                self.correct_surface(&stage, z);
             }
         }
         Err(StageFailure {
@@ -446,5 +560,47 @@ mod tests {
         let mut c: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
         assert!(t.solve_in_place(&mut c));
         assert_eq!(b, c);
+    }
+    /// Source: the stage equation's structure (module doc): with no node changing branch the
+    /// interior rows are linear, so one Newton update leaves only the surface row's residual,
+    /// which the scalar iteration along w removes without touching the interior rows.
+    /// Goal: a stage from a poor guess (every node 5-45 K off, radiation and the plasma-free
+    /// convection h (T_g − T_s) making the surface row nonlinear) converges at its second
+    /// evaluation, the full residual below 1e-9 K, for both latent-heat laws. Without the
+    /// correction (tried) it takes three; with w from the wrong pivots (tried) it does not
+    /// converge at the second either.
+    #[test]
+    fn a_stage_converges_at_its_second_evaluation_when_no_node_changes_branch() {
+        let m = Material::zirconia();
+        let surface = SurfaceCondition::Flux(SurfaceModel {
+            history: GasHistory::constant(6000.0, Some(2e4), 1e-3),
+            convection: Convection::Coefficient,
+            emissivity: m.emissivity,
+            ambient_K: 300.0,
+            boiling_K: m.boiling_K,
+            diameter_m: 40e-6,
+        });
+        let grid = SphereGrid::new(20e-6, 40, 3.0);
+        let n = grid.nodes();
+        for method in [Method::Enthalpy, Method::ApparentCapacity] {
+            let mut op = SphereConduction::new(&m, grid.clone(), &surface, method, 1e-9, 60);
+            let start: Vec<f64> = (0..n)
+                .map(|i| method.unknown_of_temperature(&m, 1500.0 + 20.0 * i as f64))
+                .collect();
+            let mut capacity = vec![0.0; n];
+            op.capacity(&start, &mut capacity);
+            // the guess: the start state shifted by 5-45 K of sensible heat, same branches
+            let kpu = method.kelvin_per_unit(&m);
+            let mut z: Vec<f64> = (0..n).map(|i| start[i] + (5.0 + i as f64) / kpu).collect();
+            let mut rate = vec![0.0; n];
+            let stage = Stage {
+                time_s: 1e-4,
+                gamma_tau_s: 2e-6,
+                capacity: &capacity,
+                z_star: &start,
+            };
+            let (_, evaluations) = op.solve_stage(stage, &mut z, &mut rate).unwrap();
+            assert_eq!(evaluations, 2, "{method:?}");
+        }
     }
 }

@@ -24,7 +24,7 @@ use crate::grid::SphereGrid;
 use crate::material::Material;
 use crate::operator::{ImplicitOperator, Stage, StageFailure, SurfaceHeat};
 use crate::solver::{HeatBudget, Settings, Solution};
-use crate::surface::SurfaceModel;
+use crate::surface::{GasSide, SurfaceModel};
 use crate::time_scheme::integrate;
 use std::f64::consts::PI;
 
@@ -40,8 +40,7 @@ pub struct LumpedRun {
 
 /// Surface conductance h_s = −∂(q_conv + q_rad)/∂T_s (W/m²K) at time `t`, temperature `ts`.
 pub fn surface_conductance(surface: &SurfaceModel, t: f64, ts: f64) -> f64 {
-    let gas = surface.history.at(t);
-    let (_, d_conv) = surface.convective_flux(gas.t_gas_k, gas.h_w_m2k, gas.u_rel_m_s, ts);
+    let (_, d_conv) = surface.convective_flux(&surface.gas_side(t), ts);
     let (_, d_rad) = crate::surface::radiative_flux(surface.emissivity, ts, surface.ambient_K);
     (-(d_conv + d_rad)).max(0.0)
 }
@@ -60,6 +59,8 @@ pub struct LumpedParticle<'a> {
     max_iterations: usize,
     /// ∂F/∂H at the last evaluation.
     jacobian: f64,
+    /// The gas side of the flux at the last time evaluated.
+    gas: Option<GasSide>,
 }
 
 impl<'a> LumpedParticle<'a> {
@@ -76,13 +77,19 @@ impl<'a> LumpedParticle<'a> {
             newton_tol_K: settings.newton_tol_K,
             max_iterations: settings.max_iterations,
             jacobian: 0.0,
+            gas: None,
         }
     }
 
     /// F = R² q_s and the surface heat at enthalpy `h`, with ∂F/∂H stored.
     fn evaluate(&mut self, time_s: f64, h: f64) -> (f64, SurfaceHeat) {
         let (t, dtdh) = self.material.temperature_of_enthalpy(h);
-        let f = self.surface.flux(time_s, t);
+        let gas = match self.gas {
+            Some(g) if g.time_s == time_s => g,
+            _ => self.surface.gas_side(time_s),
+        };
+        self.gas = Some(gas);
+        let f = self.surface.flux_from(&gas, t);
         let area = self.radius_m * self.radius_m;
         self.jacobian = area * f.derivative * dtdh;
         (area * f.total(), SurfaceHeat::of_flux(&f, 4.0 * PI * area))

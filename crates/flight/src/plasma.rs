@@ -155,6 +155,38 @@ impl PlasmaTable {
         }
     }
 
+    /// Properties at `t_k` and their derivatives in T (per K): the slope of the table's segment
+    /// (zero where the table is clamped).
+    pub fn at_with_slope(&self, t_k: f64) -> (GasProperties, GasProperties) {
+        let last = (self.rows.len() - 1) as f64;
+        let x_free = (t_k - self.t0) / self.dt;
+        let x = x_free.clamp(0.0, last);
+        let i = (x as usize).min(self.rows.len() - 2);
+        let w = x - i as f64;
+        let (a, b) = (&self.rows[i], &self.rows[i + 1]);
+        let inside = if x_free > 0.0 && x_free < last {
+            1.0 / self.dt
+        } else {
+            0.0
+        };
+        let lerp = |j: usize| a[j] + w * (b[j] - a[j]);
+        let slope = |j: usize| (b[j] - a[j]) * inside;
+        (
+            GasProperties {
+                density_kg_m3: lerp(0),
+                cp_J_kgK: lerp(1),
+                viscosity_Pa_s: lerp(2),
+                conductivity_W_mK: lerp(3),
+            },
+            GasProperties {
+                density_kg_m3: slope(0),
+                cp_J_kgK: slope(1),
+                viscosity_Pa_s: slope(2),
+                conductivity_W_mK: slope(3),
+            },
+        )
+    }
+
     /// Kirchhoff potential S(T) (W/m), the exact integral of the piecewise-linear k(T) so that
     /// dS/dT = k(T) holds everywhere (the Newton derivative). Below the table S is extended
     /// with the first conductivity, above with the last.
@@ -225,14 +257,51 @@ pub fn heat_transfer_factor(
     diameter_m: f64,
     knudsen_correction: bool,
 ) -> f64 {
-    let film = table.at(0.5 * (t_gas_k + t_surface_k));
+    heat_transfer_factor_and_slope(
+        table,
+        t_gas_k,
+        t_surface_k,
+        u_rel_m_s,
+        diameter_m,
+        knudsen_correction,
+    )
+    .0
+}
+
+/// [`heat_transfer_factor`] and its derivative in T_s, exact for the piecewise-linear table
+/// (the film temperature moves by ½ per kelvin of T_s). With logarithmic derivatives
+/// (ρ̂ = ρ'/ρ, …) along the film temperature:
+///
+/// ```text
+/// Nu = 2 + B,  B = 0.6 Re^½ Pr^⅓:        dB = B (½ (ρ̂ − μ̂) + ⅓ P̂r),   P̂r = μ̂ + ĉ_p − k̂
+/// f_Kn = 1/(1 + x),  x = J Kn/Pr:        df_Kn = −f_Kn² x (μ̂ − ½ ρ̂ − P̂r)
+/// ```
+pub fn heat_transfer_factor_and_slope(
+    table: &PlasmaTable,
+    t_gas_k: f64,
+    t_surface_k: f64,
+    u_rel_m_s: f64,
+    diameter_m: f64,
+    knudsen_correction: bool,
+) -> (f64, f64) {
+    let (film, slope) = table.at_with_slope(0.5 * (t_gas_k + t_surface_k));
+    let rho_hat = slope.density_kg_m3 / film.density_kg_m3;
+    let mu_hat = slope.viscosity_Pa_s / film.viscosity_Pa_s;
+    let pr_hat =
+        mu_hat + slope.cp_J_kgK / film.cp_J_kgK - slope.conductivity_W_mK / film.conductivity_W_mK;
     let pr = prandtl(&film);
     let nu = nusselt_ranz_marshall(reynolds(&film, u_rel_m_s, diameter_m), pr);
-    if knudsen_correction {
-        nu * knudsen_heat_factor(knudsen(&film, diameter_m), pr)
+    // per kelvin of film temperature
+    let d_nu = (nu - 2.0) * (0.5 * (rho_hat - mu_hat) + pr_hat / 3.0);
+    let (value, d_film) = if knudsen_correction {
+        let f_kn = knudsen_heat_factor(knudsen(&film, diameter_m), pr);
+        let x = 1.0 / f_kn - 1.0;
+        let d_f_kn = -f_kn * f_kn * x * (mu_hat - 0.5 * rho_hat - pr_hat);
+        (nu * f_kn, d_nu * f_kn + nu * d_f_kn)
     } else {
-        nu
-    }
+        (nu, d_nu)
+    };
+    (value, 0.5 * d_film)
 }
 
 /// Drag coefficient with the Lee–Pfender property correction and the Knudsen correction.
@@ -397,5 +466,35 @@ mod tests {
         );
         let cd = drag_coefficient(&t, 10000.0, 3000.0, 200.0, d);
         assert!((cd - cd_hand).abs() < 1e-12 * cd_hand, "{cd} vs {cd_hand}");
+    }
+    /// Source: calculus on the piecewise-linear table: within one segment of the film
+    /// temperature the factor is a smooth function of T_s, so its central difference over
+    /// ±1e-3 K equals the slope to O(1e-6 K² · f''), far below 1e-7 relative.
+    /// Goal: `heat_transfer_factor_and_slope`'s derivative, with and without the Knudsen
+    /// factor, at rest and at 200 m/s, hot and cool films (film temperatures kept 1 K away from
+    /// the table's 50 K rows, where the slope jumps). Tolerance 1e-7 relative: measured ≤ 5.9e-9;
+    /// without the Knudsen factor's derivative (tried) the mismatch reaches 1.0.
+    #[test]
+    fn film_factor_slope_matches_central_differences_of_the_factor() {
+        let t = PlasmaTable::ar_h2();
+        let eps = 1e-3;
+        for (t_gas, t_s) in [(10000.0f64, 3010.0f64), (4000.0, 1510.0), (13000.0, 2950.0)] {
+            let film = 0.5 * (t_gas + t_s);
+            assert!((film - 50.0 * (film / 50.0).round()).abs() > 1.0, "{film}");
+            for u in [0.0, 200.0] {
+                for kn in [false, true] {
+                    let f = |ts: f64| heat_transfer_factor(&t, t_gas, ts, u, 40e-6, kn);
+                    let (value, slope) =
+                        heat_transfer_factor_and_slope(&t, t_gas, t_s, u, 40e-6, kn);
+                    assert_eq!(value, f(t_s));
+                    let fd = (f(t_s + eps) - f(t_s - eps)) / (2.0 * eps);
+                    let rel = (slope - fd).abs() / fd.abs().max(1e-300);
+                    assert!(
+                        rel < 1e-7,
+                        "T_g {t_gas}, T_s {t_s}, u {u}, Kn {kn}: {slope:e} vs {fd:e} ({rel:e})"
+                    );
+                }
+            }
+        }
     }
 }

@@ -12,19 +12,18 @@
 //! within a few kelvin of the boiling point T_b for any plasma flux; the heat it removes, divided
 //! by the latent heat of vaporisation, is the mass lost. The film factor f_Kn Nu depends on T_s
 //! through the film temperature (T_g + T_s)/2; the flux is a function of (t, T_s) alone, so a time
-//! scheme sees one right-hand side, and its derivative includes the film factor's (a forward
-//! difference over [`FILM_DERIVATIVE_STEP_K`], the tables being piecewise linear).
+//! scheme sees one right-hand side, and its derivative includes the film factor's (exact for the
+//! piecewise-linear tables, [`crate::plasma::heat_transfer_factor_and_slope`]). What does not
+//! depend on T_s (the gas state at t, S(T_g)) is a [`GasSide`], which a Newton iteration at one
+//! time computes once.
 
 use crate::history::GasHistory;
-use crate::plasma::{heat_transfer_factor, PlasmaTable};
+use crate::plasma::{heat_transfer_factor_and_slope, PlasmaTable};
 
 /// Stefan–Boltzmann constant (W/m²K⁴).
 pub const SIGMA_SB: f64 = 5.670_374_419e-8;
 const EVAPORATION_STIFFNESS_W_M2K: f64 = 1e8;
 const EVAPORATION_WIDTH_K: f64 = 2.0;
-/// Step of the forward difference of the film factor in T_s (K): far below the plasma table's
-/// spacing, far above round-off of T_s.
-pub const FILM_DERIVATIVE_STEP_K: f64 = 1e-3;
 
 /// How the gas transfers heat by convection.
 #[derive(Debug, Clone)]
@@ -70,11 +69,43 @@ impl SurfaceFlux {
     }
 }
 
+/// The gas side of the surface flux at one time: everything that does not depend on T_s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GasSide {
+    pub time_s: f64,
+    pub t_gas_K: f64,
+    /// h of the history, when it has one (W/m²K).
+    pub h_W_m2K: Option<f64>,
+    pub u_rel_m_s: f64,
+    /// S(T_g) of the plasma table (W/m; 0 when the correlation is not used).
+    pub kirchhoff_gas_W_m: f64,
+}
+
 impl SurfaceModel {
     /// All terms at time `t`, surface temperature `ts`.
     pub fn flux(&self, t: f64, ts: f64) -> SurfaceFlux {
+        self.flux_from(&self.gas_side(t), ts)
+    }
+
+    /// The gas side at time `t`.
+    pub fn gas_side(&self, t: f64) -> GasSide {
         let gas = self.history.at(t);
-        let (convection, dconv) = self.convective_flux(gas.t_gas_k, gas.h_w_m2k, gas.u_rel_m_s, ts);
+        let kirchhoff_gas_W_m = match (&self.convection, gas.h_w_m2k) {
+            (Convection::Plasma { table, .. }, None) => table.kirchhoff(gas.t_gas_k),
+            _ => 0.0,
+        };
+        GasSide {
+            time_s: t,
+            t_gas_K: gas.t_gas_k,
+            h_W_m2K: gas.h_w_m2k,
+            u_rel_m_s: gas.u_rel_m_s,
+            kirchhoff_gas_W_m,
+        }
+    }
+
+    /// All terms with the gas side `gas`, surface temperature `ts`.
+    pub fn flux_from(&self, gas: &GasSide, ts: f64) -> SurfaceFlux {
+        let (convection, dconv) = self.convective_flux(gas, ts);
         let (radiation, drad) = radiative_flux(self.emissivity, ts, self.ambient_K);
         let (evaporation, devap) = evaporation_sink(ts, self.boiling_K);
         SurfaceFlux {
@@ -86,20 +117,23 @@ impl SurfaceModel {
     }
 
     /// Convective flux and its derivative in T_s.
-    pub fn convective_flux(&self, t_gas: f64, h: Option<f64>, u_rel: f64, ts: f64) -> (f64, f64) {
-        match (&self.convection, h) {
+    pub fn convective_flux(&self, gas: &GasSide, ts: f64) -> (f64, f64) {
+        match (&self.convection, gas.h_W_m2K) {
             (Convection::Coefficient, h) | (Convection::Plasma { .. }, h @ Some(_)) => {
                 let h = h.unwrap_or(0.0);
-                (h * (t_gas - ts), -h)
+                (h * (gas.t_gas_K - ts), -h)
             }
             (Convection::Plasma { table, knudsen }, None) => {
-                let factor = |ts: f64| {
-                    heat_transfer_factor(table, t_gas, ts, u_rel, self.diameter_m, *knudsen)
-                        / self.diameter_m
-                };
-                let f = factor(ts);
-                let df = (factor(ts + FILM_DERIVATIVE_STEP_K) - f) / FILM_DERIVATIVE_STEP_K;
-                let potential = table.kirchhoff(t_gas) - table.kirchhoff(ts);
+                let (f, df) = heat_transfer_factor_and_slope(
+                    table,
+                    gas.t_gas_K,
+                    ts,
+                    gas.u_rel_m_s,
+                    self.diameter_m,
+                    *knudsen,
+                );
+                let (f, df) = (f / self.diameter_m, df / self.diameter_m);
+                let potential = gas.kirchhoff_gas_W_m - table.kirchhoff(ts);
                 (f * potential, df * potential - f * table.conductivity(ts))
             }
         }

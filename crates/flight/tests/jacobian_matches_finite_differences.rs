@@ -11,8 +11,7 @@
 //! material on its melting plateau.
 //! Tolerances: ε = 1e-3 K of sensible heat, kept 0.5 K from every kink, so T(H) is linear over
 //! each difference; every entry agrees to ≤ 5.5e-9 relative (measured; the surface entry's film
-//! factor is itself a difference over 1e-3 K of the piecewise-linear plasma table, so both sides
-//! see the same slope). The bound 1e-6 is caught 2000× over by a Jacobian without the film
+//! factor derivative is exact for the piecewise-linear plasma table, `plasma::tests`). The bound 1e-6 is caught 2000× over by a Jacobian without the film
 //! derivative (2.4e-3, tried) and by a dT/dH taken from the wrong node (1.8, tried).
 
 use flight::conduction::SphereConduction;
