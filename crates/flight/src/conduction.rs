@@ -349,7 +349,8 @@ impl<'a> SphereConduction<'a> {
             let q = model.flux_from(&gas, t_n);
             let phi =
                 c_n * (z[n] + s - stage.z_star[n]) - gt * (g * (t_m - t_n) + area * q.total());
-            if !(phi.abs() * self.kelvin_per_unit >= self.newton_tol_K * c_n) {
+            let phi_K = phi.abs() * self.kelvin_per_unit;
+            if phi_K < self.newton_tol_K * c_n || phi_K.is_nan() {
                 break; // converged, or NaN (left to the full residual to report)
             }
             let slope = c_n - gt * (g * (d_m * w[n - 1] - d_n) + area * q.derivative * d_n);

@@ -27,6 +27,7 @@ use crate::solver::{HeatBudget, Settings, Solution};
 use crate::surface::{GasSide, SurfaceModel};
 use crate::time_scheme::integrate;
 use std::f64::consts::PI;
+use std::ops::ControlFlow;
 
 /// A lumped run: the solution on a two-interval grid with one temperature at every node, and
 /// the largest Biot number met.
@@ -36,6 +37,9 @@ pub struct LumpedRun {
     /// Largest centre-to-surface difference of the regular regime, |q_s| R/(2k) (K), along the
     /// run: a lumped temperature this close to the melting band leaves the melted fraction open.
     pub internal_spread_K: f64,
+    /// The run reached the end of the history (false: it stopped once its error bound
+    /// exceeded the tolerance it was given, [`run`]'s `stop_beyond_bound`).
+    pub complete: bool,
 }
 
 /// Surface conductance h_s = −∂(q_conv + q_rad)/∂T_s (W/m²K) at time `t`, temperature `ts`.
@@ -153,7 +157,9 @@ impl ImplicitOperator for LumpedParticle<'_> {
 }
 
 /// Integrates the lumped particle from `initial_K` over [t_start_s, t_end_s] with `settings`'
-/// scheme and tolerance.
+/// scheme and tolerance. With `stop_beyond_bound` (the model choice's tolerance, under `auto`)
+/// the run stops at the first step where the error bound 1.5 Bi exceeds it: the lumped model
+/// is then refused whatever follows, so the rest of its run would decide nothing.
 pub fn run(
     m: &Material,
     radius_m: f64,
@@ -162,6 +168,7 @@ pub fn run(
     initial_K: f64,
     t_start_s: f64,
     t_end_s: f64,
+    stop_beyond_bound: Option<f64>,
 ) -> Result<LumpedRun> {
     settings.validate("settings")?;
     let mass = m.density_kg_m3 * 4.0 / 3.0 * PI * radius_m.powi(3);
@@ -173,6 +180,7 @@ pub fn run(
     );
     let mut max_ts = initial_K;
     let mut spread = 0.0f64;
+    let mut stopped = false;
     let mut op = LumpedParticle::new(m, surface, radius_m, settings);
     let tableau = settings.scheme.tableau(settings.theta);
     let run = integrate(
@@ -188,6 +196,13 @@ pub fn run(
             let q = heat.total_W / (4.0 * PI * radius_m * radius_m);
             spread = spread.max(q.abs() * radius_m / (2.0 * m.conductivity_W_mK));
             biot_max = biot_max.max(biot(surface_conductance(surface, t, temp), radius_m, m));
+            match stop_beyond_bound {
+                Some(tolerance) if 1.5 * biot_max > tolerance => {
+                    stopped = true;
+                    ControlFlow::Break(())
+                }
+                _ => ControlFlow::Continue(()),
+            }
         },
     )
     .map_err(|e| match e {
@@ -214,6 +229,7 @@ pub fn run(
         },
         biot_max,
         internal_spread_K: spread,
+        complete: !stopped,
     })
 }
 
@@ -254,7 +270,7 @@ mod tests {
                     dt_max_s: 1.0,
                     ..Settings::default()
                 };
-                let run = run(&m, r, &surface, &s, 300.0, 0.0, tc).unwrap();
+                let run = run(&m, r, &surface, &s, 300.0, 0.0, tc, None).unwrap();
                 (run.solution.temperature_K[0] - exact).abs()
             })
             .collect()
@@ -281,7 +297,7 @@ mod tests {
         m.liquidus_K = m.solidus_K;
         surface.history = GasHistory::constant(6000.0, Some(1e5), 2e-3);
         let settings = Settings::default();
-        let run = run(&m, r, &surface, &settings, 300.0, 0.0, 2e-3).unwrap();
+        let run = run(&m, r, &surface, &settings, 300.0, 0.0, 2e-3, None).unwrap();
         let b = run.solution.budget;
         assert!(b.relative_error() < 1e-9, "balance {}", b.relative_error());
         let mass = m.density_kg_m3 * 4.0 / 3.0 * PI * r.powi(3);

@@ -209,9 +209,9 @@ fn run_fixed(
         boiling_K: m.boiling_K,
         diameter_m: case.diameter_m,
     });
-    // under `auto`, one lumped run (~5 % of a conduction run) decides; its step tolerance
-    // means what the conduction solver's does, so an accepted particle needs no
-    // second, finer pass
+    // under `auto`, one lumped run decides; its step tolerance means what the conduction
+    // solver's does, so an accepted particle needs no second, finer pass; it stops where its
+    // error bound first exceeds the model tolerance (the choice is then made)
     let lumped = match (&surface, case.model) {
         (SurfaceCondition::Flux(sm), FlightModel::Lumped | FlightModel::Auto) => {
             Some(crate::lumped::run(
@@ -222,6 +222,7 @@ fn run_fixed(
                 case.initial_temperature_K,
                 t0,
                 t1,
+                (case.model == FlightModel::Auto).then_some(case.model_tolerance),
             )?)
         }
         _ => None,

@@ -252,7 +252,10 @@ impl<'a> Problem<'a> {
             x,
             t_start_s,
             t_end_s,
-            |_, _, x, _| max_ts = max_ts.max(surface_temperature(x)),
+            |_, _, x, _| {
+                max_ts = max_ts.max(surface_temperature(x));
+                std::ops::ControlFlow::Continue(())
+            },
         )?;
         let mass_weights: Vec<f64> = g
             .volume

@@ -27,6 +27,7 @@ use crate::error::{Error, Result};
 use crate::operator::{ImplicitOperator, Stage, SurfaceHeat};
 use crate::step_control::{StepController, StepLimits, Verdict};
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 /// The time scheme of a run (`--scheme`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -146,7 +147,8 @@ pub struct Integration {
 }
 
 /// Integrates `op` with `tableau` from `x` at `t_start_s` to `t_end_s` within `limits`;
-/// `on_step(op, t, x, P)` sees every accepted state and its surface heat.
+/// `on_step(op, t, x, P)` sees every accepted state and its surface heat, and may end the run
+/// there (`ControlFlow::Break`: the integration's `time_s` is then that step's).
 pub fn integrate<O: ImplicitOperator>(
     op: &mut O,
     tableau: &Tableau,
@@ -154,7 +156,7 @@ pub fn integrate<O: ImplicitOperator>(
     mut x: Vec<f64>,
     t_start_s: f64,
     t_end_s: f64,
-    mut on_step: impl FnMut(&O, f64, &[f64], &SurfaceHeat),
+    mut on_step: impl FnMut(&O, f64, &[f64], &SurfaceHeat) -> ControlFlow<()>,
 ) -> Result<Integration> {
     let n = op.size();
     let s = tableau.stages();
@@ -292,7 +294,9 @@ pub fn integrate<O: ImplicitOperator>(
                 message: format!("non-finite state at t = {t:.6e} s"),
             });
         }
-        on_step(op, t, &x, &heat[0]);
+        if on_step(op, t, &x, &heat[0]).is_break() {
+            break;
+        }
     }
     Ok(Integration {
         time_s: t,

@@ -8,7 +8,8 @@
 //! relative to its rise, stays below 1.5 Bi_max plus 2e-3 (the time error of the lumped step
 //! control and of the 160-cell conduction reference at 0.5 K, measured ≲ 1e-3 for Bi → 0 in
 //! `flight study`, table `flight-lumped.csv`); (2) `--model auto` keeps conduction-1d for the
-//! paper's 40 µm zirconia (Bi ≈ 0.2) and picks the lumped particle for a 10 µm particle of 25×
+//! paper's 40 µm zirconia (Bi ≈ 0.2; its lumped run stops at the first step, where the bound
+//! already exceeds the tolerance) and picks the lumped particle for a 10 µm particle of 25×
 //! the conductivity at a 5 % tolerance, saying why; (3) a partly melted lumped particle (its
 //! temperature within the internal spread of the melting band) is not accepted by `auto`.
 
@@ -59,6 +60,14 @@ fn auto_picks_the_lumped_particle_only_where_its_bound_holds() {
         why.biot_max > 0.1 && why.reason.contains("exceeds"),
         "{why:?}"
     );
+    // the lumped run stopped where its bound first exceeded the tolerance: it decides
+    // nothing after that, so it is not run to impact
+    let end = why.lumped_run_end_s.unwrap();
+    assert!(
+        end < 0.01 * paper.time_s && why.reason.contains("stopped"),
+        "{why:?}"
+    );
+    assert!(!why.melted_fraction_decided);
 
     let mut small = case(10e-6, 0.0, 25.0);
     small.model_tolerance = 0.05;
