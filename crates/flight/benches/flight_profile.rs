@@ -8,12 +8,13 @@
 //! - `jet_path`: the particle path through the jet (drag integration) that makes the history,
 //!   the table and jet already parsed.
 //! - `sweep_256_jet_particles_one_core`: 256 particles (16 paths 0-7.5 mm × 16 diameters
-//!   20-57.5 µm) one after the other, each from its path through the jet: the CPU time of a
-//!   sweep, path integration included.
+//!   20-57.5 µm) on one thread as `flight` runs a sweep (`run_cases`: the 16 particles of one
+//!   diameter share its axis path): the CPU time of a sweep, path integration included;
+//!   `…_each_alone`: the same particles each run by itself (`run_case`, 256 paths).
 //! - `sweep_64_particles`: 64 particles (diameters 20-55 µm × offsets 0-7 mm) in parallel.
 
 use flight::plasma::PlasmaTable;
-use flight::run::{run_case, Case, FlightModel, Gas};
+use flight::run::{run_case, run_cases, Case, FlightModel, Gas};
 use flight::study::paper_history;
 use rayon::prelude::*;
 
@@ -100,8 +101,30 @@ fn melted_fraction(c: &Case, table: &PlasmaTable) -> f64 {
         .melted_fraction
 }
 
+/// The sweep as `flight` runs it (`run_cases`: one axis path per diameter, shared by its 16
+/// offsets), on one thread.
 #[divan::bench(sample_count = 10)]
 fn sweep_256_jet_particles_one_core(bencher: divan::Bencher) {
+    let table = PlasmaTable::ar_h2();
+    let cases = jet_particles(16, 0.0005, 16, 2.5e-6);
+    let inputs = vec![serde_json::Value::Null; cases.len()];
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    bencher.bench(|| {
+        one_thread.install(|| {
+            run_cases(divan::black_box(&cases), &inputs, &table, &[])
+                .into_iter()
+                .map(|p| p.unwrap().melted_fraction)
+                .sum::<f64>()
+        })
+    });
+}
+
+/// The same 256 particles each run alone (`run_case`: every particle integrates its own path).
+#[divan::bench(sample_count = 10)]
+fn sweep_256_jet_particles_one_core_each_alone(bencher: divan::Bencher) {
     let table = PlasmaTable::ar_h2();
     let cases = jet_particles(16, 0.0005, 16, 2.5e-6);
     bencher.bench(|| {

@@ -38,7 +38,7 @@ use crate::grid::SphereGrid;
 use crate::latent::Method;
 use crate::material::{EnthalpyLaw, Material};
 use crate::operator::{ImplicitOperator, Stage, StageFailure, SurfaceHeat};
-use crate::surface::{GasSide, SurfaceCondition, SurfaceModel};
+use crate::surface::{GasSide, SurfaceCondition, SurfaceFlux, SurfaceModel};
 use std::f64::consts::PI;
 
 /// Most scalar iterations of the surface correction per Newton update: from the linearised
@@ -99,13 +99,17 @@ struct Factorization {
     multiplier: Vec<f64>,
     inv_pivot: Vec<f64>,
     upper: Vec<f64>,
+    /// upper_i / pivot_i.
+    scaled_upper: Vec<f64>,
     /// The interior null direction w (module doc): `w_N = 1`, `w_i = −upper_i w_{i+1} / pivot_i`.
     surface_direction: Vec<f64>,
     valid: bool,
 }
 
 impl Factorization {
-    /// Solves with the factors in place; false on a non-finite result.
+    /// Solves with the factors in place; false on a non-finite result. The back substitution
+    /// uses `upper_i / pivot_i` (the numbers of the surface direction's recursion), so each
+    /// row's dependency on the next is one multiply-subtract.
     fn solve(&self, rhs: &mut [f64]) -> bool {
         let n = rhs.len();
         for i in 1..n {
@@ -113,7 +117,7 @@ impl Factorization {
         }
         rhs[n - 1] *= self.inv_pivot[n - 1];
         for i in (0..n - 1).rev() {
-            rhs[i] = (rhs[i] - self.upper[i] * rhs[i + 1]) * self.inv_pivot[i];
+            rhs[i] = rhs[i] * self.inv_pivot[i] - self.scaled_upper[i] * rhs[i + 1];
         }
         rhs.iter().all(|v| v.is_finite())
     }
@@ -143,6 +147,9 @@ pub struct SphereConduction<'a> {
     /// The gas side of the surface flux at the last time evaluated (a stage's Newton
     /// iterations share their time).
     gas: Option<GasSide>,
+    /// The last surface flux (time, T_s, flux): the surface correction's final iterate is the
+    /// next evaluation's surface state.
+    last_flux: Option<(f64, f64, SurfaceFlux)>,
 }
 
 impl<'a> SphereConduction<'a> {
@@ -179,7 +186,21 @@ impl<'a> SphereConduction<'a> {
             jacobian_dtdx: vec![0.0; n],
             rhs: vec![0.0; n],
             gas: None,
+            last_flux: None,
         }
+    }
+
+    /// The surface flux at (`time_s`, `ts`), reusing the last one when it was asked for the same.
+    fn surface_flux(&mut self, model: &SurfaceModel, time_s: f64, ts: f64) -> SurfaceFlux {
+        if let Some((t, s, f)) = self.last_flux {
+            if t == time_s && s == ts {
+                return f;
+            }
+        }
+        let gas = self.gas_side(model, time_s);
+        let f = model.flux_from(&gas, ts);
+        self.last_flux = Some((time_s, ts, f));
+        f
     }
 
     /// The gas side at `time_s`, computed once per time.
@@ -230,8 +251,7 @@ impl<'a> SphereConduction<'a> {
         let area = self.grid.surface_area();
         match self.surface {
             SurfaceCondition::Flux(model) => {
-                let gas = self.gas_side(model, time_s);
-                let s = model.flux_from(&gas, self.temp[n]);
+                let s = self.surface_flux(model, time_s, self.temp[n]);
                 rate[n] += area * s.total();
                 self.d_surface = area * s.derivative;
                 SurfaceHeat::of_flux(&s, 4.0 * PI * area)
@@ -285,6 +305,7 @@ impl<'a> SphereConduction<'a> {
             f.multiplier.resize(n, 0.0);
             f.inv_pivot.resize(n, 0.0);
             f.upper.resize(n, 0.0);
+            f.scaled_upper.resize(n, 0.0);
             f.surface_direction.resize(n, 0.0);
         }
         let j = &self.jacobian;
@@ -306,12 +327,16 @@ impl<'a> SphereConduction<'a> {
                 f.inv_pivot[i] = 1.0 / (diag - w * f.upper[i - 1]);
             }
         }
+        f.scaled_upper[n - 1] = f.upper[n - 1] * f.inv_pivot[n - 1];
         if !rows_unchanged {
+            for i in 0..n - 1 {
+                f.scaled_upper[i] = f.upper[i] * f.inv_pivot[i];
+            }
             // rows 0..N−1 after elimination: pivot_i w_i + upper_i w_{i+1} = 0
             let w = &mut f.surface_direction;
             w[n - 1] = 1.0;
             for i in (0..n - 1).rev() {
-                w[i] = -f.upper[i] * f.inv_pivot[i] * w[i + 1];
+                w[i] = -f.scaled_upper[i] * w[i + 1];
             }
         }
         f.valid = true;
@@ -333,9 +358,8 @@ impl<'a> SphereConduction<'a> {
         let SurfaceCondition::Flux(model) = self.surface else {
             return;
         };
-        let gas = self.gas_side(model, stage.time_s);
         let n = z.len() - 1;
-        let w = &self.factors.surface_direction;
+        let w_m = self.factors.surface_direction[n - 1];
         let (g, area, gt) = (
             self.conductance[n - 1],
             self.grid.surface_area(),
@@ -345,15 +369,15 @@ impl<'a> SphereConduction<'a> {
         let mut s = 0.0;
         for _ in 0..SURFACE_ITERATIONS {
             let (t_n, d_n) = self.temperature_of(z[n] + s);
-            let (t_m, d_m) = self.temperature_of(z[n - 1] + s * w[n - 1]);
-            let q = model.flux_from(&gas, t_n);
+            let (t_m, d_m) = self.temperature_of(z[n - 1] + s * w_m);
+            let q = self.surface_flux(model, stage.time_s, t_n);
             let phi =
                 c_n * (z[n] + s - stage.z_star[n]) - gt * (g * (t_m - t_n) + area * q.total());
             let phi_K = phi.abs() * self.kelvin_per_unit;
             if phi_K < self.newton_tol_K * c_n || phi_K.is_nan() {
                 break; // converged, or NaN (left to the full residual to report)
             }
-            let slope = c_n - gt * (g * (d_m * w[n - 1] - d_n) + area * q.derivative * d_n);
+            let slope = c_n - gt * (g * (d_m * w_m - d_n) + area * q.derivative * d_n);
             let step = -phi / slope;
             s = match self.method {
                 Method::Enthalpy => self.law.limited(z[n] + s, step) - z[n],
@@ -365,6 +389,7 @@ impl<'a> SphereConduction<'a> {
         }
         // along w no node may cross a kink (the interior would not stay linear): then the
         // correction is left out and the next full iteration goes on
+        let w = &self.factors.surface_direction;
         if self.method == Method::Enthalpy
             && (0..n).any(|i| self.law.limited(z[i], s * w[i]) != z[i] + s * w[i])
         {
@@ -421,14 +446,20 @@ impl ImplicitOperator for SphereConduction<'_> {
             let heat = self.evaluate(stage.time_s, z, rate);
             // converged when every |r_i| · K-per-unit / C_i < newton_tol_K, compared without a
             // division per node; a NaN fails both tests
-            let mut converged = true;
-            let mut finite = true;
-            for i in 0..free {
-                let r = stage.capacity[i] * (z[i] - stage.z_star[i]) - gt * rate[i];
-                let r_K = r.abs() * self.kelvin_per_unit;
-                converged &= r_K < self.newton_tol_K * stage.capacity[i];
+            let (mut converged, mut finite) = (true, true);
+            let (kpu, tol) = (self.kelvin_per_unit, self.newton_tol_K);
+            for ((((rhs, c), zi), zs), f) in self.rhs[..free]
+                .iter_mut()
+                .zip(&stage.capacity[..free])
+                .zip(&z[..free])
+                .zip(&stage.z_star[..free])
+                .zip(&rate[..free])
+            {
+                let r = c * (zi - zs) - gt * f;
+                let r_K = r.abs() * kpu;
+                converged &= r_K < tol * c;
                 finite &= r_K.is_finite();
-                self.rhs[i] = -r;
+                *rhs = -r;
             }
             if let Some(x_n) = target {
                 self.rhs[n - 1] = x_n - z[n - 1];
@@ -560,8 +591,13 @@ mod tests {
         }
         let mut c: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
         assert!(t.solve_in_place(&mut c));
-        assert_eq!(b, c);
+        // (the back substitution multiplies by upper/pivot instead of dividing after the
+        // subtraction: the last bit or two differ)
+        for (x, y) in b.iter().zip(&c) {
+            assert!((x - y).abs() <= 1e-14 * y.abs(), "{x} vs {y}");
+        }
     }
+
     /// Source: the stage equation's structure (module doc): with no node changing branch the
     /// interior rows are linear, so one Newton update leaves only the surface row's residual,
     /// which the scalar iteration along w removes without touching the interior rows.

@@ -30,7 +30,7 @@
 
 use crate::error::{check_range, Error, Result};
 use crate::history::GasHistory;
-use crate::plasma::{drag_coefficient, PlasmaTable};
+use crate::plasma::{drag_coefficient_of, GasProperties, PlasmaTable};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -63,6 +63,17 @@ pub struct Jet {
 
 fn yes() -> bool {
     true
+}
+
+/// The particle's motion along the axis, sampled every [`RECORD_INTERVAL_S`] and at impact: it
+/// does not depend on the path offset (the drag is the axis gas's), so particles of one size
+/// share it and only the gas recorded along it ([`Jet::trajectory_on`]) differs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisPath {
+    pub t_s: Vec<f64>,
+    pub x_m: Vec<f64>,
+    pub particle_velocity_m_s: Vec<f64>,
+    pub impact_velocity_m_s: f64,
 }
 
 /// The particle's path: time, position and speed, with the gas it sees at the offset.
@@ -234,6 +245,8 @@ impl Jet {
     }
 
     /// Axial acceleration of the particle on the axis (m/s²).
+    /// `surface` is the gas at the particle's surface temperature `surface_k`.
+    #[allow(clippy::too_many_arguments)]
     fn acceleration(
         &self,
         table: &PlasmaTable,
@@ -242,12 +255,14 @@ impl Jet {
         diameter_m: f64,
         particle_density: f64,
         surface_k: f64,
+        surface: &GasProperties,
     ) -> f64 {
         let t_gas = self.temperature_K(x, 0.0);
         let rel = self.velocity_m_s(x, 0.0) - u_p;
-        let cd = drag_coefficient(table, t_gas, surface_k, rel, diameter_m);
-        let rho_g = table.at(t_gas).density_kg_m3;
-        0.75 * cd * rho_g * rel.abs() * rel / (particle_density * diameter_m)
+        let free = table.at(t_gas);
+        let film = table.at(0.5 * (t_gas + surface_k));
+        let cd = drag_coefficient_of(&free, surface, &film, rel, diameter_m);
+        0.75 * cd * free.density_kg_m3 * rel.abs() * rel / (particle_density * diameter_m)
     }
 
     /// Integrates the path to the stand-off and returns the gas history seen at `offset_m`.
@@ -259,16 +274,60 @@ impl Jet {
         surface_k: f64,
         offset_m: f64,
     ) -> Result<Trajectory> {
-        let (mut ts, mut tg, mut ur, mut xs, mut us) = (vec![], vec![], vec![], vec![], vec![]);
+        let path = self.axis_path(table, diameter_m, particle_density, surface_k)?;
+        Ok(self.trajectory_on(&path, offset_m))
+    }
+
+    /// The gas history a particle moving along `path` sees at `offset_m` (the numbers
+    /// [`Jet::trajectory`] gives).
+    pub fn trajectory_on(&self, path: &AxisPath, offset_m: f64) -> Trajectory {
+        let (xs, us) = (&path.x_m, &path.particle_velocity_m_s);
+        Trajectory {
+            history: GasHistory {
+                t_s: path.t_s.clone(),
+                t_gas_k: xs
+                    .iter()
+                    .map(|&x| self.temperature_K(x, offset_m))
+                    .collect(),
+                h_w_m2k: None,
+                u_rel_m_s: Some(
+                    xs.iter()
+                        .zip(us)
+                        .map(|(&x, &u)| self.velocity_m_s(x, offset_m) - u)
+                        .collect(),
+                ),
+            },
+            x_m: xs.clone(),
+            particle_velocity_m_s: us.clone(),
+            impact_velocity_m_s: path.impact_velocity_m_s,
+        }
+    }
+
+    /// Integrates the particle's axial motion to the stand-off ([`AxisPath`]).
+    pub fn axis_path(
+        &self,
+        table: &PlasmaTable,
+        diameter_m: f64,
+        particle_density: f64,
+        surface_k: f64,
+    ) -> Result<AxisPath> {
+        let (mut ts, mut xs, mut us) = (vec![], vec![], vec![]);
         let mut record = |t: f64, x: f64, u: f64| {
             ts.push(t);
-            tg.push(self.temperature_K(x, offset_m));
-            ur.push(self.velocity_m_s(x, offset_m) - u);
             xs.push(x);
             us.push(u);
         };
+        let surface = table.at(surface_k);
         let acc = |x: f64, u: f64| {
-            self.acceleration(table, x, u, diameter_m, particle_density, surface_k)
+            self.acceleration(
+                table,
+                x,
+                u,
+                diameter_m,
+                particle_density,
+                surface_k,
+                &surface,
+            )
         };
         let (mut t, mut x, mut u) = (0.0, 0.0, self.injection_velocity_m_s);
         let mut a = acc(x, u);
@@ -354,13 +413,8 @@ impl Jet {
                 message: format!("particle of {diameter_m:e} m does not reach the stand-off (x = {x:.4} m, U = {u:.3} m/s at t = {t:.3e} s)"),
             });
         }
-        Ok(Trajectory {
-            history: GasHistory {
-                t_s: ts,
-                t_gas_k: tg,
-                h_w_m2k: None,
-                u_rel_m_s: Some(ur),
-            },
+        Ok(AxisPath {
+            t_s: ts,
             x_m: xs,
             particle_velocity_m_s: us,
             impact_velocity_m_s: u,
@@ -375,7 +429,8 @@ mod tests {
     /// The path by fixed-step RK4 at 0.1 µs (the pre-adaptive integrator's scheme, 10× finer):
     /// (time at the stand-off, impact speed).
     fn rk4_reference(jet: &Jet, table: &PlasmaTable, d: f64, rho: f64, ts: f64) -> (f64, f64) {
-        let acc = |x: f64, u: f64| jet.acceleration(table, x, u, d, rho, ts);
+        let surface = table.at(ts);
+        let acc = |x: f64, u: f64| jet.acceleration(table, x, u, d, rho, ts, &surface);
         let (mut t, mut x, mut u, h) = (0.0, 0.0, jet.injection_velocity_m_s, 1e-7);
         loop {
             let (a1, v1) = (acc(x, u), u);
@@ -470,7 +525,7 @@ mod tests {
         let du0 = 1.0 - 0.999;
         let re0 = rho * du0 * d / mu;
         let eps = 0.15 * re0.powf(0.687);
-        let a0 = jet.acceleration(&table, 0.0, 1.0 - du0, d, rho_p, 300.0);
+        let a0 = jet.acceleration(&table, 0.0, 1.0 - du0, d, rho_p, 300.0, &table.at(300.0));
         let a0_hand = du0 / tau * (1.0 + eps);
         assert!((a0 - a0_hand).abs() < 1e-12 * a0_hand, "{a0} vs {a0_hand}");
 

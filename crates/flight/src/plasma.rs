@@ -210,6 +210,33 @@ impl PlasmaTable {
     pub fn conductivity(&self, t_k: f64) -> f64 {
         self.at(t_k).conductivity_W_mK
     }
+
+    /// S(T) and k(T) from one lookup (the same numbers as [`PlasmaTable::kirchhoff`] and
+    /// [`PlasmaTable::conductivity`]).
+    pub fn kirchhoff_and_conductivity(&self, t_k: f64) -> (f64, f64) {
+        let n = self.rows.len();
+        let x = (t_k - self.t0) / self.dt;
+        if x <= 0.0 {
+            return (
+                self.rows[0][4] + self.rows[0][3] * (t_k - self.t0),
+                self.rows[0][3],
+            );
+        }
+        if x >= (n - 1) as f64 {
+            let last = self.rows[n - 1];
+            return (
+                last[4] + last[3] * (t_k - self.max_temperature_K()),
+                last[3],
+            );
+        }
+        let i = x as usize; // x > 0: truncation is the floor
+        let w = x - i as f64;
+        let (ka, kb) = (self.rows[i][3], self.rows[i + 1][3]);
+        (
+            self.rows[i][4] + self.dt * (ka * w + 0.5 * (kb - ka) * w * w),
+            ka + w * (kb - ka),
+        )
+    }
 }
 
 fn parse_error(source: &str, message: &str) -> Error {
@@ -313,22 +340,36 @@ pub fn drag_coefficient(
     u_rel_m_s: f64,
     diameter_m: f64,
 ) -> f64 {
-    let free = table.at(t_gas_k);
-    let surf = table.at(t_surface_k);
-    let re = reynolds(&free, u_rel_m_s, diameter_m).max(1e-12);
+    drag_coefficient_of(
+        &table.at(t_gas_k),
+        &table.at(t_surface_k),
+        &table.at(0.5 * (t_gas_k + t_surface_k)),
+        u_rel_m_s,
+        diameter_m,
+    )
+}
+
+/// [`drag_coefficient`] from the free-stream, surface and film properties (a path at a fixed
+/// surface temperature looks the surface up once). The two −0.45 powers are taken as one.
+pub fn drag_coefficient_of(
+    free: &GasProperties,
+    surf: &GasProperties,
+    film: &GasProperties,
+    u_rel_m_s: f64,
+    diameter_m: f64,
+) -> f64 {
+    let re = reynolds(free, u_rel_m_s, diameter_m).max(1e-12);
     let standard = if re <= 1000.0 {
         24.0 / re * (1.0 + 0.15 * re.powf(0.687))
     } else {
         0.44
     };
-    let property = (free.density_kg_m3 * free.viscosity_Pa_s
-        / (surf.density_kg_m3 * surf.viscosity_Pa_s))
-        .powf(-0.45);
-    let film = table.at(0.5 * (t_gas_k + t_surface_k));
-    let kn = knudsen(&film, diameter_m);
+    let property =
+        free.density_kg_m3 * free.viscosity_Pa_s / (surf.density_kg_m3 * surf.viscosity_Pa_s);
+    let kn = knudsen(film, diameter_m);
     let jump =
-        (2.0 - ACCOMMODATION) / ACCOMMODATION * (GAMMA / (1.0 + GAMMA)) * 4.0 * kn / prandtl(&film);
-    standard * property * (1.0 + jump).powf(-0.45)
+        (2.0 - ACCOMMODATION) / ACCOMMODATION * (GAMMA / (1.0 + GAMMA)) * 4.0 * kn / prandtl(film);
+    standard * (property * (1.0 + jump)).powf(-0.45)
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@
 
 use crate::error::{check_range, Error, Result};
 use crate::history::GasHistory;
-use crate::jet::Jet;
+use crate::jet::{AxisPath, Jet};
 use crate::material::Material;
 use crate::plasma::PlasmaTable;
 use crate::profile::{Profile, Provenance, PROFILE_SCHEMA};
@@ -123,9 +123,93 @@ pub fn run_case(
     command: &[String],
     inputs: serde_json::Value,
 ) -> Result<Profile> {
+    run_case_on(case, table, command, inputs, None)
+}
+
+/// Runs several cases on all cores, in order; particles of one size, material and jet share
+/// their axis path ([`crate::jet::AxisPath`]: the offset changes only the gas recorded along it),
+/// so a sweep over offsets integrates each size's drag once. Each result is
+/// [`run_case`]'s for that case, bit for bit.
+pub fn run_cases(
+    cases: &[Case],
+    inputs: &[serde_json::Value],
+    table: &PlasmaTable,
+    command: &[String],
+) -> Vec<Result<Profile>> {
+    use rayon::prelude::*;
+    // the distinct paths of the valid jet cases (an invalid case reports itself below)
+    let keys: Vec<PathKey> = cases
+        .iter()
+        .filter(|c| c.validate("input").is_ok())
+        .filter_map(PathKey::of)
+        .fold(Vec::new(), |mut unique, k| {
+            if !unique.contains(&k) {
+                unique.push(k);
+            }
+            unique
+        });
+    let paths: Vec<Option<AxisPath>> = keys.par_iter().map(|k| k.path(table).ok()).collect();
+    cases
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let path = PathKey::of(c)
+                .and_then(|k| keys.iter().position(|u| *u == k))
+                .and_then(|j| paths[j].as_ref());
+            let input = inputs.get(i).cloned().unwrap_or(serde_json::Value::Null);
+            run_case_on(c, table, command, input, path)
+        })
+        .collect()
+}
+
+/// What a jet particle's axis path depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PathKey {
+    jet: Jet,
+    diameter_m: f64,
+    density_kg_m3: f64,
+    solidus_K: f64,
+}
+
+impl PathKey {
+    fn of(case: &Case) -> Option<PathKey> {
+        match &case.gas {
+            Gas::Jet { jet, .. } => Some(PathKey {
+                jet: *jet,
+                diameter_m: case.diameter_m,
+                density_kg_m3: case.material.density_kg_m3,
+                solidus_K: case.material.solidus_K,
+            }),
+            Gas::History(_) => None,
+        }
+    }
+
+    fn path(&self, table: &PlasmaTable) -> Result<AxisPath> {
+        self.jet
+            .axis_path(table, self.diameter_m, self.density_kg_m3, self.solidus_K)
+    }
+}
+
+/// [`run_case`] with the case's axis path given (`None`: integrated here when needed; the
+/// offset search of an inverse flight integrates it once for all its runs).
+fn run_case_on(
+    case: &Case,
+    table: &PlasmaTable,
+    command: &[String],
+    inputs: serde_json::Value,
+    path: Option<&AxisPath>,
+) -> Result<Profile> {
     case.validate("input")?;
     let (Some(target), Gas::Jet { jet, .. }) = (case.target_melted_fraction, &case.gas) else {
-        return run_fixed(case, table, command, inputs);
+        return run_fixed(case, table, command, inputs, path);
+    };
+    let own;
+    let path = match path {
+        Some(p) => p,
+        None => {
+            own = PathKey::of(case).expect("a jet case").path(table)?;
+            &own
+        }
     };
     let at_offset = |r: f64| {
         let mut c = case.clone();
@@ -134,7 +218,7 @@ pub fn run_case(
             offset_m: r,
         };
         c.target_melted_fraction = None;
-        let p = run_fixed(&c, table, command, inputs.clone())?;
+        let p = run_fixed(&c, table, command, inputs.clone(), Some(path))?;
         Ok((p.melted_fraction, p))
     };
     let tolerance = crate::inverse::MELTED_FRACTION_TOLERANCE;
@@ -167,24 +251,29 @@ pub fn run_case(
     }
 }
 
-/// Runs one case at its given gas (history, or jet path at its offset).
+/// Runs one case at its given gas (history, or jet path at its offset, on `path` when given:
+/// the case's own axis path).
 fn run_fixed(
     case: &Case,
     table: &PlasmaTable,
     command: &[String],
     inputs: serde_json::Value,
+    path: Option<&AxisPath>,
 ) -> Result<Profile> {
     let m = &case.material;
     let (history, impact_velocity, knudsen) = match &case.gas {
         Gas::History(h) => (h.clone(), None, true),
         Gas::Jet { jet, offset_m } => {
-            let tr = jet.trajectory(
-                table,
-                case.diameter_m,
-                m.density_kg_m3,
-                m.solidus_K,
-                *offset_m,
-            )?;
+            let tr = match path {
+                Some(p) => jet.trajectory_on(p, *offset_m),
+                None => jet.trajectory(
+                    table,
+                    case.diameter_m,
+                    m.density_kg_m3,
+                    m.solidus_K,
+                    *offset_m,
+                )?,
+            };
             (
                 tr.history,
                 Some(tr.impact_velocity_m_s),
@@ -647,4 +736,47 @@ fn resolve_cases(
         }
     }
     Ok((cases, inputs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Source: the path's drag is the axis gas's (module `jet`), so the axis path of a size is
+    /// the same for every offset and sharing it cannot change a result.
+    /// Goal: `run_cases` (paths shared by size) gives each case's `run_case` profile bit for bit,
+    /// an inverse flight among them, and an invalid case still reports its own error.
+    #[test]
+    fn shared_axis_paths_give_each_particles_own_profile_bit_for_bit() {
+        let table = PlasmaTable::ar_h2();
+        let jet = Jet::from_json(DEFAULT_JET, "jet").unwrap();
+        let mut cases = vec![];
+        for d in [20e-6, 40e-6] {
+            for offset_m in [0.0, 0.004] {
+                cases.push(Case {
+                    diameter_m: d,
+                    ..Case::reference(Gas::Jet { jet, offset_m })
+                });
+            }
+        }
+        let mut inverse = Case::reference(Gas::Jet { jet, offset_m: 0.0 });
+        inverse.target_melted_fraction = Some(0.83);
+        cases.push(inverse);
+        let mut bad = cases[0].clone();
+        bad.diameter_m = -1.0;
+        cases.push(bad);
+        let inputs = vec![serde_json::Value::Null; cases.len()];
+        let shared = run_cases(&cases, &inputs, &table, &[]);
+        for (c, s) in cases.iter().zip(&shared) {
+            match (run_case(c, &table, &[], serde_json::Value::Null), s) {
+                (Ok(alone), Ok(s)) => {
+                    assert_eq!(alone.temperature_K, s.temperature_K, "{}", c.diameter_m);
+                    assert_eq!(alone.to_json_line(), s.to_json_line());
+                }
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => panic!("{:?} vs {:?}", a.is_ok(), b.is_ok()),
+            }
+        }
+        assert!(shared.last().unwrap().is_err());
+    }
 }

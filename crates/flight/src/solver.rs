@@ -9,8 +9,21 @@
 //!
 //! [`Problem`] sets these pieces up from [`Settings`] and turns the integration into a
 //! [`Solution`]: the profile, the heat budget (surface heat booked from the stages against the
-//! enthalpy gained, closing to the stage solves' residual), the counters. Defaults are chosen by
-//! the work-precision study (`flight study`): TR-BDF2 at a 10 K step tolerance on 40 cells graded 3×.
+//! enthalpy gained, closing to the stage solves' residual), the counters.
+//!
+//! Defaults (TR-BDF2 at a 40 K step tolerance on 20 cells graded 3×) are chosen by the
+//! work-precision study (`flight study`, `data/studies/flight/flight-work-precision.csv`): the
+//! cheapest TR-BDF2 setting whose errors on the three paper paths, against 640 cells at 0.01 K,
+//! stay within 0.5 % of the temperature rise in the profile (measured 0.5 / 2.1 / 0.8 K on the
+//! axis / 3.5 mm / 7 mm) and 0.5 pp in the melted fraction (measured ≤ 0.04 pp), and that keeps
+//! the convective sphere within 0.5 % of ΔT (3.2 K of 1000 K, `tests/`), among tolerances up to
+//! 40 K: beyond it the paper paths are held by `dt_max_s` alone (34-36 steps), so a looser
+//! tolerance buys nothing there and leaves no margin for a flight the study did not cover.
+//! The previous defaults, 40 cells at 10 K, err 0.4 / 0.7 / 0.2 K in the profile at 3-4× the
+//! cost on the axis. `dt_max_s` (20 µs) is the study's too: at 50 µs the 3.5 mm profile's time
+//! error grows from 1.7 to 5.7 K, at 100 µs the 7 mm melted fraction moves by 0.5 pp (40 cells,
+//! 10 K), while every step still passes its local test (the estimate does not see the gas
+//! history's kinks at the jet's core lengths).
 
 use crate::conduction::SphereConduction;
 use crate::error::{Error, Result};
@@ -24,7 +37,8 @@ use crate::time_scheme::{integrate, Scheme};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Numerical settings. Defaults are chosen by the work-precision study (`flight study`).
+/// Numerical settings. Defaults are chosen by the work-precision study (`flight study`; module
+/// doc).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Settings {
@@ -51,11 +65,11 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Settings {
-            cells: 40,
+            cells: 20,
             grading: 3.0,
             scheme: Scheme::TrBdf2,
             theta: 1.0,
-            step_tolerance_K: 10.0,
+            step_tolerance_K: 40.0,
             dt_initial_s: 1e-7,
             dt_max_s: 2e-5,
             dt_min_s: 1e-12,

@@ -1,8 +1,8 @@
 //! Work-precision study of the flight stage, and the failure map of the apparent capacity.
 //!
 //! `flight study --out DIR` writes:
-//! - `flight-work-precision.csv`: for the 3.5 mm and 7 mm paper cases (partial melting, the
-//!   hardest profiles), TR-BDF2, backward Euler and Crank–Nicolson with the enthalpy law and
+//! - `flight-work-precision.csv`: for the three paper paths (on the axis: the melting front
+//!   crosses every node; 3.5 mm and 7 mm: partial melting, the hardest profiles), TR-BDF2, backward Euler and Crank–Nicolson with the enthalpy law and
 //!   TR-BDF2 with the apparent capacity, cell counts × step tolerances: error of the melted
 //!   fraction (percentage points) and of the profile (max |ΔT| on the reference nodes, K)
 //!   against a much finer run (enthalpy, TR-BDF2, 640 cells, 0.01 K: 4× the finest cells, 10×
@@ -123,11 +123,15 @@ pub fn run_study(out: &Path, quick: bool) -> Result<()> {
     let tolerances: &[f64] = if quick {
         &[20.0, 5.0]
     } else {
-        &[40.0, 20.0, 10.0, 5.0, 2.0, 1.0, 0.5, 0.2, 0.1]
+        &[80.0, 40.0, 20.0, 10.0, 5.0, 2.0, 1.0, 0.5, 0.2, 0.1]
     };
     let mut wp = String::from("case,method,scheme,cells,step_tolerance_K,cpu_s,melted_fraction,melted_error_pp,profile_error_K,time_error_K,steps,rejected_steps,energy_balance_rel_error\n");
     let mut json_rows = vec![];
-    for (name, offset) in [("offset-3.5mm", 0.0035), ("offset-7mm", 0.007)] {
+    for (name, offset) in [
+        ("axis", 0.0),
+        ("offset-3.5mm", 0.0035),
+        ("offset-7mm", 0.007),
+    ] {
         let history = paper_history(offset)?;
         let mut case = Case::reference(Gas::History(history));
         // the conduction solver alone (auto would time the lumped trial run as well)

@@ -133,8 +133,10 @@ impl SurfaceModel {
                     *knudsen,
                 );
                 let (f, df) = (f / self.diameter_m, df / self.diameter_m);
-                let potential = gas.kirchhoff_gas_W_m - table.kirchhoff(ts);
-                (f * potential, df * potential - f * table.conductivity(ts))
+                let (kirchhoff_surface, conductivity_surface) =
+                    table.kirchhoff_and_conductivity(ts);
+                let potential = gas.kirchhoff_gas_W_m - kirchhoff_surface;
+                (f * potential, df * potential - f * conductivity_surface)
             }
         }
     }

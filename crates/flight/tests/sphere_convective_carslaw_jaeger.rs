@@ -128,6 +128,7 @@ fn the_defaults_are_within_half_a_percent_of_the_temperature_difference() {
     for biot in [0.5, 2.0, 10.0] {
         for fourier in [0.05, 0.2, 0.5] {
             let e = error_against_the_series(biot, fourier, flight::Settings::default());
+            eprintln!("CJDEF Bi={biot} Fo={fourier}: {e:.3} K");
             assert!(e < 0.005 * (TG - T0), "Bi={biot} Fo={fourier}: {e:.2} K");
         }
     }

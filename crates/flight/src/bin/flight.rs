@@ -12,8 +12,7 @@
 use clap::{Parser, Subcommand};
 use flight::error::Error;
 use flight::plasma::PlasmaTable;
-use flight::run::{build_cases, run_case, Case, Gas, Overrides};
-use rayon::prelude::*;
+use flight::run::{build_cases, run_cases, Case, Gas, Overrides};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -68,12 +67,13 @@ struct Cli {
     /// Latent-heat method [default enthalpy].
     #[arg(long, value_parser = ["enthalpy", "apparent-capacity"])]
     method: Option<String>,
-    /// Radial intervals [default 40].
+    /// Radial intervals [default 20].
     #[arg(long)]
     cells: Option<usize>,
     /// Local error each time step may make, in kelvin at any node (the step control's bound;
-    /// the error at impact falls like its 2/3 power: 1.3 K at most at the default on the
-    /// convective sphere) [default 10]. Old spelling: --tolerance-K.
+    /// the error at impact falls like its 2/3 power, and on the paper's paths the 20 µs step
+    /// limit holds most steps at the default: time error ≤ 1.5 K there) [default 40]. Old
+    /// spelling: --tolerance-K.
     #[arg(long = "step-tolerance-K", alias = "tolerance-K")]
     step_tolerance_k: Option<f64>,
     /// Time scheme: `tr-bdf2` (second order, L-stable) or `theta` (the θ-scheme, see --theta)
@@ -159,11 +159,7 @@ fn real_main(cli: Cli) -> Result<(), Error> {
         }
         write_history(case, &table, path)?;
     }
-    let results: Vec<_> = cases
-        .par_iter()
-        .zip(inputs.par_iter())
-        .map(|(c, i)| run_case(c, &table, &command, i.clone()))
-        .collect();
+    let results = run_cases(&cases, &inputs, &table, &command);
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut first_error = None;
