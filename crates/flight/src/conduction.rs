@@ -26,10 +26,14 @@
 //! Z ← Z + s w
 //! ```
 //!
-//! Each scalar iteration costs one surface flux, not a sweep over the nodes; a stage then
-//! typically converges at its second evaluation (one linear solve) instead of its third. The
-//! converged test is always the full residual, so a node that changed branch falls back to
-//! the ordinary Newton iteration.
+//! Each scalar iteration costs one surface flux, not a sweep over the nodes. When neither the
+//! update nor the correction moved a node to another branch of T(H), the stage is then solved:
+//! the interior rows hold to round-off (linear, with their exact Jacobian) and the surface row
+//! within `newton_tol_K`. Its rate is read off the stage equation, K = C (Z − Z*)/(γτ) (F(Z) to
+//! the residual, as stiff Runge–Kutta codes take it; Hairer & Wanner, *Solving ODEs II*, IV.8),
+//! and its surface heat is the last flux's, so a stage typically costs one evaluation of F and
+//! one linear solve. A node that changed branch falls back to the ordinary Newton iteration,
+//! whose converged test is the full residual.
 //!
 //! A prescribed surface temperature (verification) replaces row N by `Z_N = X(T_s)`; the surface
 //! heat is then what node N conducts inwards, `−F_N`, and node N takes no part in errors.
@@ -353,10 +357,13 @@ impl<'a> SphereConduction<'a> {
 
     /// Removes the surface row's residual after a Newton update by the scalar iteration along
     /// the interior null direction w of the factors (module doc); each iteration costs one
-    /// surface flux. Leaves `z` unchanged when the surface temperature is prescribed.
-    fn correct_surface(&mut self, stage: &Stage<'_>, z: &mut [f64]) {
+    /// surface flux. Returns the flux at the final surface temperature when the surface row
+    /// converged and no node changed branch along w (the stage is then solved: every interior
+    /// row holds to round-off); `None` otherwise, and always under a prescribed surface
+    /// temperature (`z` unchanged).
+    fn correct_surface(&mut self, stage: &Stage<'_>, z: &mut [f64]) -> Option<SurfaceFlux> {
         let SurfaceCondition::Flux(model) = self.surface else {
-            return;
+            return None;
         };
         let n = z.len() - 1;
         let w_m = self.factors.surface_direction[n - 1];
@@ -367,6 +374,7 @@ impl<'a> SphereConduction<'a> {
         );
         let c_n = stage.capacity[n];
         let mut s = 0.0;
+        let mut converged = None;
         for _ in 0..SURFACE_ITERATIONS {
             let (t_n, d_n) = self.temperature_of(z[n] + s);
             let (t_m, d_m) = self.temperature_of(z[n - 1] + s * w_m);
@@ -374,8 +382,12 @@ impl<'a> SphereConduction<'a> {
             let phi =
                 c_n * (z[n] + s - stage.z_star[n]) - gt * (g * (t_m - t_n) + area * q.total());
             let phi_K = phi.abs() * self.kelvin_per_unit;
-            if phi_K < self.newton_tol_K * c_n || phi_K.is_nan() {
-                break; // converged, or NaN (left to the full residual to report)
+            if phi_K < self.newton_tol_K * c_n {
+                converged = Some(q);
+                break;
+            }
+            if phi_K.is_nan() {
+                break; // left to the full residual to report
             }
             let slope = c_n - gt * (g * (d_m * w_m - d_n) + area * q.derivative * d_n);
             let step = -phi / slope;
@@ -384,20 +396,24 @@ impl<'a> SphereConduction<'a> {
                 Method::ApparentCapacity => s + step,
             };
         }
-        if s == 0.0 || !s.is_finite() {
-            return;
+        if s == 0.0 {
+            return converged;
         }
-        // along w no node may cross a kink (the interior would not stay linear): then the
-        // correction is left out and the next full iteration goes on
+        if !s.is_finite() {
+            return None;
+        }
+        // along w no node may change branch (the interior would not stay linear, nor row N−1
+        // in T_N): then the correction is left out and the next full iteration goes on
         let w = &self.factors.surface_direction;
         if self.method == Method::Enthalpy
-            && (0..n).any(|i| self.law.limited(z[i], s * w[i]) != z[i] + s * w[i])
+            && (0..=n).any(|i| !self.law.same_branch(z[i], z[i] + s * w[i]))
         {
-            return;
+            return None;
         }
         for i in 0..=n {
             z[i] += s * w[i];
         }
+        converged
     }
 
     /// The exact Jacobian ∂F/∂X at `x` (for the finite-difference check).
@@ -482,15 +498,16 @@ impl ImplicitOperator for SphereConduction<'_> {
                     reason: "singular Newton matrix".into(),
                 });
             }
-            // a node stopped at a kink changes branch: the interior is then not linear over
-            // the update, and the surface correction waits for the next iteration
+            // a node that changes branch (stopped past a kink, or landing just past one) makes
+            // the interior nonlinear over the update: the surface correction then waits for
+            // the next iteration
             let mut same_branches = true;
             match self.method {
                 Method::Enthalpy => {
                     for i in 0..n {
-                        let target = z[i] + self.rhs[i];
-                        z[i] = self.law.limited(z[i], self.rhs[i]);
-                        same_branches &= z[i] == target;
+                        let old = z[i];
+                        z[i] = self.law.limited(old, self.rhs[i]);
+                        same_branches &= self.law.same_branch(old, z[i]);
                     }
                 }
                 Method::ApparentCapacity => {
@@ -499,8 +516,19 @@ impl ImplicitOperator for SphereConduction<'_> {
                     }
                 }
             }
-            if same_branches {
-                self.correct_surface(&stage, z);
+            if !same_branches {
+                continue;
+            }
+            if let Some(flux) = self.correct_surface(&stage, z) {
+                // solved: the interior rows hold to round-off (linear, exact Jacobian, no
+                // branch changed) and the surface row within newton_tol_K. The stage rate is
+                // read off the stage equation, K = C (Z − Z*)/(γτ) (F(Z) to the residual), and
+                // the surface heat is the last flux's, so no further evaluation is needed
+                for i in 0..n {
+                    rate[i] = stage.capacity[i] * (z[i] - stage.z_star[i]) / gt;
+                }
+                let area = self.grid.surface_area();
+                return Ok((SurfaceHeat::of_flux(&flux, 4.0 * PI * area), iteration));
             }
         }
         Err(StageFailure {
@@ -602,12 +630,14 @@ mod tests {
     /// interior rows are linear, so one Newton update leaves only the surface row's residual,
     /// which the scalar iteration along w removes without touching the interior rows.
     /// Goal: a stage from a poor guess (every node 5-45 K off, radiation and the plasma-free
-    /// convection h (T_g − T_s) making the surface row nonlinear) converges at its second
-    /// evaluation, the full residual below 1e-9 K, for both latent-heat laws. Without the
-    /// correction (tried) it takes three; with w from the wrong pivots (tried) it does not
-    /// converge at the second either.
+    /// convection h (T_g − T_s) making the surface row nonlinear) is solved by one evaluation
+    /// and one linear solve, for both latent-heat laws; the full residual at the returned state,
+    /// evaluated afresh, is below newton_tol_K (1e-9 K), and the returned stage rate (read off
+    /// the stage equation) equals F there to that residual (1e-9 K · C/γτ; measured 3.4e-11 K
+    /// for both). Without the correction (tried) the stage takes two evaluations; with w from
+    /// the wrong pivots (tried) the fresh residual is 1.4e-9 K at node 8.
     #[test]
-    fn a_stage_converges_at_its_second_evaluation_when_no_node_changes_branch() {
+    fn a_stage_is_solved_by_one_evaluation_and_one_solve_when_no_node_changes_branch() {
         let m = Material::zirconia();
         let surface = SurfaceCondition::Flux(SurfaceModel {
             history: GasHistory::constant(6000.0, Some(2e4), 1e-3),
@@ -637,7 +667,19 @@ mod tests {
                 z_star: &start,
             };
             let (_, evaluations) = op.solve_stage(stage, &mut z, &mut rate).unwrap();
-            assert_eq!(evaluations, 2, "{method:?}");
+            assert_eq!(evaluations, 1, "{method:?}");
+            let mut f = vec![0.0; n];
+            op.evaluate(stage.time_s, &z, &mut f);
+            for i in 0..n {
+                let residual_K =
+                    (capacity[i] * (z[i] - start[i]) - 2e-6 * f[i]).abs() * kpu / capacity[i];
+                assert!(residual_K < 1e-9, "{method:?} node {i}: {residual_K:e} K");
+                let rate_K = (rate[i] - f[i]).abs() * 2e-6 * kpu / capacity[i];
+                assert!(
+                    rate_K < 1e-9,
+                    "{method:?} node {i}: rate off by {rate_K:e} K"
+                );
+            }
         }
     }
 }

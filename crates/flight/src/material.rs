@@ -424,6 +424,22 @@ impl EnthalpyLaw {
         }
     }
 
+    /// Whether `a` and `b` lie on one branch of T(H) (solid, mushy or liquid, as
+    /// [`EnthalpyLaw::temperature`] splits them): T is linear between them.
+    #[inline]
+    pub fn same_branch(&self, a: f64, b: f64) -> bool {
+        let branch = |h: f64| {
+            if h <= self.h_s {
+                0
+            } else if h >= self.h_l {
+                2
+            } else {
+                1
+            }
+        };
+        branch(a) == branch(b)
+    }
+
     /// `h + dh`, stopped just past a kink it would cross.
     #[inline]
     pub fn limited(&self, h: f64, dh: f64) -> f64 {

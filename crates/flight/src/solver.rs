@@ -14,13 +14,14 @@
 //! Defaults (TR-BDF2 at a 40 K step tolerance on 20 cells graded 3×) are chosen by the
 //! work-precision study (`flight study`, `data/studies/flight/flight-work-precision.csv`): the
 //! cheapest TR-BDF2 setting whose errors on the three paper paths, against 640 cells at 0.01 K,
-//! stay within 0.5 % of the temperature rise in the profile (measured 0.5 / 2.1 / 0.8 K on the
-//! axis / 3.5 mm / 7 mm) and 0.5 pp in the melted fraction (measured ≤ 0.04 pp), and that keeps
+//! stay within 0.1 % of the temperature rise in the profile (~3 K: the melt viscosity
+//! exp(4620 K/T) then moves by < 0.2 % at 3000 K; measured 0.5 / 2.1 / 0.8 K on the axis /
+//! 3.5 mm / 7 mm) and within 0.5 pp in the melted fraction (measured ≤ 0.04 pp), and that keeps
 //! the convective sphere within 0.5 % of ΔT (3.2 K of 1000 K, `tests/`), among tolerances up to
 //! 40 K: beyond it the paper paths are held by `dt_max_s` alone (34-36 steps), so a looser
 //! tolerance buys nothing there and leaves no margin for a flight the study did not cover.
-//! The previous defaults, 40 cells at 10 K, err 0.4 / 0.7 / 0.2 K in the profile at 3-4× the
-//! cost on the axis. `dt_max_s` (20 µs) is the study's too: at 50 µs the 3.5 mm profile's time
+//! 10 cells, cheaper still, err 11 K on the 3.5 mm profile; the previous defaults, 40 cells at
+//! 10 K, err 0.4 / 0.7 / 0.2 K (0.23 pp melted at 7 mm) at 2-4× the cost. `dt_max_s` (20 µs) is the study's too: at 50 µs the 3.5 mm profile's time
 //! error grows from 1.7 to 5.7 K, at 100 µs the 7 mm melted fraction moves by 0.5 pp (40 cells,
 //! 10 K), while every step still passes its local test (the estimate does not see the gas
 //! history's kinks at the jet's core lengths).

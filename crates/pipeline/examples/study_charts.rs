@@ -1,7 +1,7 @@
 //! The charts of the studies, from their committed tables (`scripts/study_charts.sh` reruns the
 //! studies first):
-//! - `flight-work-precision`: profile error against a much finer run (640 cells, 0.02 K) versus
-//!   CPU time, per case and method, over cells × step tolerance; the default (40 cells, 2 K)
+//! - `flight-work-precision`: time error (against the same cells at 0.001 K) versus CPU time,
+//!   per case and scheme at the default cell count, one point per step tolerance; the default
 //!   marked (`data/studies/flight/flight-work-precision.csv`, `flight study`);
 //! - `flight-apparent-capacity-failure`: latent heat lost against the mushy band's width, per
 //!   method and fixed step (`flight-apparent-capacity-failure.csv`);
@@ -187,12 +187,14 @@ fn main() {
 /// The flight and impact work-precision and stability charts.
 fn work_precision_charts(root: &str, out: &std::path::Path) {
     let wp = table(&format!("{root}flight/flight-work-precision.csv"));
-    // the time schemes at the default 40 cells, enthalpy law: time error (against the same
+    // the time schemes at the default cell count, enthalpy law: time error (against the same
     // cells at 0.001 K) versus CPU time, one point per step tolerance
+    let default = flight::Settings::default();
+    let cells = default.cells.to_string();
     let mut series: Vec<Series> = vec![];
     let mut keys: Vec<(String, String, String)> = wp
         .iter()
-        .filter(|r| r["cells"] == "40" && r["method"] == "enthalpy")
+        .filter(|r| r["cells"] == cells && r["method"] == "enthalpy")
         .map(|r| (r["case"].clone(), r["method"].clone(), r["scheme"].clone()))
         .collect();
     keys.sort();
@@ -201,7 +203,7 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
         let points = wp
             .iter()
             .filter(|r| {
-                r["cells"] == "40"
+                r["cells"] == cells
                     && &r["case"] == case
                     && &r["method"] == method
                     && &r["scheme"] == scheme
@@ -218,10 +220,14 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
                 }
             ),
             points,
-            style: Style::Line,
+            // the default scheme solid, the two θ-schemes dashed
+            style: if scheme == "tr-bdf2" {
+                Style::Line
+            } else {
+                Style::Dashed
+            },
         });
     }
-    let default = flight::Settings::default();
     let default_points: Vec<(f64, f64)> = wp
         .iter()
         .filter(|r| {
@@ -242,8 +248,9 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
     });
     write_chart(
         &Chart {
-            title: "flight: time error (40 cells, against 0.001 K) versus CPU time, per scheme"
-                .into(),
+            title: format!(
+                "flight: time error ({cells} cells, against 0.001 K) versus CPU time, per scheme"
+            ),
             x_label: "CPU time (ms)".into(),
             y_label: "max |T − T(0.001 K)| (K)".into(),
             log_x: true,
