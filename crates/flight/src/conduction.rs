@@ -574,18 +574,24 @@ mod tests {
     use crate::history::GasHistory;
     use crate::surface::{Convection, SurfaceModel};
 
-    #[test]
-    fn refactoring_the_surface_row_only_gives_the_full_factorization_bit_for_bit() {
+    /// A 40 µm zirconia sphere on 40 cells in gas at `t_gas_K` with a given h (W/m²K),
+    /// radiating with the material's emissivity.
+    fn sphere_in_gas(t_gas_K: f64, h: f64) -> (Material, SurfaceCondition, SphereGrid) {
         let m = Material::zirconia();
         let surface = SurfaceCondition::Flux(SurfaceModel {
-            history: GasHistory::constant(9000.0, Some(3e5), 1e-3),
+            history: GasHistory::constant(t_gas_K, Some(h), 1e-3),
             convection: Convection::Coefficient,
             emissivity: m.emissivity,
             ambient_K: 300.0,
             boiling_K: m.boiling_K,
             diameter_m: 40e-6,
         });
-        let grid = SphereGrid::new(20e-6, 40, 3.0);
+        (m, surface, SphereGrid::new(20e-6, 40, 3.0))
+    }
+
+    #[test]
+    fn refactoring_the_surface_row_only_gives_the_full_factorization_bit_for_bit() {
+        let (m, surface, grid) = sphere_in_gas(9000.0, 3e5);
         let n = grid.nodes();
         let capacity: Vec<f64> = grid.volume.iter().map(|v| m.density_kg_m3 * v).collect();
         let x0: Vec<f64> = (0..n)
@@ -638,16 +644,7 @@ mod tests {
     /// the wrong pivots (tried) the fresh residual is 1.4e-9 K at node 8.
     #[test]
     fn a_stage_is_solved_by_one_evaluation_and_one_solve_when_no_node_changes_branch() {
-        let m = Material::zirconia();
-        let surface = SurfaceCondition::Flux(SurfaceModel {
-            history: GasHistory::constant(6000.0, Some(2e4), 1e-3),
-            convection: Convection::Coefficient,
-            emissivity: m.emissivity,
-            ambient_K: 300.0,
-            boiling_K: m.boiling_K,
-            diameter_m: 40e-6,
-        });
-        let grid = SphereGrid::new(20e-6, 40, 3.0);
+        let (m, surface, grid) = sphere_in_gas(6000.0, 2e4);
         let n = grid.nodes();
         for method in [Method::Enthalpy, Method::ApparentCapacity] {
             let mut op = SphereConduction::new(&m, grid.clone(), &surface, method, 1e-9, 60);

@@ -6,9 +6,11 @@
 //! Goal: TR-BDF2 at its defaults rejects fewer steps than backward Euler at its former default
 //! (2 K per step), on every path; a pure material (T_S = T_L, a melting plateau) still runs and
 //! closes its energy balance.
-//! Tolerances: measured rejections, TR-BDF2 / BE (both under today's controller): axis 24 / 119,
-//! 3.5 mm 4 / 56, 7 mm 4 / 17 (the former code's BE: 159 / 115 / 29); the assert asks for 3×
-//! fewer, which a controller cycling at every kink (≥ 82 on the axis, two per node) would fail. Balance < 1e-8 as in `energy_balance_and_lumped_limit`.
+//! Tolerances: measured rejections, TR-BDF2 / BE (both under today's controller, on the default
+//! 20 cells): axis 5 / 75, 3.5 mm 1 / 32, 7 mm 0 / 12 (on 40 cells with TR-BDF2 at 10 K:
+//! 24 / 119, 4 / 56, 4 / 17; the former code's BE: 159 / 115 / 29); the assert asks for 3×
+//! fewer, which a controller cycling at every kink (≥ 42 on the axis, two per node) would fail.
+//! Balance < 1e-8 as in `energy_balance_and_lumped_limit`.
 
 use flight::plasma::PlasmaTable;
 use flight::run::{run_case, Case, FlightModel, Gas};

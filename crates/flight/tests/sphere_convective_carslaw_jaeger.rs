@@ -4,7 +4,7 @@
 //! the series and eigenvalue equation are in `flight::analytical`.
 //! Goal: the spherical finite volumes converge to the series at second order in space, the
 //! θ-scheme at first (θ = 1) and second (θ = ½) order in time, TR-BDF2 at second order; at the
-//! defaults (TR-BDF2, 10 K step tolerance, 40 cells graded 3×) every node is within 0.5 % of
+//! defaults (TR-BDF2, 40 K step tolerance, 20 cells graded 3×) every node is within 0.5 % of
 //! ΔT of the series; the step tolerance controls the global error as a local-error control of a
 //! second-order scheme does, 10^(2/3) ≈ 4.6× per decade.
 //! Geometry: sphere R = 20 µm, zirconia conductivity and capacity (Table I), no phase change
@@ -14,9 +14,10 @@
 //! Tolerances: the observed spatial order must be ≥ 1.8 (the scheme is second order on a
 //! uniform grid); the finest grid (80 intervals) must match the series to 1e-3 of the
 //! temperature difference at every node (its truncation error is ~1e-4 there, measured). At
-//! the defaults the largest error over the nine cases is 1.33 K of 1000 K (Bi 10, Fo 0.05;
-//! backward Euler at its former 2 K default: 16 K at Bi 10, Fo 0.2); the bound is the 0.5 % the
-//! defaults are meant to keep. The tolerance test's band [3.8, 6] per decade holds the measured
+//! the defaults the largest error over the nine cases is 3.20 K of 1000 K (Bi 10, Fo 0.05; the
+//! same at 80 K: the 20-cell grid's and the 20 µs step limit's, not the tolerance's; 1.33 K on
+//! 40 cells at 10 K; backward Euler at its former 2 K default: 16 K at Bi 10, Fo 0.2); the
+//! bound is the 0.5 % the defaults are meant to keep. The tolerance test's band [3.8, 6] per decade holds the measured
 //! 4.3-4.6 and excludes a first-order scheme's 10^(1/2) ≈ 3.2 and an error that does not move.
 
 mod common;
@@ -128,7 +129,6 @@ fn the_defaults_are_within_half_a_percent_of_the_temperature_difference() {
     for biot in [0.5, 2.0, 10.0] {
         for fourier in [0.05, 0.2, 0.5] {
             let e = error_against_the_series(biot, fourier, flight::Settings::default());
-            eprintln!("CJDEF Bi={biot} Fo={fourier}: {e:.3} K");
             assert!(e < 0.005 * (TG - T0), "Bi={biot} Fo={fourier}: {e:.2} K");
         }
     }

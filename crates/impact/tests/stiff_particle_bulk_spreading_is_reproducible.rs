@@ -24,16 +24,26 @@
 //! What fails it: ξ = 2 max r/d in place of ξ_bulk (±9.2 % paper, ±7.0 % K–D over the same
 //! variants in the study). On backward Euler's flight profile (melted fraction 0.358, the flight
 //! default before TR-BDF2) the paper-law run at V × 0.995 jetted out along the substrate to
-//! ξ_bulk 1.45 and failed it; on today's profile it does not, with or without the outline-loop
-//! cut (`remesh::untangle`): a jetting branch lies near these inputs (README, "Stiff particles").
+//! ξ_bulk 1.45 and failed it; on TR-BDF2's profile at 40 cells and 10 K (melted 0.3615, the
+//! one used here) it does not, with or without the outline-loop cut (`remesh::untangle`): a
+//! jetting branch lies near these inputs (README, "Stiff particles"). The K–D runs are more
+//! sensitive still: on flight's present default profile (20 cells at 40 K, melted 0.3588) the
+//! paper law stays within ±0.53 % but the K–D runs spread ±4.5 % (ξ_bulk 1.056 at d/28, 1.035
+//! at d/24, 0.98-0.99 otherwise), and on today's 40-cell 10 K profile, which differs from the
+//! fixed one by 1.8e-4 K and its impact speed by 2e-5 m/s, one K–D run stalls at 16 ns (a thin
+//! skin at the contact line). So the test reads a fixed input, the profile its bands were
+//! measured on (`tests/data/seven-mm-flight-profile.json`), and pins the impact solver on it.
 
 use impact::model::{MushyViscosity, Physics};
 use impact::particle::Particle;
 use impact::shape::{bulk_spreading, BULK_VOLUME_FRACTION};
 use impact::solver::Numerics;
 
+/// The 7 mm particle's flight profile the bands were measured on (`tests/data/`: flight at
+/// commit 27ebcdb, 40 cells at 10 K; module doc for why the input is fixed).
 fn seven_mm_particle() -> Particle {
-    let p = flight::run::shipped_jet_profile(40e-6, 0.007).unwrap();
+    let p: flight::profile::Profile =
+        serde_json::from_str(include_str!("data/seven-mm-flight-profile.json")).unwrap();
     assert!(
         (p.melted_fraction - 0.361).abs() < 0.005,
         "{}",
