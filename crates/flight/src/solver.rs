@@ -11,15 +11,18 @@
 //! [`Solution`]: the profile, the heat budget (surface heat booked from the stages against the
 //! enthalpy gained, closing to the stage solves' residual), the counters.
 //!
-//! Defaults (TR-BDF2 at a 40 K step tolerance on 20 cells graded 3×) are chosen by the
+//! Defaults (TR-BDF2 at an 80 K step tolerance on 20 cells graded 3×) are chosen by the
 //! work-precision study (`flight study`, `data/studies/flight/flight-work-precision.csv`): the
-//! cheapest TR-BDF2 setting whose errors on the three paper paths, against 640 cells at 0.01 K,
-//! stay within 0.1 % of the temperature rise in the profile (~3 K: the melt viscosity
-//! exp(4620 K/T) then moves by < 0.2 % at 3000 K; measured 0.5 / 2.1 / 0.8 K on the axis /
-//! 3.5 mm / 7 mm) and within 0.5 pp in the melted fraction (measured ≤ 0.04 pp), and that keeps
-//! the convective sphere within 0.5 % of ΔT (3.2 K of 1000 K, `tests/`), among tolerances up to
-//! 40 K: beyond it the paper paths are held by `dt_max_s` alone (34-36 steps), so a looser
-//! tolerance buys nothing there and leaves no margin for a flight the study did not cover.
+//! cheapest TR-BDF2 setting of its table (cells 10-160, tolerances 0.1-80 K) whose errors on the
+//! three paper paths, against 640 cells at 0.01 K, stay within 0.1 % of the temperature rise in
+//! the profile (~3 K: the melt viscosity exp(4620 K/T) then moves by < 0.2 % at 3000 K; measured
+//! 1.1 / 1.7 / 0.8 K on the axis / 3.5 mm / 7 mm, of which the time error 1.2 / 0.4 / 0.4 K) and
+//! within 0.5 pp in the melted fraction (measured ≤ 0.04 pp), and that keeps the convective
+//! sphere within 0.5 % of ΔT (3.2 K of 1000 K, `tests/`). Most steps are then held by
+//! `dt_max_s` (34-35 on the paths); the tolerance still sets the melting front's steps on the
+//! axis (40 K: 45 tries, 0.6 K time error; 80 K: 37, 1.2 K). Flights outside the study at 80 K
+//! (measured against 0.01 K): the 11,000 K and 15,000 K axis cases 1.7 and 0.1 K, 80 µm on the
+//! axis 0.5 K, 20 µm at 3.5 mm 0.2 K, 60 µm at 5 mm 0.1 K, melted fractions within 0.0005.
 //! 10 cells, cheaper still, err 11 K on the 3.5 mm profile; the previous defaults, 40 cells at
 //! 10 K, err 0.4 / 0.7 / 0.2 K (0.23 pp melted at 7 mm) at 2-4× the cost. `dt_max_s` (20 µs) is the study's too: at 50 µs the 3.5 mm profile's time
 //! error grows from 1.7 to 5.7 K, at 100 µs the 7 mm melted fraction moves by 0.5 pp (40 cells,
@@ -70,7 +73,7 @@ impl Default for Settings {
             grading: 3.0,
             scheme: Scheme::TrBdf2,
             theta: 1.0,
-            step_tolerance_K: 40.0,
+            step_tolerance_K: 80.0,
             dt_initial_s: 1e-7,
             dt_max_s: 2e-5,
             dt_min_s: 1e-12,

@@ -14,8 +14,8 @@
 //!
 //! What it bounds: the local error of every step, not the error at the end. For this
 //! dissipative problem errors made early decay; at loose tolerances the error at the end is far
-//! below the tolerance (at the default 40 K: convective sphere ≤ 3.2 K, mostly the 20-cell grid's; the paper's
-//! paths ≤ 1.5 K, where the 20 µs step limit holds most steps), at
+//! below the tolerance (at the default 80 K: convective sphere ≤ 3.2 K, mostly the 20-cell grid's; the paper's
+//! paths ≤ 1.2 K, where the 20 µs step limit holds most steps), at
 //! tight ones a few times above it (0.01 K: up to 0.07 K), and it falls like tol^(2/3),
 //! 10^(2/3) ≈ 4.6× per decade, as local-error control of a second-order scheme gives (measured
 //! 4.3-4.6, asserted in `tests/sphere_convective_carslaw_jaeger.rs`). An error-per-unit-step control

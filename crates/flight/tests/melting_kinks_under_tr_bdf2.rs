@@ -7,7 +7,7 @@
 //! (2 K per step), on every path; a pure material (T_S = T_L, a melting plateau) still runs and
 //! closes its energy balance.
 //! Tolerances: measured rejections, TR-BDF2 / BE (both under today's controller, on the default
-//! 20 cells): axis 5 / 75, 3.5 mm 1 / 32, 7 mm 0 / 12 (on 40 cells with TR-BDF2 at 10 K:
+//! 20 cells): axis 2 / 75, 3.5 mm 0 / 32, 7 mm 0 / 12 (at 40 K: 5 / 1 / 0; on 40 cells with TR-BDF2 at 10 K:
 //! 24 / 119, 4 / 56, 4 / 17; the former code's BE: 159 / 115 / 29); the assert asks for 3×
 //! fewer, which a controller cycling at every kink (≥ 42 on the axis, two per node) would fail.
 //! Balance < 1e-8 as in `energy_balance_and_lumped_limit`.

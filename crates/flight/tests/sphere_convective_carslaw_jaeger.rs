@@ -4,7 +4,7 @@
 //! the series and eigenvalue equation are in `flight::analytical`.
 //! Goal: the spherical finite volumes converge to the series at second order in space, the
 //! θ-scheme at first (θ = 1) and second (θ = ½) order in time, TR-BDF2 at second order; at the
-//! defaults (TR-BDF2, 40 K step tolerance, 20 cells graded 3×) every node is within 0.5 % of
+//! defaults (TR-BDF2, 80 K step tolerance, 20 cells graded 3×) every node is within 0.5 % of
 //! ΔT of the series; the step tolerance controls the global error as a local-error control of a
 //! second-order scheme does, 10^(2/3) ≈ 4.6× per decade.
 //! Geometry: sphere R = 20 µm, zirconia conductivity and capacity (Table I), no phase change
@@ -15,7 +15,7 @@
 //! uniform grid); the finest grid (80 intervals) must match the series to 1e-3 of the
 //! temperature difference at every node (its truncation error is ~1e-4 there, measured). At
 //! the defaults the largest error over the nine cases is 3.20 K of 1000 K (Bi 10, Fo 0.05; the
-//! same at 80 K: the 20-cell grid's and the 20 µs step limit's, not the tolerance's; 1.33 K on
+//! same at 40 K: the 20-cell grid's and the 20 µs step limit's, not the tolerance's; 1.33 K on
 //! 40 cells at 10 K; backward Euler at its former 2 K default: 16 K at Bi 10, Fo 0.2); the
 //! bound is the 0.5 % the defaults are meant to keep. The tolerance test's band [3.8, 6] per decade holds the measured
 //! 4.3-4.6 and excludes a first-order scheme's 10^(1/2) ≈ 3.2 and an error that does not move.

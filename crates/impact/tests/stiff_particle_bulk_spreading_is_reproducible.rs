@@ -27,7 +27,7 @@
 //! ξ_bulk 1.45 and failed it; on TR-BDF2's profile at 40 cells and 10 K (melted 0.3615, the
 //! one used here) it does not, with or without the outline-loop cut (`remesh::untangle`): a
 //! jetting branch lies near these inputs (README, "Stiff particles"). The K–D runs are more
-//! sensitive still: on flight's present default profile (20 cells at 40 K, melted 0.3588) the
+//! sensitive still: on flight's present default profile (20 cells at 40 K, melted 0.3588; the same at today's 80 K) the
 //! paper law stays within ±0.53 % but the K–D runs spread ±4.5 % (ξ_bulk 1.056 at d/28, 1.035
 //! at d/24, 0.98-0.99 otherwise), and on today's 40-cell 10 K profile, which differs from the
 //! fixed one by 1.8e-4 K and its impact speed by 2e-5 m/s, one K–D run stalls at 16 ns (a thin

@@ -72,7 +72,7 @@ struct Cli {
     cells: Option<usize>,
     /// Local error each time step may make, in kelvin at any node (the step control's bound;
     /// the error at impact falls like its 2/3 power, and on the paper's paths the 20 µs step
-    /// limit holds most steps at the default: time error ≤ 1.5 K there) [default 40]. Old
+    /// limit holds most steps at the default: time error ≤ 1.2 K there) [default 80]. Old
     /// spelling: --tolerance-K.
     #[arg(long = "step-tolerance-K", alias = "tolerance-K")]
     step_tolerance_k: Option<f64>,
