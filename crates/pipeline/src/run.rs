@@ -607,6 +607,14 @@ fn write_impact_views(
 /// particles on the paths searched for them (inverse flight) under both mushy laws, the paper's
 /// two-layer structure of its 83 % and 36 % particles (impact only), and the reference
 /// impact n = 1 of Table III (uniform 3400 K, 20 µm, 180 m/s). `mesh_size_over_d` overrides the
+/// Remeshing bulge (chords) of the default study's Krieger–Dougherty scenes: the K–D skin of the
+/// stiff inverse-flight particles is squeezed out in a film one element thick and stalls the
+/// time step at ~12 ns without it (inverse 36 % at d/16 on flight's present profile); at 2 all
+/// the K–D runs of `scripts/impact_table4.py` spread (data/studies/impact-table4-bulge2.csv). It
+/// stays with these scenes: on fluid particles 2 changed n = 6 by 0.02 % and stopped n = 10
+/// (`impact::numerics::Numerics::remesh_bulge`).
+pub const KD_REMESH_BULGE: f64 = 2.0;
+
 /// impact's initial mesh size (tests use a coarse one); `frames` per scene
 /// (`DEFAULT_STUDY_FRAMES`; the tests take fewer).
 pub fn default_study(mesh_size_over_d: Option<f64>, frames: usize) -> Result<Vec<Scene>, Failure> {
@@ -654,6 +662,7 @@ pub fn default_study(mesh_size_over_d: Option<f64>, frames: usize) -> Result<Vec
                 flight: Some((case, inputs)),
                 impact: Settings {
                     mushy_viscosity: law.into(),
+                    remesh_bulge: (law != "paper").then_some(KD_REMESH_BULGE),
                     ..impact.clone()
                 },
                 reference: Some(serde_json::json!({"source": "Bertagnolli et al. 1997, Table IV", "melted_fraction": melted, "xi": xi})),
