@@ -103,7 +103,7 @@ struct Factorization {
     multiplier: Vec<f64>,
     inv_pivot: Vec<f64>,
     upper: Vec<f64>,
-    /// upper_i / pivot_i.
+    /// upper_i / pivot_i of rows 0..N−1 (the surface row has no upper entry).
     scaled_upper: Vec<f64>,
     /// The interior null direction w (module doc): `w_N = 1`, `w_i = −upper_i w_{i+1} / pivot_i`.
     surface_direction: Vec<f64>,
@@ -201,22 +201,10 @@ impl<'a> SphereConduction<'a> {
                 return f;
             }
         }
-        let gas = self.gas_side(model, time_s);
+        let gas = model.gas_side_reusing(&mut self.gas, time_s);
         let f = model.flux_from(&gas, ts);
         self.last_flux = Some((time_s, ts, f));
         f
-    }
-
-    /// The gas side at `time_s`, computed once per time.
-    fn gas_side(&mut self, model: &SurfaceModel, time_s: f64) -> GasSide {
-        match self.gas {
-            Some(g) if g.time_s == time_s => g,
-            _ => {
-                let g = model.gas_side(time_s);
-                self.gas = Some(g);
-                g
-            }
-        }
     }
 
     fn prescribed_surface(&self) -> Option<f64> {
@@ -331,7 +319,6 @@ impl<'a> SphereConduction<'a> {
                 f.inv_pivot[i] = 1.0 / (diag - w * f.upper[i - 1]);
             }
         }
-        f.scaled_upper[n - 1] = f.upper[n - 1] * f.inv_pivot[n - 1];
         if !rows_unchanged {
             for i in 0..n - 1 {
                 f.scaled_upper[i] = f.upper[i] * f.inv_pivot[i];

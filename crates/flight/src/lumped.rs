@@ -88,11 +88,7 @@ impl<'a> LumpedParticle<'a> {
     /// F = R² q_s and the surface heat at enthalpy `h`, with ∂F/∂H stored.
     fn evaluate(&mut self, time_s: f64, h: f64) -> (f64, SurfaceHeat) {
         let (t, dtdh) = self.material.temperature_of_enthalpy(h);
-        let gas = match self.gas {
-            Some(g) if g.time_s == time_s => g,
-            _ => self.surface.gas_side(time_s),
-        };
-        self.gas = Some(gas);
+        let gas = self.surface.gas_side_reusing(&mut self.gas, time_s);
         let f = self.surface.flux_from(&gas, t);
         let area = self.radius_m * self.radius_m;
         self.jacobian = area * f.derivative * dtdh;

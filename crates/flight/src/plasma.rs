@@ -191,28 +191,16 @@ impl PlasmaTable {
     /// dS/dT = k(T) holds everywhere (the Newton derivative). Below the table S is extended
     /// with the first conductivity, above with the last.
     pub fn kirchhoff(&self, t_k: f64) -> f64 {
-        let n = self.rows.len();
-        let x = (t_k - self.t0) / self.dt;
-        if x <= 0.0 {
-            return self.rows[0][4] + self.rows[0][3] * (t_k - self.t0);
-        }
-        if x >= (n - 1) as f64 {
-            return self.rows[n - 1][4] + self.rows[n - 1][3] * (t_k - self.max_temperature_K());
-        }
-        let i = x as usize; // x > 0: truncation is the floor
-        let w = x - i as f64;
-        let (ka, kb) = (self.rows[i][3], self.rows[i + 1][3]);
-        // S at node i plus the exact integral of the linear k over the partial step.
-        self.rows[i][4] + self.dt * (ka * w + 0.5 * (kb - ka) * w * w)
+        self.kirchhoff_and_conductivity(t_k).0
     }
 
-    /// dS/dT = k(T).
+    /// dS/dT = k(T) (the table's k, clamped at its ends as [`PlasmaTable::at`] does).
     pub fn conductivity(&self, t_k: f64) -> f64 {
-        self.at(t_k).conductivity_W_mK
+        self.kirchhoff_and_conductivity(t_k).1
     }
 
-    /// S(T) and k(T) from one lookup (the same numbers as [`PlasmaTable::kirchhoff`] and
-    /// [`PlasmaTable::conductivity`]).
+    /// S(T) and k(T) from one lookup: S at the row below plus the exact integral of the linear k
+    /// over the partial step.
     pub fn kirchhoff_and_conductivity(&self, t_k: f64) -> (f64, f64) {
         let n = self.rows.len();
         let x = (t_k - self.t0) / self.dt;

@@ -103,6 +103,15 @@ impl SurfaceModel {
         }
     }
 
+    /// The gas side at time `t`, taken from `last` when it holds that time (the Newton
+    /// iterations of a stage share their time) and kept there.
+    pub fn gas_side_reusing(&self, last: &mut Option<GasSide>, t: f64) -> GasSide {
+        match *last {
+            Some(g) if g.time_s == t => g,
+            _ => *last.insert(self.gas_side(t)),
+        }
+    }
+
     /// All terms with the gas side `gas`, surface temperature `ts`.
     pub fn flux_from(&self, gas: &GasSide, ts: f64) -> SurfaceFlux {
         let (convection, dconv) = self.convective_flux(gas, ts);
