@@ -37,3 +37,24 @@ fn reference_case_thermal_to_complete_solidification() -> f64 {
         .and_then(|s| s.t_solid_end_s)
         .unwrap()
 }
+
+/// The factorisation study: the isothermal reference with each Cholesky variant
+/// (`Numerics::factorization`); the default is the faster at equal ξ.
+#[divan::bench(sample_count = 3, sample_size = 1, args = [
+    impact::numerics::Factorization::Simplicial,
+    impact::numerics::Factorization::Supernodal,
+])]
+fn reference_case_by_factorization(kind: impact::numerics::Factorization) -> f64 {
+    let num = Numerics {
+        factorization: kind,
+        ..Numerics::default()
+    };
+    let phys = Physics {
+        wall: impact::physics::model::Wall::NoSlip,
+        ..Physics::default()
+    };
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&phys, &num, true, 0)
+        .unwrap()
+        .xi
+}

@@ -83,11 +83,11 @@ fn row(case: &Case, num: &Numerics) -> String {
     let isothermal = (!case.thermal).then_some(3400.0);
     match run(d, dia, &phys, num, isothermal, 0) {
         Ok(o) if o.stopped_by_sheet => {
-            let sh = o.sheet.unwrap();
+            let sh = o.stats.sheet.unwrap();
             format!(
                 ",,,,,,,{},{},{:.2},sheet at t = {:.3e} s (root xi {:.3}; tip {:.3}),,,,,",
-                o.steps,
-                o.remeshes,
+                o.stats.steps,
+                o.stats.remeshes,
                 t0.elapsed().as_secs_f64(),
                 sh.t_s,
                 sh.xi_root,
@@ -99,12 +99,12 @@ fn row(case: &Case, num: &Numerics) -> String {
             o.xi,
             o.xi_contact,
             o.t_spread_s,
-            o.volume_rel_error,
-            o.budget.closure_rel_error(),
-            o.budget.remesh_J / o.budget.initial_kinetic_J,
-            o.splash.map_or(0.0, |s| s.volume_fraction),
-            o.steps,
-            o.remeshes,
+            o.stats.volume_rel_error,
+            o.stats.energy_budget.closure_rel_error(),
+            o.stats.energy_budget.remesh_J / o.stats.energy_budget.initial_kinetic_J,
+            o.stats.splash.map_or(0.0, |s| s.volume_fraction),
+            o.stats.steps,
+            o.stats.remeshes,
             t0.elapsed().as_secs_f64(),
             o.solidification
                 .as_ref()
@@ -113,8 +113,8 @@ fn row(case: &Case, num: &Numerics) -> String {
             o.solidification
                 .as_ref()
                 .map_or(String::new(), |s| s.heat_only_steps.to_string()),
-            o.max_solve_error_estimate,
-            o.max_contact_violation,
+            o.stats.max_solve_error_estimate,
+            o.stats.max_contact_violation,
             o.xi_bulk,
         ),
         Err(f) => format!(

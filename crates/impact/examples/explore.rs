@@ -51,9 +51,9 @@ fn main() {
         Ok(o) => {
             eprintln!(
                 "xi {:.4} xi_c {:.4} t {:.3e} steps {} rejected {} remeshes {} vol {:.2e} maxremesh {:.2e} restored {:.2e} closure {:.3e} wall {:.1}s elements {}",
-                o.xi, o.xi_contact, o.t_spread_s, o.steps, o.rejected_steps, o.remeshes, o.volume_rel_error, o.max_remesh_volume_change, o.volume_restored_rel, o.budget.closure_rel_error(), t0.elapsed().as_secs_f64(), o.droplet.mesh.tri.len()
+                o.xi, o.xi_contact, o.t_spread_s, o.stats.steps, o.stats.rejected_steps, o.stats.remeshes, o.stats.volume_rel_error, o.stats.max_remesh_volume_change, o.stats.volume_restored_rel, o.stats.energy_budget.closure_rel_error(), t0.elapsed().as_secs_f64(), o.droplet.mesh.tri.len()
             );
-            eprintln!("{:?}", o.budget);
+            eprintln!("{:?}", o.stats.energy_budget);
             dump(&o.droplet);
             for h in o
                 .xi_history

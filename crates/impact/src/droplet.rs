@@ -103,8 +103,6 @@ pub struct Droplet {
     /// Contact force of each node (N, +z on the droplet), from the last step.
     pub contact_force: Vec<f64>,
     pub t: f64,
-    /// Mesh generation counter (sparsity pattern identity).
-    pub topology: usize,
     /// Element mass matrices of the mesh's reference configuration (its generation): mass is
     /// conserved node by node in the Lagrangian motion, so M does not follow the deformed
     /// volume (which the P0 penalty keeps only in the element mean).
@@ -191,7 +189,6 @@ pub fn initial_droplet(
         contact_force: vec![0.0; n],
         mesh,
         t: 0.0,
-        topology: 0,
         mass,
         density_q,
         ref_dv,

@@ -77,6 +77,11 @@ pub struct Numerics {
     pub heat_dT_K: f64,
     /// Give up solidifying after this physical time (s).
     pub t_solid_max_s: f64,
+    /// The Cholesky variant of the flow and heat solves. Supernodal by the bench
+    /// `cargo bench -p impact --bench reference_impact` (the factorisation study: the n = 1
+    /// isothermal run's factorisations 1.6× faster than faer's own choice, simplicial at this
+    /// size, ξ moved in the 8th digit).
+    pub factorization: Factorization,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -114,9 +119,23 @@ impl Default for Numerics {
             heat_dt_max_s: 1e-6,
             heat_dT_K: 10.0,
             t_solid_max_s: 1e-3,
+            factorization: Factorization::Supernodal,
             trace: false,
         }
     }
+}
+
+/// Which Cholesky variant factorises the sparse systems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Factorization {
+    /// The sparse library's flop-ratio rule (simplicial for the impact's systems).
+    Auto,
+    /// Column by column (simplicial).
+    Simplicial,
+    /// Dense blocks of columns with a shared pattern (supernodal).
+    #[default]
+    Supernodal,
 }
 
 /// What the run does when a lamella sheet forms.

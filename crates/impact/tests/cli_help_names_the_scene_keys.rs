@@ -64,6 +64,7 @@ fn flights_names_are_aliases_with_the_same_result() {
         let mut v: serde_json::Value = serde_json::from_str(s.trim()).unwrap();
         v.as_object_mut().unwrap().remove("provenance");
         v.as_object_mut().unwrap().remove("wall_s");
+        v.as_object_mut().unwrap().remove("phase_wall_s");
         v
     };
     assert_eq!(strip(&a), strip(&b));

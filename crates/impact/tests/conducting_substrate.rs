@@ -19,7 +19,7 @@ use impact::numerics::Numerics;
 use impact::physics::model::Physics;
 use impact::physics::substrate::SubstrateMaterial;
 
-fn freeze(substrate: Option<SubstrateMaterial>) -> impact::run::solver::Outcome {
+fn freeze(substrate: Option<SubstrateMaterial>) -> impact::run::outcome::Outcome {
     let phys = Physics {
         substrate,
         ..Physics::default()
@@ -45,12 +45,12 @@ fn substrate_heat_is_booked_and_freezing_orders_by_effusivity() {
         .map(|m| s.spawn(move || freeze(m)))
         .map(|h| h.join().unwrap())
     });
-    let t_es = |o: &impact::run::solver::Outcome| {
+    let t_es = |o: &impact::run::outcome::Outcome| {
         o.solidification.as_ref().unwrap().t_solid_end_s.unwrap()
     };
     for o in [&steel, &zirconia] {
         let s = o.droplet.substrate.as_ref().unwrap();
-        let sent = o.heat.unwrap().to_substrate_J;
+        let sent = o.stats.heat_budget.unwrap().to_substrate_J;
         assert!(
             (s.received_J / sent - 1.0).abs() < 1e-9,
             "{} against {sent}",
@@ -62,7 +62,7 @@ fn substrate_heat_is_booked_and_freezing_orders_by_effusivity() {
             "{held} against {}",
             s.received_J
         );
-        assert!(o.heat.unwrap().closure_rel_error() < 1e-6);
+        assert!(o.stats.heat_budget.unwrap().closure_rel_error() < 1e-6);
         assert!(
             (o.xi / sink.xi - 1.0).abs() < 5e-3,
             "ξ {} against {}",

@@ -5,7 +5,7 @@
 //! parallelism (rayon's pool, used by the sparse factorisations, set by RAYON_NUM_THREADS).
 //! Case: thermal n = 1 of Table III on a coarse mesh (d/12), to complete solidification, with
 //! frames. Compared: the whole JSON line, floats bit for bit (serde_json prints the shortest
-//! representation that reads back to the same bits), except `wall_s`, the run's own timing.
+//! representation that reads back to the same bits), except the run's own timing (`wall_s`, `phase_wall_s`).
 
 use std::process::Command;
 
@@ -30,6 +30,7 @@ fn run(threads: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["wall_s"].as_f64().is_some());
     v.as_object_mut().unwrap().remove("wall_s");
+    v.as_object_mut().unwrap().remove("phase_wall_s");
     v
 }
 

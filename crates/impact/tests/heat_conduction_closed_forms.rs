@@ -51,7 +51,6 @@ fn run(mesh: &Mesh, faces: &[Face], t0: f64, tau: f64, steps: usize) -> Vec<f64>
             &[],
             &HeatNumerics::default(),
             &mut solver,
-            0,
         )
         .unwrap()
         .0;
@@ -283,7 +282,6 @@ fn freezing_splat_conserves_energy_through_its_faces() {
             &[],
             &HeatNumerics::default(),
             &mut solver,
-            0,
         )
         .unwrap();
         let lost = heat.convected_J + heat.radiated_J;
@@ -346,7 +344,6 @@ fn pure_material_freezes_on_a_cold_face_at_the_neumann_rate() {
                 &[],
                 &HeatNumerics::default(),
                 &mut solver,
-                0,
             )
             .unwrap()
             .0;

@@ -33,7 +33,8 @@
 use impact::droplet::{initial_droplet, Droplet, ThermalState};
 use impact::numerics::Numerics;
 use impact::physics::model::Physics;
-use impact::run::solver::{run, Failure};
+use impact::run::outcome::Failure;
+use impact::run::solver::run;
 
 fn base() -> (Physics, Numerics) {
     let num = Numerics {
@@ -66,7 +67,7 @@ fn assert_valid(last: &Droplet) {
     assert!(last.v.iter().flatten().all(|v| v.is_finite()));
 }
 
-fn expect_failure(result: Result<impact::run::solver::Outcome, Failure>, cause: &str) -> Failure {
+fn expect_failure(result: Result<impact::run::outcome::Outcome, Failure>, cause: &str) -> Failure {
     let f = match result {
         Ok(o) => panic!("expected a failure, got ξ = {}", o.xi),
         Err(f) => f,
@@ -156,7 +157,7 @@ fn too_weak_a_penalty_stops_at_the_volume_drift() {
     ) {
         Ok(o) => panic!(
             "expected a failure, got ξ = {} (volume restored {:.3e})",
-            o.xi, o.volume_restored_rel
+            o.xi, o.stats.volume_restored_rel
         ),
         Err(f) => f,
     };
@@ -180,13 +181,16 @@ fn too_weak_a_penalty_stops_at_the_volume_drift() {
     )
     .unwrap_or_else(|f| panic!("{}", f.message));
     assert!(
-        ok.max_remesh_volume_change < 1e-3,
+        ok.stats.max_remesh_volume_change < 1e-3,
         "{}",
-        ok.max_remesh_volume_change
+        ok.stats.max_remesh_volume_change
     );
 }
 
-fn run_isothermal(num: &Numerics, phys: &Physics) -> Result<impact::run::solver::Outcome, Failure> {
+fn run_isothermal(
+    num: &Numerics,
+    phys: &Physics,
+) -> Result<impact::run::outcome::Outcome, Failure> {
     run(
         sphere(num, &|_, _| 3400.0),
         20e-6,
@@ -197,7 +201,7 @@ fn run_isothermal(num: &Numerics, phys: &Physics) -> Result<impact::run::solver:
     )
 }
 
-fn failure(result: Result<impact::run::solver::Outcome, Failure>) -> Failure {
+fn failure(result: Result<impact::run::outcome::Outcome, Failure>) -> Failure {
     match result {
         Ok(o) => panic!("expected a failure, got ξ = {}", o.xi),
         Err(f) => {
@@ -282,23 +286,36 @@ fn too_eager_or_too_lax_remeshing_is_reported_as_a_warning() {
     };
     let lax = run_with(2.0);
     assert!(
-        lax.warnings.iter().any(|w| w.contains("flatter than")) && lax.min_angle_deg < 5.0,
+        lax.stats
+            .warnings
+            .iter()
+            .any(|w| w.contains("flatter than"))
+            && lax.stats.min_angle_deg < 5.0,
         "{:?} (min angle {:.2}°)",
-        lax.warnings,
-        lax.min_angle_deg
+        lax.stats.warnings,
+        lax.stats.min_angle_deg
     );
     let eager = run_with(35.0);
     assert!(
         eager
+            .stats
             .warnings
             .iter()
             .any(|w| w.contains("remeshing threshold")),
         "{:?} ({} remeshes in {} steps)",
-        eager.warnings,
-        eager.remeshes,
-        eager.steps
+        eager.stats.warnings,
+        eager.stats.remeshes,
+        eager.stats.steps
     );
     let default = run_with(15.0);
-    assert!(default.warnings.is_empty(), "{:?}", default.warnings);
-    assert!(default.min_angle_deg > 5.0, "{}", default.min_angle_deg);
+    assert!(
+        default.stats.warnings.is_empty(),
+        "{:?}",
+        default.stats.warnings
+    );
+    assert!(
+        default.stats.min_angle_deg > 5.0,
+        "{}",
+        default.stats.min_angle_deg
+    );
 }

@@ -36,13 +36,13 @@ proptest! {
         let o = Particle::uniform(d, v, 3400.0)
             .solve(&phys, &num, true, 6)
             .map_err(TestCaseError::fail)?;
-        prop_assert!(o.volume_rel_error.abs() < 5e-3, "volume {}", o.volume_rel_error);
-        let ke0 = o.budget.initial_kinetic_J;
+        prop_assert!(o.stats.volume_rel_error.abs() < 5e-3, "volume {}", o.stats.volume_rel_error);
+        let ke0 = o.stats.energy_budget.initial_kinetic_J;
         for w in o.kinetic_history.windows(2) {
             prop_assert!(w[1][1] <= w[0][1] + 0.02 * ke0,
                 "kinetic energy rose from {:.3e} to {:.3e} J at t = {:.3e} s (KE0 {ke0:.3e})", w[0][1], w[1][1], w[1][0]);
         }
-        prop_assert!(o.budget.kinetic_J.is_finite() && o.budget.kinetic_J <= 1e-4 * ke0 * 1.000001);
+        prop_assert!(o.stats.energy_budget.kinetic_J.is_finite() && o.stats.energy_budget.kinetic_J <= 1e-4 * ke0 * 1.000001);
         for f in &o.frames {
             for t in &f.mesh.tri {
                 let (p, q, r) = (f.mesh.x[t[0]], f.mesh.x[t[1]], f.mesh.x[t[2]]);

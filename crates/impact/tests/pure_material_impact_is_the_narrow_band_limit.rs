@@ -32,7 +32,7 @@
 use impact::io::particle::Particle;
 use impact::io::scene::Settings;
 use impact::numerics::Numerics;
-use impact::run::solver::Outcome;
+use impact::run::outcome::Outcome;
 
 const T0_K: f64 = 2427.0;
 
@@ -66,7 +66,7 @@ fn pure_alumina_closes_its_heat_budget_and_freezes_as_with_a_1_k_band() {
     });
     let mut t_es = vec![];
     for (name, o) in [("pure", &a), ("1 K band", &b)] {
-        let heat = o.heat.expect("a thermal run");
+        let heat = o.stats.heat_budget.expect("a thermal run");
         let s = o.solidification.as_ref().expect("a thermal run");
         eprintln!(
             "{name}: xi {:.4}, t_s {:.3e} s, t_es {:?} s, closure {:.2e}, remesh term {:.2e} of the heat out, {} remeshes, {} heat-only steps",
@@ -75,7 +75,7 @@ fn pure_alumina_closes_its_heat_budget_and_freezes_as_with_a_1_k_band() {
             s.t_solid_end_s,
             heat.closure_rel_error(),
             heat.remesh_J / (heat.to_substrate_J + heat.radiated_J),
-            o.remeshes,
+            o.stats.remeshes,
             s.heat_only_steps
         );
         assert!(
@@ -83,13 +83,21 @@ fn pure_alumina_closes_its_heat_budget_and_freezes_as_with_a_1_k_band() {
             "{name}: heat budget closure {:e}",
             heat.closure_rel_error()
         );
-        assert!(o.remeshes > 10, "{name}: {} remeshes", o.remeshes);
+        assert!(
+            o.stats.remeshes > 10,
+            "{name}: {} remeshes",
+            o.stats.remeshes
+        );
         assert!(
             s.heat_only_steps > 50,
             "{name}: {} heat-only steps",
             s.heat_only_steps
         );
-        assert!(o.warnings.is_empty(), "{name}: warnings {:?}", o.warnings);
+        assert!(
+            o.stats.warnings.is_empty(),
+            "{name}: warnings {:?}",
+            o.stats.warnings
+        );
         t_es.push(
             s.t_solid_end_s
                 .unwrap_or_else(|| panic!("{name}: not solidified ({:?})", s.unfinished)),

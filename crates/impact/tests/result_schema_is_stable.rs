@@ -70,7 +70,7 @@ fn lines() -> Vec<(&'static str, ImpactLine)> {
         r.status = Status::LamellaSheet;
         r.xi = None;
         if let Details::FiniteElement(f) = &mut r.details {
-            f.sheet = Some(Sheet {
+            f.stats.sheet = Some(Sheet {
                 t_s: 1e-7,
                 xi_root: 2.5,
                 xi_tip: 2.7,
@@ -78,7 +78,7 @@ fn lines() -> Vec<(&'static str, ImpactLine)> {
                 tip_speed_m_s: 400.0,
                 taylor_culick_m_s: 40.0,
             });
-            f.splash = Some(Splash::default());
+            f.stats.splash = Some(Splash::default());
         }
     }
     let failed = run(

@@ -146,7 +146,7 @@ fn solve(h: f64, kappa_over_mu: f64, gamma_over_mu: f64) -> (f64, f64) {
             }
         }
     }
-    let v = map.expand(&CholeskySolver::default().solve(&asm, 0).unwrap());
+    let v = map.expand(&CholeskySolver::default().solve(&asm).unwrap());
     let (mut ev, mut ep) = (0.0, 0.0);
     for t in &mesh.tri {
         let qp = impact::fe::fem::quadrature(&element_nodes(x, t)).unwrap();

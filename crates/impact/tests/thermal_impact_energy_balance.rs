@@ -32,7 +32,7 @@ fn reference_impact_freezes_with_a_closed_heat_budget_and_its_latent_heat_releas
         .solve(&phys, &num, false, 0)
         .unwrap_or_else(|m| panic!("{m}"));
     let v0 = o.volume_initial_m3;
-    let heat = o.heat.unwrap();
+    let heat = o.stats.heat_budget.unwrap();
     let s = o.solidification.unwrap();
     let out = heat.to_substrate_J + heat.radiated_J;
     eprintln!(

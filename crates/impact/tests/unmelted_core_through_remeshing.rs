@@ -45,7 +45,7 @@ fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
         .sum();
     let initial = solid / m.iter().sum::<f64>();
     assert!((initial - 0.5).abs() < 0.05, "{initial}");
-    assert!(fem.remeshes > 10, "{}", fem.remeshes);
+    assert!(fem.stats.remeshes > 10, "{}", fem.stats.remeshes);
     assert!(
         (marked - initial).abs() < 0.02,
         "marked {marked} against {initial} at impact"

@@ -41,27 +41,31 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         "xi {:.4} t_s {:.3e} volume {:.2e} restored {:.2e} closure {:.2e} remeshes {} budget {:?}",
         o.xi,
         o.t_spread_s,
-        o.volume_rel_error,
-        o.volume_restored_rel,
-        o.budget.closure_rel_error(),
-        o.remeshes,
-        o.budget
+        o.stats.volume_rel_error,
+        o.stats.volume_restored_rel,
+        o.stats.energy_budget.closure_rel_error(),
+        o.stats.remeshes,
+        o.stats.energy_budget
     );
     assert!(
-        o.volume_rel_error.abs() < 5e-3,
+        o.stats.volume_rel_error.abs() < 5e-3,
         "volume error {}",
-        o.volume_rel_error
+        o.stats.volume_rel_error
     );
     assert!(
-        o.volume_restored_rel < 2e-2,
+        o.stats.volume_restored_rel < 2e-2,
         "volume restored {}",
-        o.volume_restored_rel
+        o.stats.volume_restored_rel
     );
-    assert!(o.budget.closure_rel_error() < 0.02, "{:?}", o.budget);
     assert!(
-        o.budget.remesh_J.abs() < 0.02 * o.budget.initial_kinetic_J,
+        o.stats.energy_budget.closure_rel_error() < 0.02,
         "{:?}",
-        o.budget
+        o.stats.energy_budget
+    );
+    assert!(
+        o.stats.energy_budget.remesh_J.abs() < 0.02 * o.stats.energy_budget.initial_kinetic_J,
+        "{:?}",
+        o.stats.energy_budget
     );
     // conditions the solver imposes by penalty, not exactly, over the recorded frames
     let (mut lowest, mut slip) = (0.0f64, 0.0f64);
@@ -75,17 +79,17 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
     }
     eprintln!(
         "per-remesh drift {:.2e}, lowest z {lowest:.2e} m, contact-node slip {:.2e} V over {} frames",
-        o.max_remesh_volume_change,
+        o.stats.max_remesh_volume_change,
         slip / 180.0,
         o.frames.len()
     );
     assert!(
-        o.max_remesh_volume_change < 1e-3,
+        o.stats.max_remesh_volume_change < 1e-3,
         "per-remesh drift {}",
-        o.max_remesh_volume_change
+        o.stats.max_remesh_volume_change
     );
     assert!(lowest >= 0.0, "a node below the substrate: z = {lowest:e}");
     assert!(slip < 5e-5 * 180.0, "contact nodes slip at {slip} m/s");
-    assert!(o.sheet.is_none(), "{:?}", o.sheet);
+    assert!(o.stats.sheet.is_none(), "{:?}", o.stats.sheet);
     assert!(o.xi > 1.26 && o.xi < 4.44, "xi {}", o.xi);
 }

@@ -408,7 +408,7 @@ fn sweep_over_a_grid_is_shardable_resumable_and_goes_past_a_failure() {
 }
 
 /// Determinism: the same sweep on one and on two worker threads writes the same results, the
-/// summaries equal (floats bit for bit) once the run's own timing (`wall_s`) and command line
+/// summaries equal (floats bit for bit) once the run's own timing (`wall_s`, `phase_wall_s`) and command line
 /// (`provenance`) are set aside, and the VTK files byte for byte.
 #[test]
 fn sweep_results_are_identical_on_one_and_two_threads() {
@@ -423,6 +423,7 @@ fn sweep_results_are_identical_on_one_and_two_threads() {
         match v {
             serde_json::Value::Object(o) => {
                 o.remove("wall_s");
+                o.remove("phase_wall_s");
                 o.remove("provenance");
                 o.values_mut().for_each(strip);
             }

@@ -8,7 +8,7 @@
 //! cheapest thermal impact: ~20 s of CPU at d/8), impact at d/8 to complete solidification; two
 //! frames for the pipeline's files (40, its default, cost 35 s more in charts and VTK).
 //! Asserted: every key of both lines equal as parsed JSON (f64 equality: bit for bit), except
-//! those that cannot be: `wall_s`, `provenance` (the command line and the input's name), and the
+//! those that cannot be: `wall_s`, `phase_wall_s`, `provenance` (the command line and the input's name), and the
 //! impact line's `frames` (the pipeline writes them into VTK files instead). The pipe also
 //! succeeds (status `spread`, exit 0) and its impact line is thermal (a heat budget).
 //! Needs the flight and impact binaries beside the pipeline's (`cargo test --workspace`, as the
@@ -40,7 +40,13 @@ fn sibling_binary(name: &str) -> PathBuf {
 /// The line without the keys that name the run rather than its result.
 fn comparable(mut v: serde_json::Value) -> serde_json::Value {
     let o = v.as_object_mut().unwrap();
-    for k in ["wall_s", "provenance", "frames", "frames_spacing"] {
+    for k in [
+        "wall_s",
+        "phase_wall_s",
+        "provenance",
+        "frames",
+        "frames_spacing",
+    ] {
         o.remove(k);
     }
     v

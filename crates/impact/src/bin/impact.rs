@@ -223,11 +223,11 @@ fn fail(msg: &str, code: i32) -> ! {
 fn particles(cli: &Settings) -> Vec<(String, Particle)> {
     if let Some(p) = cli.particle() {
         let name = match &p.source {
-            impact::io::particle::Source::Uniform {
+            impact::io::output::Source::Uniform {
                 uniform_temperature_K,
             } => format!("uniform particle at {uniform_temperature_K} K"),
-            impact::io::particle::Source::TwoLayer { .. } => "two-layer particle".to_string(),
-            impact::io::particle::Source::Profile { profile, .. } => profile.clone(),
+            impact::io::output::Source::TwoLayer { .. } => "two-layer particle".to_string(),
+            impact::io::output::Source::Profile { profile, .. } => profile.clone(),
         };
         return vec![(name, p)];
     }
@@ -265,7 +265,7 @@ fn particles(cli: &Settings) -> Vec<(String, Particle)> {
 }
 
 /// A progress bar on stderr when it is a terminal and not `--quiet` (indicatif draws nothing
-/// to a hidden target): the phase, its estimated fraction done (`solver::Progress`), t, ξ and
+/// to a hidden target): the phase, its estimated fraction done (`outcome::Progress`), t, ξ and
 /// the steps, at most ten redraws a second.
 fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
     use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

@@ -1,10 +1,18 @@
 //! Global dofs, sparse assembly and the sparse Cholesky solve (faer), with the symbolic
-//! factorisation kept while the mesh topology (hence the sparsity pattern) is unchanged.
+//! factorisation kept while the sparsity pattern is unchanged.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat, Triplet};
-use faer::{Mat, Side};
+use crate::numerics::Factorization;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{
+    Argsort, Pair, SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef,
+    Triplet,
+};
+use faer::{Conj, MatMut, Par, Side};
 
 /// Global numbering of the velocity dofs; constrained dofs carry a prescribed value instead.
 #[derive(Debug, Clone)]
@@ -111,19 +119,33 @@ impl<'a> Assembler<'a> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveError(pub String);
 
-/// Sparse Cholesky (lower triangle) with the symbolic factorisation reused.
+/// The sparse library's selection threshold of a Cholesky variant.
+fn threshold(kind: Factorization) -> SupernodalThreshold {
+    match kind {
+        Factorization::Auto => SupernodalThreshold::AUTO,
+        Factorization::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
+        Factorization::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
+    }
+}
+
+/// Sparse Cholesky (lower triangle) with the analysis kept.
 ///
 /// Two levels of reuse: the assembly pattern (the sequence of triplet positions, mapped once
 /// to the compressed columns by faer's argsort, so a step with the same sequence only sums
-/// values) and the symbolic Cholesky factorisation (kept while the compressed pattern of the
-/// mesh topology is unchanged).
+/// values) and the symbolic factorisation with its buffers (kept while the compressed pattern
+/// is the one it was computed for, whatever produced it).
 #[derive(Default)]
 pub struct CholeskySolver {
-    symbolic: Option<(usize, SymbolicLlt<usize>)>,
     pattern: Option<Pattern>,
+    factor: Option<Factor>,
+    /// The Cholesky variant of the next symbolic factorisation.
+    pub kind: Factorization,
     /// Numeric factorisations done, and symbolic ones.
     pub numeric_count: usize,
     pub symbolic_count: usize,
+    /// Wall time (s) of the factorisations (symbolic and numeric) and of the solves.
+    pub factorization_s: f64,
+    pub solve_s: f64,
     /// Refine each solution once and record the forward-error estimate.
     pub refine: bool,
     /// Largest ‖δ‖∞/‖x‖∞ of the refinements since it was last reset (0 without refinement).
@@ -149,21 +171,97 @@ struct Pattern {
     argsort: Argsort<usize>,
 }
 
+/// The symbolic factorisation of one compressed pattern, the numeric factor's values and the
+/// scratch space of a factorisation and a solve, allocated once for the pattern.
+struct Factor {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    scratch: MemBuffer,
+}
+
+impl Factor {
+    fn new(
+        a: SymbolicSparseColMatRef<'_, usize>,
+        kind: Factorization,
+    ) -> Result<Factor, SolveError> {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: threshold(kind),
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(a, Side::Lower, SymmetricOrdering::Amd, params)
+            .map_err(|e| SolveError(format!("symbolic factorisation: {e:?}")))?;
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        Ok(Factor {
+            col_ptr: a.col_ptr().to_vec(),
+            row_idx: a.row_idx().to_vec(),
+            values: vec![0.0; symbolic.len_val()],
+            symbolic,
+            scratch: MemBuffer::try_new(req)
+                .map_err(|_| SolveError("out of memory for the factorisation".into()))?,
+        })
+    }
+
+    /// Whether this factor was analysed for the compressed pattern `a`.
+    fn fits(&self, a: SymbolicSparseColMatRef<'_, usize>) -> bool {
+        self.col_ptr == a.col_ptr() && self.row_idx == a.row_idx()
+    }
+
+    /// Factorises `a` (of the analysed pattern) into the kept values.
+    fn factorize(&mut self, a: SparseColMatRef<'_, usize, f64>) -> Result<(), SolveError> {
+        self.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.values,
+                a,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.scratch),
+                Default::default(),
+            )
+            .map_err(|e| {
+                SolveError(format!(
+                    "Cholesky factorisation failed (matrix not positive definite): {e:?}"
+                ))
+            })?;
+        Ok(())
+    }
+
+    /// Solves with the last factorisation, in place.
+    fn solve_in_place(&mut self, x: &mut [f64]) {
+        let n = x.len();
+        let llt = LltRef::<'_, usize, f64>::new(&self.symbolic, &self.values);
+        let rhs = MatMut::from_column_major_slice_mut(x, n, 1);
+        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut self.scratch));
+    }
+}
+
 impl CholeskySolver {
-    /// Solves the assembled system. `topology` identifies the mesh: a new value (after a
-    /// remesh) recomputes the symbolic factorisation.
-    pub fn solve(&mut self, asm: &Assembler<'_>, topology: usize) -> Result<Vec<f64>, SolveError> {
-        self.solve_system(asm.map.n, &asm.triplets, &asm.rhs, topology)
+    /// A solver factorising with the `kind` of Cholesky.
+    pub fn of(kind: Factorization) -> CholeskySolver {
+        CholeskySolver {
+            kind,
+            ..CholeskySolver::default()
+        }
+    }
+
+    /// Solves the assembled system.
+    pub fn solve(&mut self, asm: &Assembler<'_>) -> Result<Vec<f64>, SolveError> {
+        self.solve_system(asm.map.n, &asm.triplets, &asm.rhs)
     }
 
     /// Solves the `n` × `n` system given by lower-triangle `triplets` (duplicates summed) and
-    /// right-hand side `rhs`; `topology` as for [`Self::solve`].
+    /// right-hand side `rhs`. A new pattern is analysed again unless its compressed form is
+    /// the one the kept factor was analysed for.
     pub fn solve_system(
         &mut self,
         n: usize,
         triplets: &[Triplet<usize, usize, f64>],
         rhs: &[f64],
-        topology: usize,
     ) -> Result<Vec<f64>, SolveError> {
         let same_positions = self.pattern.as_ref().is_some_and(|p| {
             p.positions.len() == triplets.len()
@@ -187,23 +285,18 @@ impl CholeskySolver {
         let values: Vec<f64> = triplets.iter().map(|t| t.val).collect();
         let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
-        let reuse = matches!(&self.symbolic, Some((t, _)) if *t == topology);
-        if !reuse {
-            let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
-                .map_err(|e| SolveError(format!("symbolic factorisation: {e:?}")))?;
-            self.symbolic = Some((topology, sym));
+        let clock = std::time::Instant::now();
+        if !self.factor.as_ref().is_some_and(|f| f.fits(a.symbolic())) {
+            self.factor = Some(Factor::new(a.symbolic(), self.kind)?);
             self.symbolic_count += 1;
         }
-        let sym = self.symbolic.as_ref().unwrap().1.clone();
-        let llt = Llt::try_new_with_symbolic(sym, a.as_ref(), Side::Lower).map_err(|e| {
-            SolveError(format!(
-                "Cholesky factorisation failed (matrix not positive definite): {e:?}"
-            ))
-        })?;
+        let factor = self.factor.as_mut().unwrap();
+        factor.factorize(a.as_ref())?;
         self.numeric_count += 1;
-        let b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
-        let x = llt.solve(&b);
-        let out: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+        self.factorization_s += clock.elapsed().as_secs_f64();
+        let clock = std::time::Instant::now();
+        let mut out = rhs.to_vec();
+        factor.solve_in_place(&mut out);
         if !out.iter().all(|v| v.is_finite()) {
             return Err(SolveError("non-finite solution".into()));
         }
@@ -216,16 +309,69 @@ impl CholeskySolver {
             // layer 36 %: 2.2606 → 2.2205; n = 9: 3.3875 → 3.4049): results stay those of the
             // unrefined solve, and that spread is the reproducibility of those cases under
             // round-off.
-            let r = residual(triplets, rhs, &out);
-            let dx = llt.solve(&Mat::<f64>::from_fn(n, 1, |i, _| r[i]));
+            let mut dx = residual(triplets, rhs, &out);
+            factor.solve_in_place(&mut dx);
             let x_norm = out.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let dx_norm = (0..n).fold(0.0f64, |m, i| m.max(dx[(i, 0)].abs()));
+            let dx_norm = dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let estimate = if x_norm > 0.0 { dx_norm / x_norm } else { 0.0 };
             self.forward_error_estimate = self.forward_error_estimate.max(estimate);
             if !estimate.is_finite() {
                 return Err(SolveError("non-finite refinement of the solution".into()));
             }
         }
+        self.solve_s += clock.elapsed().as_secs_f64();
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lower triangle of the n × n matrix with `diag` on the diagonal and −1 at each
+    /// (i, j) of `off` (i > j): symmetric positive definite while every row holds fewer
+    /// than `diag` off-diagonal entries.
+    fn lower(n: usize, diag: f64, off: &[(usize, usize)]) -> Vec<Triplet<usize, usize, f64>> {
+        let mut t: Vec<_> = (0..n).map(|i| Triplet::new(i, i, diag)).collect();
+        t.extend(off.iter().map(|&(i, j)| Triplet::new(i, j, -1.0)));
+        t
+    }
+
+    /// ‖b − A x‖∞ for the lower-triangle triplets of A.
+    fn residual_norm(t: &[Triplet<usize, usize, f64>], b: &[f64], x: &[f64]) -> f64 {
+        residual(t, b, x).iter().fold(0.0, |m, r| m.max(r.abs()))
+    }
+
+    /// The latent defect of a factor kept by a mesh counter: two systems of the same size but
+    /// different patterns (a chain, then an arrow) through one solver. Each is solved to
+    /// round-off, the second with a factor analysed anew; new values on a kept pattern reuse
+    /// the analysis, and each variant solves alike.
+    #[test]
+    fn a_new_pattern_of_the_same_size_is_analysed_anew() {
+        let n = 8;
+        let chain: Vec<_> = (1..n).map(|i| (i, i - 1)).collect();
+        let arrow: Vec<_> = (1..n).map(|i| (i, 0)).collect();
+        let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        for kind in [
+            Factorization::Auto,
+            Factorization::Simplicial,
+            Factorization::Supernodal,
+        ] {
+            let mut solver = CholeskySolver {
+                kind,
+                ..CholeskySolver::default()
+            };
+            for (k, (off, diag)) in [(&chain, 4.0), (&arrow, 9.0), (&arrow, 10.0)]
+                .into_iter()
+                .enumerate()
+            {
+                let t = lower(n, diag, off);
+                let x = solver.solve_system(n, &t, &b).unwrap();
+                // round-off of a well-conditioned 8 × 8 system: a few ulps of |b| = 8
+                assert!(residual_norm(&t, &b, &x) < 1e-13, "{kind:?}, system {k}");
+            }
+            assert_eq!(solver.symbolic_count, 2, "{kind:?}");
+            assert_eq!(solver.numeric_count, 3, "{kind:?}");
+        }
     }
 }

@@ -11,12 +11,11 @@
 use crate::io::record::Frame;
 use crate::io::scene::Settings;
 use crate::numerics::Numerics;
-use crate::physics::budget::{EnergyBudget, HeatBudget};
 use crate::physics::model::{Decoupled, MushyViscosity, Physics};
 use crate::physics::reduced::{EnergyBalance, Model, Regime};
 use crate::physics::substrate::SubstrateMaterial;
 use crate::remesh::shape::{CoreShape, Fragmentation};
-use crate::remesh::sheet::{Sheet, Splash};
+use crate::run::outcome::RunStats;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// Schema of a result line.
@@ -62,7 +61,7 @@ impl ImpactLine {
             ));
         }
         if let Some(f) = r.fem() {
-            out.extend(f.warnings.iter().map(|w| format!("warning: {w}")));
+            out.extend(f.stats.warnings.iter().map(|w| format!("warning: {w}")));
         }
         out
     }
@@ -102,15 +101,16 @@ impl ImpactLine {
                 f.xi_bulk.map_or("-".to_string(), |x| format!("{x:.3}")),
                 us(f.t_spread_s),
                 us(f.t_solid_end_s),
-                f.steps,
-                f.remeshes
+                f.stats.steps,
+                f.stats.remeshes
             ));
             lines.push(format!(
                 "heat budget closes to {}, volume to {:.1e}; {} warning(s)",
-                f.heat_budget_closure_rel_error
+                f.stats
+                    .heat_budget_closure_rel_error
                     .map_or("- (isothermal)".to_string(), |e| format!("{e:.1e}")),
-                f.volume_rel_error,
-                f.warnings.len()
+                f.stats.volume_rel_error,
+                f.stats.warnings.len()
             ));
         }
         lines.join("\n")
@@ -298,7 +298,7 @@ pub struct Provenance {
     pub program: String,
     pub version: String,
     pub command: Vec<String>,
-    pub input: crate::io::particle::Source,
+    pub input: Source,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settings: Option<Settings>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -307,13 +307,36 @@ pub struct Provenance {
     pub numerics: Option<Numerics>,
 }
 
-/// The finite-element run's report.
+/// Where a particle came from, as the result's provenance records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Source {
+    Uniform {
+        uniform_temperature_K: f64,
+    },
+    TwoLayer {
+        two_layer: TwoLayer,
+    },
+    /// A flight profile: which input, its melted fraction and its diameter in flight (m).
+    Profile {
+        profile: String,
+        melted_fraction: f64,
+        diameter_in_flight_m: f64,
+    },
+}
+
+/// The two-layer particle's parameters (`Particle::two_layer`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TwoLayer {
+    pub shell_temperature_K: f64,
+    pub melted_fraction: f64,
+    pub core_temperature_K: f64,
+}
+
+/// The finite-element run's report: the splat's measures and times, and the run's own
+/// [`RunStats`] (flattened: its keys sit beside these).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FemDetails {
-    /// The lamella sheet that stopped the run, or the first seen.
-    pub sheet: Option<Sheet>,
-    /// Sheets cut off as splash.
-    pub splash: Option<Splash>,
     /// 2 r/d of the outermost substrate contact at the end of spreading.
     pub xi_contact: Option<f64>,
     /// 99 %-volume cylinder diameter over d (`shape::bulk_spreading`).
@@ -322,14 +345,6 @@ pub struct FemDetails {
     pub t_spread_s: Option<f64>,
     /// [t (s), ξ], at most ~200 points.
     pub xi_history: Vec<[f64; 2]>,
-    pub volume_rel_error: f64,
-    pub volume_restored_rel: f64,
-    pub max_remesh_volume_change: f64,
-    pub outline_loops_cut: OutlineLoops,
-    pub energy_budget: EnergyBudget,
-    pub energy_budget_closure_rel_error: f64,
-    pub heat_budget: Option<HeatBudget>,
-    pub heat_budget_closure_rel_error: Option<f64>,
     /// Eq. (40) on the run's melted fraction (thermal runs).
     pub decoupled_model: Option<Decoupled>,
     pub substrate: SubstrateReport,
@@ -342,27 +357,12 @@ pub struct FemDetails {
     pub t_solid_end_s: Option<f64>,
     pub solidification_unfinished: Option<String>,
     pub heat_only_steps: Option<usize>,
-    pub steps: usize,
-    pub rejected_steps: usize,
-    pub remeshes: usize,
-    pub factorizations: usize,
-    pub warnings: Vec<String>,
-    pub min_angle_deg: f64,
-    pub max_boundary_bulge: f64,
-    pub max_solve_error_estimate: f64,
-    pub max_contact_violation: f64,
     pub elements: usize,
     pub initial_elements: usize,
     /// How the frames were picked (`frames::SPACING`), when there are frames.
     pub frames_spacing: Option<String>,
-}
-
-/// Loops cut off self-crossing outlines at remeshing, and the volume they held over the
-/// initial volume.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct OutlineLoops {
-    pub count: usize,
-    pub volume_rel: f64,
+    #[serde(flatten)]
+    pub stats: RunStats,
 }
 
 /// The substrate model, and for a conducting substrate its ledger (J).

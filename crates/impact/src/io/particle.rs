@@ -5,16 +5,15 @@
 use crate::droplet::{initial_droplet, spreading};
 use crate::io::output::{
     ConductingSubstrate, Details, FemDetails, Frames, ImpactFailure, ImpactLine, ImpactOutcome,
-    ImpactResult, ModelReason, MushyLaw, OutlineLoops, Provenance, ReducedDetails, Status,
-    SubstrateReport, RESULT_SCHEMA,
+    ImpactResult, ModelReason, MushyLaw, Provenance, ReducedDetails, Source, Status,
+    SubstrateReport, TwoLayer, RESULT_SCHEMA,
 };
 use crate::io::record::Frame;
 use crate::io::scene::{substrate_material, Settings};
 use crate::numerics::Numerics;
 use crate::physics::model::Physics;
-use crate::physics::reduced::Model;
+use crate::physics::reduced::{Model, Regime};
 use flight::profile::{Profile, PROFILE_SCHEMA};
-use serde::{Deserialize, Serialize};
 
 /// A particle to run: diameter, velocity, temperature as a function of distance from the centre.
 #[derive(Debug, Clone)]
@@ -27,32 +26,6 @@ pub struct Particle {
     pub source: Source,
     /// What it is made of: a flight profile's material, `--material`, or the paper's zirconia.
     pub material: flight::Material,
-}
-
-/// Where a particle came from, as the result's provenance records it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum Source {
-    Uniform {
-        uniform_temperature_K: f64,
-    },
-    TwoLayer {
-        two_layer: TwoLayer,
-    },
-    /// A flight profile: which input, its melted fraction and its diameter in flight (m).
-    Profile {
-        profile: String,
-        melted_fraction: f64,
-        diameter_in_flight_m: f64,
-    },
-}
-
-/// The two-layer particle's parameters (`Particle::two_layer`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TwoLayer {
-    pub shell_temperature_K: f64,
-    pub melted_fraction: f64,
-    pub core_temperature_K: f64,
 }
 
 impl Particle {
@@ -303,7 +276,7 @@ impl Particle {
         num: &Numerics,
         isothermal: bool,
         frames: usize,
-    ) -> Result<crate::run::solver::Outcome, String> {
+    ) -> Result<crate::run::outcome::Outcome, String> {
         let d = self
             .droplet(phys, num)
             .map_err(|e| format!("initial mesh failed: {e}"))?;
@@ -387,38 +360,43 @@ pub fn simulate(
     simulate_with_progress(p, settings, command, &|_| {})
 }
 
-/// `simulate`, telling `progress` where a finite-element run stands after every step.
+/// `simulate`, telling `progress` where a finite-element run stands after every step: the
+/// model choice, then the chosen model's run, then its line.
 pub fn simulate_with_progress(
     p: &Particle,
     settings: &Settings,
     command: &[String],
-    progress: &dyn Fn(&crate::run::solver::Progress),
+    progress: &dyn Fn(&crate::run::outcome::Progress),
 ) -> (ImpactLine, Option<String>) {
     let phys = settings.physics(p);
-    let num = settings.numerics();
-    let start = std::time::Instant::now();
-    let provenance = |settings_used: Option<&Settings>, numerics: Option<&Numerics>| Provenance {
-        program: "impact".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        command: command.to_vec(),
-        input: p.source.clone(),
-        settings: settings_used.cloned(),
-        physics: settings_used.map(|_| phys),
-        numerics: numerics.copied(),
-    };
-    let failed = |failure: ImpactFailure, frames: Frames, last: Option<Frame>| ImpactLine {
-        outcome: ImpactOutcome::Failed(failure),
-        frames,
-        last_good_state: last,
-    };
-    // the model: forced by --isothermal or --model, else the cheapest within the tolerance
     let regime = p.regime(&phys);
+    let lines = Lines {
+        p,
+        settings,
+        command,
+        phys,
+        model: model_choice(&regime, settings),
+        start: std::time::Instant::now(),
+    };
+    match lines.model.name {
+        Model::FemIsothermal | Model::FemThermal => {
+            lines.finite_element(&settings.numerics(), progress)
+        }
+        Model::Madejski | Model::EnergyBalance | Model::Fit | Model::Decoupled => {
+            (lines.closed_form(), None)
+        }
+    }
+}
+
+/// The model of a run: forced by `--isothermal` or `--model`, else the cheapest within the
+/// tolerance (`reduced::choose`); with whether its stated range covers the particle.
+fn model_choice(regime: &Regime, settings: &Settings) -> ModelReason {
     let (chosen, reason) = if settings.isothermal {
         (Model::FemIsothermal, "--isothermal".to_string())
     } else {
         match Model::parse(&settings.model).expect("validated") {
             Some(m) => (m, format!("--model {}", m.name())),
-            None => crate::physics::reduced::choose(&regime, settings.tolerance),
+            None => crate::physics::reduced::choose(regime, settings.tolerance),
         }
     };
     let (valid, range) = regime.covers(chosen);
@@ -427,44 +405,88 @@ pub fn simulate_with_progress(
     } else {
         format!("{reason}; OUTSIDE its stated range ({range}): the result is not to be trusted")
     };
-    let model_reason = ModelReason {
+    ModelReason {
         name: chosen,
         reason,
         valid,
         error_bound: chosen.error_bound(),
-        regime,
-    };
-    // what every model reports; `details`, `xi`, the melted fraction and the time are its own
-    let result = |details: Details,
-                  xi: Option<f64>,
-                  melted: Option<f64>,
-                  status: Status,
-                  numerics: Option<&Numerics>| {
+        regime: *regime,
+    }
+}
+
+/// What every line of one particle's run shares (the particle, the settings and physics, the
+/// model choice, the start time), and the lines each model's run makes of it.
+struct Lines<'a> {
+    p: &'a Particle,
+    settings: &'a Settings,
+    command: &'a [String],
+    phys: Physics,
+    model: ModelReason,
+    start: std::time::Instant,
+}
+
+impl Lines<'_> {
+    /// The provenance: with the settings and physics used (a result), or without (a failure).
+    fn provenance(&self, used: bool, numerics: Option<&Numerics>) -> Provenance {
+        Provenance {
+            program: "impact".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            command: self.command.to_vec(),
+            input: self.p.source.clone(),
+            settings: used.then(|| self.settings.clone()),
+            physics: used.then_some(self.phys),
+            numerics: numerics.copied(),
+        }
+    }
+
+    /// What every model reports; `details`, `xi`, the melted fraction and the status are its
+    /// own.
+    fn result(
+        &self,
+        details: Details,
+        xi: Option<f64>,
+        melted: Option<f64>,
+        status: Status,
+        numerics: Option<&Numerics>,
+    ) -> ImpactResult {
         ImpactResult {
             schema: RESULT_SCHEMA.into(),
             status,
-            model: chosen,
-            model_reason: model_reason.clone(),
+            model: self.model.name,
+            model_reason: self.model.clone(),
             xi,
-            diameter_m: p.diameter,
-            velocity_m_s: p.velocity,
-            reynolds: regime.reynolds,
+            diameter_m: self.p.diameter,
+            velocity_m_s: self.p.velocity,
+            reynolds: self.model.regime.reynolds,
             melted_fraction_initial: melted,
-            mushy_viscosity: MushyLaw::of(phys.mushy_viscosity),
-            wall_s: start.elapsed().as_secs_f64(),
-            provenance: provenance(Some(settings), numerics),
-            reference: settings.reference.clone(),
+            mushy_viscosity: MushyLaw::of(self.phys.mushy_viscosity),
+            wall_s: self.start.elapsed().as_secs_f64(),
+            provenance: self.provenance(true, numerics),
+            reference: self.settings.reference.clone(),
             details,
         }
-    };
-    if matches!(
-        chosen,
-        Model::Madejski | Model::EnergyBalance | Model::Fit | Model::Decoupled
-    ) {
-        // the energy balance needs the freezing inputs; only computed when it is the model
-        let balance = (chosen == Model::EnergyBalance)
-            .then(|| crate::physics::reduced::energy_balance_xi(&regime, &p.freezing(&phys)));
-        let xi = match chosen {
+    }
+
+    /// The failure of a run: why, and where it stopped (the last good time and ξ).
+    fn failure(&self, why: String, last_good: Option<&crate::droplet::Droplet>) -> ImpactFailure {
+        ImpactFailure {
+            schema: RESULT_SCHEMA.into(),
+            failed: why,
+            last_good_t_s: last_good.map(|d| d.t),
+            xi_at_failure: last_good.map(|d| spreading(d, self.p.diameter).0),
+            provenance: self.provenance(false, None),
+            reference: self.settings.reference.clone(),
+        }
+    }
+
+    /// A closed-form model's line: ξ from the regime (the energy balance also from the freezing
+    /// inputs), no frames.
+    fn closed_form(&self) -> ImpactLine {
+        let regime = &self.model.regime;
+        let balance = (self.model.name == Model::EnergyBalance).then(|| {
+            crate::physics::reduced::energy_balance_xi(regime, &self.p.freezing(&self.phys))
+        });
+        let xi = match self.model.name {
             Model::Madejski => crate::physics::reduced::madejski_xi(regime.reynolds, regime.weber),
             Model::EnergyBalance => balance.expect("computed for this model").xi,
             Model::Fit => crate::physics::reduced::fit_xi(regime.reynolds),
@@ -481,155 +503,151 @@ pub fn simulate_with_progress(
             weber: regime.weber,
             energy_balance: balance,
         });
-        let r = result(
+        let r = self.result(
             details,
             Some(xi),
             Some(regime.melted_fraction),
             Status::Spread,
             None,
         );
-        return (
-            ImpactLine {
-                outcome: ImpactOutcome::Spread(Box::new(r)),
-                frames: Frames::Absent,
-                last_good_state: None,
-            },
-            None,
-        );
+        ImpactLine {
+            outcome: ImpactOutcome::Spread(Box::new(r)),
+            frames: Frames::Absent,
+            last_good_state: None,
+        }
     }
-    let drop = match p.droplet(&phys, &num) {
-        Ok(d) => d,
-        Err(e) => {
-            let why = format!("initial mesh failed: {e}");
-            let failure = ImpactFailure {
-                schema: RESULT_SCHEMA.into(),
-                failed: why.clone(),
-                last_good_t_s: None,
-                xi_at_failure: None,
-                provenance: provenance(None, None),
-                reference: settings.reference.clone(),
-            };
-            return (failed(failure, Frames::Absent, None), Some(why));
-        }
-    };
-    let isothermal = (chosen == Model::FemIsothermal).then(|| p.temperature_at(0.5 * p.diameter));
-    let elements = drop.mesh.tri.len();
-    let frames = |list: &[crate::droplet::Droplet]| {
-        if settings.frames > 0 {
-            Frames::List(
-                list.iter()
-                    .map(|d| Frame::of(d, &phys, isothermal))
-                    .collect(),
-            )
-        } else {
-            Frames::NotAsked
-        }
-    };
-    match crate::run::solver::run_with_progress(
-        drop,
-        p.diameter,
-        &phys,
-        &num,
-        isothermal,
-        settings.frames,
-        progress,
-    ) {
-        Ok(o) => {
-            // a run stopped by the sheet criterion has not finished spreading: no ξ
-            let spread = |v: f64| (!o.stopped_by_sheet).then_some(v);
-            let substrate = SubstrateReport {
-                model: settings.substrate.clone(),
-                conducting: o.droplet.substrate.as_ref().map(|s| ConductingSubstrate {
-                    material: s.material,
-                    received_J: s.received_J,
-                    content_J: s.excess_enthalpy_J(),
-                    lost_through_bottom_J: s.lost_bottom_J,
-                }),
-            };
-            let s = o.solidification.as_ref();
-            let details = FemDetails {
-                sheet: o.sheet,
-                splash: o.splash,
-                xi_contact: spread(o.xi_contact),
-                xi_bulk: spread(o.xi_bulk),
-                t_spread_s: spread(o.t_spread_s),
-                xi_history: at_most_200(&o.xi_history, false),
-                volume_rel_error: o.volume_rel_error,
-                volume_restored_rel: o.volume_restored_rel,
-                max_remesh_volume_change: o.max_remesh_volume_change,
-                outline_loops_cut: OutlineLoops {
-                    count: o.outline_loops_cut,
-                    volume_rel: o.outline_loop_volume_rel,
-                },
-                energy_budget: o.budget,
-                energy_budget_closure_rel_error: o.budget.closure_rel_error(),
-                heat_budget: o.heat,
-                heat_budget_closure_rel_error: o.heat.map(|h| h.closure_rel_error()),
-                decoupled_model: s.map(|s| {
-                    crate::physics::model::decoupled_xi(
-                        regime.reynolds,
-                        1.0 - s.initial_solid_fraction,
-                        crate::physics::model::PAPER_M,
-                    )
-                }),
-                substrate,
-                surface_temperature_history: s
-                    .map(|s| at_most_200(&s.surface_temperature_history, true)),
-                unmelted_core: crate::remesh::shape::core_shape(&o.droplet),
-                fragmentation: crate::remesh::shape::fragmentation(o.sheet.as_ref()),
-                t_solid_start_s: s.and_then(|s| s.t_solid_start_s),
-                t_first_node_solid_s: s.and_then(|s| s.t_first_node_solid_s),
-                t_solid_end_s: s.and_then(|s| s.t_solid_end_s),
-                solidification_unfinished: s.and_then(|s| s.unfinished.clone()),
-                heat_only_steps: s.map(|s| s.heat_only_steps),
-                steps: o.steps,
-                rejected_steps: o.rejected_steps,
-                remeshes: o.remeshes,
-                factorizations: o.factorizations,
-                warnings: o.warnings.clone(),
-                min_angle_deg: o.min_angle_deg,
-                max_boundary_bulge: o.max_boundary_bulge,
-                max_solve_error_estimate: o.max_solve_error_estimate,
-                max_contact_violation: o.max_contact_violation,
-                elements: o.droplet.mesh.tri.len(),
-                initial_elements: elements,
-                frames_spacing: (settings.frames > 0)
-                    .then(|| crate::run::frames::SPACING.to_string()),
-            };
-            let status = if o.stopped_by_sheet {
-                Status::LamellaSheet
+
+    /// The finite-element run's line (isothermal at the surface temperature, or thermal), or
+    /// its failure with the diagnostic, the last good state and the frames before it.
+    fn finite_element(
+        &self,
+        num: &Numerics,
+        progress: &dyn Fn(&crate::run::outcome::Progress),
+    ) -> (ImpactLine, Option<String>) {
+        let (p, phys) = (self.p, &self.phys);
+        let drop = match p.droplet(phys, num) {
+            Ok(d) => d,
+            Err(e) => {
+                let why = format!("initial mesh failed: {e}");
+                let line = ImpactLine {
+                    outcome: ImpactOutcome::Failed(self.failure(why.clone(), None)),
+                    frames: Frames::Absent,
+                    last_good_state: None,
+                };
+                return (line, Some(why));
+            }
+        };
+        let isothermal =
+            (self.model.name == Model::FemIsothermal).then(|| p.temperature_at(0.5 * p.diameter));
+        let initial_elements = drop.mesh.tri.len();
+        let frames = |list: &[crate::droplet::Droplet]| {
+            if self.settings.frames > 0 {
+                Frames::List(
+                    list.iter()
+                        .map(|d| Frame::of(d, phys, isothermal))
+                        .collect(),
+                )
             } else {
-                Status::Spread
-            };
-            let r = result(
-                Details::FiniteElement(Box::new(details)),
-                spread(o.xi),
-                s.map(|s| 1.0 - s.initial_solid_fraction),
-                status,
-                Some(&num),
-            );
-            let line = ImpactLine {
-                outcome: ImpactOutcome::Spread(Box::new(r)),
-                frames: frames(&o.frames),
-                last_good_state: None,
-            };
-            (line, None)
+                Frames::NotAsked
+            }
+        };
+        let run = crate::run::solver::run_with_progress(
+            drop,
+            p.diameter,
+            phys,
+            num,
+            isothermal,
+            self.settings.frames,
+            progress,
+        );
+        match run {
+            Ok(o) => {
+                let clock = std::time::Instant::now();
+                let frames = frames(&o.frames);
+                let mut details = self.fem_details(&o, initial_elements);
+                let times = &mut details.stats.phase_wall_s;
+                times.output_s += clock.elapsed().as_secs_f64();
+                *times = times.close(times.total_s + clock.elapsed().as_secs_f64());
+                // a run stopped by the sheet criterion has not finished spreading: no ξ
+                let status = if o.stopped_by_sheet {
+                    Status::LamellaSheet
+                } else {
+                    Status::Spread
+                };
+                let r = self.result(
+                    Details::FiniteElement(Box::new(details)),
+                    (!o.stopped_by_sheet).then_some(o.xi),
+                    o.solidification
+                        .as_ref()
+                        .map(|s| 1.0 - s.initial_solid_fraction),
+                    status,
+                    Some(num),
+                );
+                let line = ImpactLine {
+                    outcome: ImpactOutcome::Spread(Box::new(r)),
+                    frames,
+                    last_good_state: None,
+                };
+                (line, None)
+            }
+            Err(f) => {
+                let why = format!(
+                    "numerical failure: {} (last good state at t = {:.4e} s)",
+                    f.message, f.last_good.t
+                );
+                let line = ImpactLine {
+                    outcome: ImpactOutcome::Failed(
+                        self.failure(f.message.clone(), Some(&f.last_good)),
+                    ),
+                    frames: frames(&f.frames),
+                    last_good_state: Some(Frame::of(&f.last_good, phys, isothermal)),
+                };
+                (line, Some(why))
+            }
         }
-        Err(f) => {
-            let why = format!(
-                "numerical failure: {} (last good state at t = {:.4e} s)",
-                f.message, f.last_good.t
-            );
-            let failure = ImpactFailure {
-                schema: RESULT_SCHEMA.into(),
-                failed: f.message.clone(),
-                last_good_t_s: Some(f.last_good.t),
-                xi_at_failure: Some(spreading(&f.last_good, p.diameter).0),
-                provenance: provenance(None, None),
-                reference: settings.reference.clone(),
-            };
-            let last = Frame::of(&f.last_good, &phys, isothermal);
-            (failed(failure, frames(&f.frames), Some(last)), Some(why))
+    }
+
+    /// The finite-element details of a run that ended: the splat's measures (none when a sheet
+    /// stopped spreading), the substrate's ledger, the solidification times, the run's stats.
+    fn fem_details(&self, o: &crate::run::outcome::Outcome, initial_elements: usize) -> FemDetails {
+        let spread = |v: f64| (!o.stopped_by_sheet).then_some(v);
+        let substrate = SubstrateReport {
+            model: self.settings.substrate.clone(),
+            conducting: o.droplet.substrate.as_ref().map(|s| ConductingSubstrate {
+                material: s.material,
+                received_J: s.received_J,
+                content_J: s.excess_enthalpy_J(),
+                lost_through_bottom_J: s.lost_bottom_J,
+            }),
+        };
+        let s = o.solidification.as_ref();
+        FemDetails {
+            xi_contact: spread(o.xi_contact),
+            xi_bulk: spread(o.xi_bulk),
+            t_spread_s: spread(o.t_spread_s),
+            xi_history: at_most_200(&o.xi_history, false),
+            decoupled_model: s.map(|s| {
+                crate::physics::model::decoupled_xi(
+                    self.model.regime.reynolds,
+                    1.0 - s.initial_solid_fraction,
+                    crate::physics::model::PAPER_M,
+                )
+            }),
+            substrate,
+            surface_temperature_history: s
+                .map(|s| at_most_200(&s.surface_temperature_history, true)),
+            unmelted_core: crate::remesh::shape::core_shape(&o.droplet),
+            fragmentation: crate::remesh::shape::fragmentation(o.stats.sheet.as_ref()),
+            t_solid_start_s: s.and_then(|s| s.t_solid_start_s),
+            t_first_node_solid_s: s.and_then(|s| s.t_first_node_solid_s),
+            t_solid_end_s: s.and_then(|s| s.t_solid_end_s),
+            solidification_unfinished: s.and_then(|s| s.unfinished.clone()),
+            heat_only_steps: s.map(|s| s.heat_only_steps),
+            elements: o.droplet.mesh.tri.len(),
+            initial_elements,
+            frames_spacing: (self.settings.frames > 0)
+                .then(|| crate::run::frames::SPACING.to_string()),
+            stats: o.stats.clone(),
         }
     }
 }

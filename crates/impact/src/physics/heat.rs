@@ -175,7 +175,7 @@ impl Default for HeatNumerics {
 
 /// One backward-Euler step of size `tau_s` on the mesh (its current geometry). `faces[k]` is
 /// the condition of `mesh.boundary[k]`; `source_W[i]` = Φ_i (W, already integrated against
-/// N_i), or empty. `topology` identifies the mesh for the reuse of the symbolic factorisation.
+/// N_i), or empty.
 /// `mass_kg` are the nodal masses m_i: conserved by the Lagrangian motion (the mechanics'
 /// reference-configuration masses), so the step conserves energy exactly; on a mesh at rest,
 /// `lumped_volumes` × ρ.
@@ -190,7 +190,6 @@ pub fn step(
     source_W: &[f64],
     num: &HeatNumerics,
     solver: &mut CholeskySolver,
-    topology: usize,
 ) -> Result<(Thermal, StepHeat), String> {
     let n = mesh.x.len();
     // the conduction matrix is linear (constant λ): assemble it once per step
@@ -266,7 +265,7 @@ pub fn step(
         }
         let rhs: Vec<f64> = res.iter().map(|r| -r).collect();
         let dt = solver
-            .solve_system(n, &trip, &rhs, topology)
+            .solve_system(n, &trip, &rhs)
             .map_err(|e| format!("heat step: {}", e.0))?;
         let mut max_dt = 0.0f64;
         for i in 0..n {

@@ -162,7 +162,6 @@ pub fn remesh_droplet(
         in_contact,
         contact_force: vec![0.0; n],
         t: d.t,
-        topology: d.topology + 1,
         mass,
         density_q,
         ref_dv,

@@ -458,7 +458,7 @@ pub fn project(
                 .iter_mut()
                 .enumerate()
                 .for_each(|(i, r)| *r = rhs[col][i]);
-            let sol = solver.solve(&asm, 0).map_err(|e| e.0)?;
+            let sol = solver.solve(&asm).map_err(|e| e.0)?;
             for i in 0..n {
                 out[f][i * stride + c] = sol[map.index[i][0].unwrap()];
             }

@@ -20,8 +20,10 @@ use crate::physics::heat::{self, Face};
 use crate::physics::model::Physics;
 use crate::run::frames::Frames;
 use crate::run::momentum::{step, StepEnergy};
+use crate::run::outcome::{seconds_since, PhaseTimes};
 use crate::run::problem::Problem;
 use serde::Serialize;
+use std::time::Instant;
 
 /// Thermal condition of each boundary edge: the substrate (both end nodes in contact) is the
 /// heat sink α_c (T − T_∞), the free surface radiates to the gas, the axis is insulated.
@@ -72,7 +74,6 @@ pub(crate) fn heat_step(
         source_W,
         &heat::HeatNumerics::default(),
         solver,
-        new.topology,
     )?;
     new.thermal = ThermalState::from_enthalpies(&material, next.enthalpy_J_kg);
     for i in 0..new.solidified_s.len() {
@@ -171,16 +172,20 @@ pub(crate) fn coupled_step(
     p: &Problem,
     solver: &mut CholeskySolver,
     heat_solver: &mut CholeskySolver,
+    times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {
     let (diameter, phys, num, isothermal) = (p.diameter_m, p.phys, p.num, p.isothermal);
     let mut mu = element_viscosity(d, phys, isothermal);
     let mut pass = 0;
     loop {
-        let (mut nd, e) = step(d, diameter, tau, phys, num, &mu, solver)?;
+        let (mut nd, e) = step(d, diameter, tau, phys, num, &mu, solver, times)?;
         if isothermal.is_some() {
             return Ok((nd, e, None));
         }
-        let h = heat_step(d, &mut nd, tau, phys, &e.dissipation_W, heat_solver)?;
+        let clock = Instant::now();
+        let h = heat_step(d, &mut nd, tau, phys, &e.dissipation_W, heat_solver);
+        times.heat_s += seconds_since(clock);
+        let h = h?;
         pass += 1;
         let probe = Droplet {
             thermal: nd.thermal.clone(),
@@ -215,6 +220,7 @@ pub(crate) fn solidify(
     budget: &mut HeatBudget,
     out: &mut Solidification,
     frames: &mut Frames,
+    times: &mut PhaseTimes,
     progress: &dyn Fn(f64, f64),
 ) -> Result<(), String> {
     let zero = vec![0.0; d.mesh.x.len()];
@@ -245,7 +251,10 @@ pub(crate) fn solidify(
         }
         let mut nd = d.clone();
         nd.t = d.t + tau;
-        match heat_step(d, &mut nd, tau, phys, &zero, solver) {
+        let clock = Instant::now();
+        let h = heat_step(d, &mut nd, tau, phys, &zero, solver);
+        times.heat_s += seconds_since(clock);
+        match h {
             Ok(h) => {
                 conduct_into_substrate(&mut nd, phys, tau);
                 out.surface_temperature_history
@@ -260,7 +269,9 @@ pub(crate) fn solidify(
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
                 *d = nd;
+                let clock = Instant::now();
                 frames.offer(d);
+                times.output_s += seconds_since(clock);
                 out.heat_only_steps += 1;
                 if out.t_solid_start_s.is_none()
                     && solid_fraction(d, phys) > out.initial_solid_fraction + SOLID_START_FRACTION

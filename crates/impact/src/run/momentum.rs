@@ -38,6 +38,8 @@ use crate::numerics::{
     Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL, FRICTION_SPEED_FLOOR_M_S,
 };
 use crate::physics::model::{Physics, Wall};
+use crate::run::outcome::{seconds_since, PhaseTimes};
+use std::time::Instant;
 
 /// Per-step energy terms.
 #[derive(Default)]
@@ -55,7 +57,10 @@ pub(crate) struct StepEnergy {
     pub(crate) contact_violation: f64,
 }
 
-/// One backward-Euler step of size τ; returns the new droplet or why it failed.
+/// One backward-Euler step of size τ; returns the new droplet or why it failed. Assembly,
+/// the contact iterations and the update are apart (`assemble`, `solve_with_contact`,
+/// `advance_nodes`); `times` books each phase's wall time.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn step(
     d: &Droplet,
     diameter: f64,
@@ -64,29 +69,74 @@ pub(crate) fn step(
     num: &Numerics,
     mu: &[f64],
     solver: &mut CholeskySolver,
+    times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy), String> {
-    let mesh = &d.mesh;
-    let x = &mesh.x;
+    check_viscosity(d, mu)?;
     solver.refine = true;
     solver.forward_error_estimate = 0.0;
-    if let Some(k) = mu.iter().position(|m| !(m.is_finite() && *m > 0.0)) {
-        let c = mesh.tri[k].map(|i| x[i]);
-        return Err(format!(
-            "viscosity {:e} Pa s (not finite and positive) in the element at r = {:.3e} m, z = {:.3e} m",
-            mu[k],
-            (c[0][0] + c[1][0] + c[2][0]) / 3.0,
-            (c[0][1] + c[1][1] + c[2][1]) / 3.0
-        ));
-    }
-    let on_axis = mesh.axis_nodes();
-    let map = DofMap::new(x.len(), |i, c| {
+    let on_axis = d.mesh.axis_nodes();
+    let map = DofMap::new(d.mesh.x.len(), |i, c| {
         if on_axis[i] && c == 0 {
             Some(0.0)
         } else {
             None
         }
     });
-    let mut base = Assembler::new(&map, mesh.tri.len() * 78 + 64);
+    let clock = Instant::now();
+    let system = assemble(d, tau, phys, num, mu, &map)?;
+    times.assembly_s += seconds_since(clock);
+    let clock = Instant::now();
+    let (factor_s, solve_s) = (solver.factorization_s, solver.solve_s);
+    let contact = solve_with_contact(d, diameter, tau, phys, num, &system, solver)?;
+    let factor_s = solver.factorization_s - factor_s;
+    let solve_s = solver.solve_s - solve_s;
+    times.factorization_s += factor_s;
+    times.solves_s += solve_s;
+    times.contact_s += seconds_since(clock) - factor_s - solve_s;
+    let mut energy = element_energies(d, tau, &system.element_ops, &contact.v);
+    energy.solve_error = solver.forward_error_estimate;
+    let new = advance_nodes(d, tau, &on_axis, contact, &mut energy)?;
+    Ok((new, energy))
+}
+
+/// Refuses a viscosity that is not finite and positive, naming the element.
+fn check_viscosity(d: &Droplet, mu: &[f64]) -> Result<(), String> {
+    let Some(k) = mu.iter().position(|m| !(m.is_finite() && *m > 0.0)) else {
+        return Ok(());
+    };
+    let c = d.mesh.tri[k].map(|i| d.mesh.x[i]);
+    Err(format!(
+        "viscosity {:e} Pa s (not finite and positive) in the element at r = {:.3e} m, z = {:.3e} m",
+        mu[k],
+        (c[0][0] + c[1][0] + c[2][0]) / 3.0,
+        (c[0][1] + c[1][1] + c[2][1]) / 3.0
+    ))
+}
+
+/// The assembled flow system of a step without its contact terms: matrix and load, the
+/// diagonal (the contact penalties scale with it) and each element's mass, viscous and
+/// penalty matrices (the step's energy terms use them).
+struct FlowSystem<'a> {
+    base: Assembler<'a>,
+    diag: Vec<f64>,
+    element_ops: Vec<ElementOps>,
+}
+
+/// An element's mass, viscous and penalty (+ grad-div) matrices.
+type ElementOps = ([[f64; 12]; 12], [[f64; 12]; 12], [[f64; 12]; 12]);
+
+/// Terms (1)-(4) of the step: inertia, viscosity, penalty (+ grad-div), and the semi-implicit
+/// surface tension.
+fn assemble<'a>(
+    d: &Droplet,
+    tau: f64,
+    phys: &Physics,
+    num: &Numerics,
+    mu: &[f64],
+    map: &'a DofMap,
+) -> Result<FlowSystem<'a>, String> {
+    let (mesh, x) = (&d.mesh, &d.mesh.x);
+    let mut base = Assembler::new(map, mesh.tri.len() * 78 + 64);
     let mut diag = vec![0.0; map.n];
     let mut element_ops = Vec::with_capacity(mesh.tri.len());
     for (k, t) in mesh.tri.iter().enumerate() {
@@ -119,8 +169,24 @@ pub(crate) fn step(
         base.add_element(t, &ke, &fe);
         element_ops.push((m, kv, kp));
     }
-    // (4) surface tension on the free surface, semi-implicit; edges lying on the substrate
-    // enter with zero entries so that the assembly pattern stays that of the mesh topology
+    add_surface_tension(d, tau, phys, &mut base, &mut diag);
+    Ok(FlowSystem {
+        base,
+        diag,
+        element_ops,
+    })
+}
+
+/// Term (4): surface tension on the free surface, semi-implicit; edges lying on the substrate
+/// enter with zero entries so that the assembly pattern stays that of the mesh.
+fn add_surface_tension(
+    d: &Droplet,
+    tau: f64,
+    phys: &Physics,
+    base: &mut Assembler<'_>,
+    diag: &mut [f64],
+) {
+    let (mesh, x, map) = (&d.mesh, &d.mesh.x, base.map);
     for (e, side) in &mesh.boundary {
         if *side != Side::Surface {
             continue;
@@ -154,7 +220,31 @@ pub(crate) fn step(
             }
         }
     }
-    // (5) contact and friction, iterated on the contact set
+}
+
+/// The velocities of a step with its contact set: the nodes in contact at the end, those of
+/// the last solve, and their normal and friction penalties.
+struct ContactSolution {
+    v: Vec<[f64; 2]>,
+    contact: Vec<bool>,
+    constrained: Vec<bool>,
+    k_n: Vec<f64>,
+    k_t: Vec<f64>,
+}
+
+/// Term (5): contact and friction, iterated on the contact set (nodes join as they come within
+/// the gap) and on the regularised friction's fixed point, up to `max_contact_iterations`
+/// solves.
+fn solve_with_contact(
+    d: &Droplet,
+    diameter: f64,
+    tau: f64,
+    phys: &Physics,
+    num: &Numerics,
+    system: &FlowSystem<'_>,
+    solver: &mut CholeskySolver,
+) -> Result<ContactSolution, String> {
+    let (x, map, diag) = (&d.mesh.x, system.base.map, &system.diag);
     let mut contact = d.in_contact.clone();
     let mut v;
     let mut k_n = vec![0.0; x.len()];
@@ -166,9 +256,9 @@ pub(crate) fn step(
     loop {
         iterations += 1;
         let mut asm = Assembler {
-            map: &map,
-            triplets: base.triplets.clone(),
-            rhs: base.rhs.clone(),
+            map,
+            triplets: system.base.triplets.clone(),
+            rhs: system.base.rhs.clone(),
         };
         for i in 0..x.len() {
             if !contact[i] {
@@ -202,7 +292,7 @@ pub(crate) fn step(
                 asm.add_diagonal(i, 0, k_t[i]);
             }
         }
-        let sol = solver.solve(&asm, d.topology).map_err(|e| e.0)?;
+        let sol = solver.solve(&asm).map_err(|e| e.0)?;
         v = map.expand(&sol);
         constrained.clone_from(&contact);
         let mut added = false;
@@ -225,39 +315,30 @@ pub(crate) fn step(
             break;
         }
     }
-    let mut new = d.clone();
+    Ok(ContactSolution {
+        v,
+        contact,
+        constrained,
+        k_n,
+        k_t,
+    })
+}
+
+/// The step's viscous dissipation (and its power shared to the nodes as the heat source) and
+/// its numerical dissipation ½ ΔVᵀ M ΔV, element by element.
+fn element_energies(
+    d: &Droplet,
+    tau: f64,
+    element_ops: &[ElementOps],
+    v: &[[f64; 2]],
+) -> StepEnergy {
     let mut energy = StepEnergy {
-        dissipation_W: vec![0.0; x.len()],
+        dissipation_W: vec![0.0; d.mesh.x.len()],
         ..StepEnergy::default()
     };
-    energy.solve_error = solver.forward_error_estimate;
-    let h_min = mesh.min_edge();
-    for i in 0..x.len() {
-        new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
-        new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
-        if contact[i] {
-            let target = landing_velocity(x[i][1], d.v[i][1], tau);
-            if constrained[i] {
-                energy.contact_violation = energy
-                    .contact_violation
-                    .max(tau * (v[i][1] - target).abs() / h_min);
-            }
-            new.contact_force[i] = -k_n[i] * (v[i][1] - target);
-            // work of the contact force over the step, −τ F_n v_z: it includes the landing of the
-            // node onto z = 0 (target ≠ 0), the inelastic loss of its normal momentum
-            energy.contact += tau * k_n[i] * (v[i][1] - target) * v[i][1];
-            energy.friction += tau * k_t[i] * v[i][0].powi(2);
-            new.mesh.x[i][1] = 0.0;
-        } else {
-            new.contact_force[i] = 0.0;
-        }
-        if on_axis[i] {
-            new.mesh.x[i][0] = 0.0;
-        }
-    }
-    for (k, t) in mesh.tri.iter().enumerate() {
+    for (k, t) in d.mesh.tri.iter().enumerate() {
         let (m, kv, kp) = &element_ops[k];
-        let (a, b) = (local(&v, t), local(&d.v, t));
+        let (a, b) = (local(v, t), local(&d.v, t));
         let mut dv = [0.0; 12];
         for i in 0..12 {
             dv[i] = a[i] - b[i];
@@ -272,15 +353,54 @@ pub(crate) fn step(
             energy.dissipation_W[t[n]] += power * diag[n] / total;
         }
     }
-    new.v = v;
-    new.in_contact = contact;
+    energy
+}
+
+/// The new droplet: nodes moved with the new velocity (contact nodes placed on z = 0, axis
+/// nodes on r = 0), contact forces and the contact and friction work booked; refuses an
+/// inverted element.
+fn advance_nodes(
+    d: &Droplet,
+    tau: f64,
+    on_axis: &[bool],
+    c: ContactSolution,
+    energy: &mut StepEnergy,
+) -> Result<Droplet, String> {
+    let (x, v) = (&d.mesh.x, &c.v);
+    let mut new = d.clone();
+    let h_min = d.mesh.min_edge();
+    for i in 0..x.len() {
+        new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
+        new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
+        if c.contact[i] {
+            let target = landing_velocity(x[i][1], d.v[i][1], tau);
+            if c.constrained[i] {
+                energy.contact_violation = energy
+                    .contact_violation
+                    .max(tau * (v[i][1] - target).abs() / h_min);
+            }
+            new.contact_force[i] = -c.k_n[i] * (v[i][1] - target);
+            // work of the contact force over the step, −τ F_n v_z: it includes the landing of the
+            // node onto z = 0 (target ≠ 0), the inelastic loss of its normal momentum
+            energy.contact += tau * c.k_n[i] * (v[i][1] - target) * v[i][1];
+            energy.friction += tau * c.k_t[i] * v[i][0].powi(2);
+            new.mesh.x[i][1] = 0.0;
+        } else {
+            new.contact_force[i] = 0.0;
+        }
+        if on_axis[i] {
+            new.mesh.x[i][0] = 0.0;
+        }
+    }
+    new.v = c.v;
+    new.in_contact = c.contact;
     new.t = d.t + tau;
     // the new geometry must be valid
     for t in &new.mesh.tri {
         crate::fe::fem::quadrature(&element_nodes(&new.mesh.x, t))
             .map_err(|q| format!("element inverted at r = {:.3e} m, z = {:.3e} m", q.r, q.z))?;
     }
-    Ok((new, energy))
+    Ok(new)
 }
 
 /// Normal velocity a node in contact is held to: 0 on the substrate; a node captured within the
@@ -303,10 +423,11 @@ pub fn advance(
     tau: f64,
     steps: usize,
 ) -> Result<Droplet, String> {
-    let mut solver = CholeskySolver::default();
+    let mut solver = CholeskySolver::of(num.factorization);
+    let mut times = PhaseTimes::default();
     for _ in 0..steps {
         let mu = element_viscosity(&d, phys, isothermal);
-        d = step(&d, diameter, tau, phys, num, &mu, &mut solver)?.0;
+        d = step(&d, diameter, tau, phys, num, &mu, &mut solver, &mut times)?.0;
     }
     Ok(d)
 }

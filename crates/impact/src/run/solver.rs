@@ -24,91 +24,15 @@ use crate::numerics::{
 use crate::physics::budget::{EnergyBudget, HeatBudget};
 use crate::physics::model::{Physics, Wall};
 use crate::remesh::regrid::{remesh_accounted, RemeshLog};
-use crate::remesh::sheet::{detect_sheet, Sheet, Splash};
+use crate::remesh::sheet::{detect_sheet, Sheet};
 use crate::run::coupling::Solidification;
 use crate::run::coupling::{coupled_step, first_node_solidified_s, solidify};
 use crate::run::frames::Frames;
 use crate::run::momentum::StepEnergy;
+use crate::run::outcome::{seconds_since, Failure, Outcome, OutlineLoops, PhaseTimes};
+use crate::run::outcome::{Progress, RunStats};
 use crate::run::problem::Problem;
-
-/// Why a run stopped without finishing.
-#[derive(Debug, Clone)]
-pub struct Failure {
-    pub message: String,
-    pub last_good: Box<Droplet>,
-    /// The snapshots taken before the failure (when frames were asked for).
-    pub frames: Vec<Droplet>,
-}
-
-/// Result of a whole impact.
-#[derive(Debug, Clone)]
-pub struct Outcome {
-    pub droplet: Droplet,
-    pub xi: f64,
-    pub xi_contact: f64,
-    /// Diameter of the cylinder holding 99 % of the volume over d, at the end of spreading
-    /// (`shape::bulk_spreading`): the measure that converges for stiff particles.
-    pub xi_bulk: f64,
-    pub t_spread_s: f64,
-    pub xi_history: Vec<[f64; 2]>,
-    /// Kinetic energy (J) at the start of every iteration of the spreading loop, [t (s), E_k]:
-    /// after each accepted step and each remesh.
-    pub kinetic_history: Vec<[f64; 2]>,
-    pub volume_initial_m3: f64,
-    pub volume_rel_error: f64,
-    /// Largest volume restoration of one remesh (relative): the drift of the steps since the
-    /// previous one.
-    pub max_remesh_volume_change: f64,
-    /// Sum of the restorations' |ΔV|/V over the run: the volume the steps alone would have lost
-    /// or gained, at most.
-    pub volume_restored_rel: f64,
-    /// Loops cut off self-crossing outlines at remeshing (`remesh::untangle`) and the volume
-    /// they held over the initial volume (restored over the free surface).
-    pub outline_loops_cut: usize,
-    pub outline_loop_volume_rel: f64,
-    pub budget: EnergyBudget,
-    pub steps: usize,
-    pub rejected_steps: usize,
-    pub remeshes: usize,
-    pub factorizations: usize,
-    /// Conditions that did not stop the run but that a user should know of (too eager or too
-    /// lax remeshing).
-    pub warnings: Vec<String>,
-    /// Smallest element angle of an accepted step's mesh (degrees).
-    pub min_angle_deg: f64,
-    /// Largest boundary-edge bulge of an accepted step's mesh (see `Numerics::remesh_bulge`).
-    pub max_boundary_bulge: f64,
-    /// Largest forward-error estimate of the accepted flow solves (see `Numerics::max_solve_error`).
-    pub max_solve_error_estimate: f64,
-    /// Largest contact-condition miss of an accepted step (see `Numerics::max_contact_violation`).
-    pub max_contact_violation: f64,
-    pub frames: Vec<Droplet>,
-    /// The lamella sheet that stopped the run (`SheetAction::Stop`), or the first seen.
-    pub sheet: Option<Sheet>,
-    /// Sheets cut off (`SheetAction::Detach`).
-    pub splash: Option<Splash>,
-    /// The run ended at a sheet it could not cut off (`Stop`, or an attached film under
-    /// `Detach`): spreading has not ended.
-    pub stopped_by_sheet: bool,
-    /// Heat budget and solidification times of a thermal run (not isothermal).
-    pub heat: Option<HeatBudget>,
-    pub solidification: Option<Solidification>,
-}
-
-/// Where a run stands, told after every accepted step (`run_with_progress`).
-#[derive(Debug, Clone, Copy)]
-pub struct Progress {
-    /// `"spreading"` or `"solidifying"` (the heat-only phase).
-    pub phase: &'static str,
-    pub t_s: f64,
-    pub xi: f64,
-    pub steps: usize,
-    /// Estimated fraction of the phase done, in [0, 1]: spreading ends when the kinetic energy
-    /// has fallen to `kinetic_stop` of the initial, so ln(KE₀/KE)/ln(1/kinetic_stop);
-    /// solidification when the hottest node reaches the solidus, so its fall from the phase's
-    /// start over the way to the solidus.
-    pub fraction: f64,
-}
+use std::time::Instant;
 
 /// Runs the impact to the end of spreading (and, thermal, of solidification). With `frames` >
 /// 0, that many snapshots at most are kept, spread evenly in time over the run's phases
@@ -164,11 +88,21 @@ fn run_recording(
     while s.ke > p.num.kinetic_stop * s.ke0 {
         s.kinetic_history.push([d.t, s.ke]);
         s.check_budget(&d)?;
+        let clock = Instant::now();
         rec.offer(&d);
+        s.times.output_s += seconds_since(clock);
         let Some(tau) = s.next_step_size(&mut d)? else {
             continue; // the mesh was regenerated for a step that had become too small
         };
-        match coupled_step(&d, tau, p, &mut s.flow_solver, &mut s.heat_solver) {
+        let step = coupled_step(
+            &d,
+            tau,
+            p,
+            &mut s.flow_solver,
+            &mut s.heat_solver,
+            &mut s.times,
+        );
+        match step {
             Err(why) => s.reject(&mut d, tau, why)?,
             Ok((next, energy, heat)) => {
                 s.guard(&d, &energy)?;
@@ -233,6 +167,9 @@ struct Spreading<'a> {
     worst_bulge: f64,
     /// Steps on a mesh with elements flatter than `LAX_REMESH_ANGLE_DEG`.
     flat_steps: usize,
+    /// Wall time by phase, and the run's start.
+    times: PhaseTimes,
+    started: Instant,
 }
 
 fn contact_vertices(d: &Droplet) -> usize {
@@ -271,8 +208,8 @@ impl<'a> Spreading<'a> {
         }
         Spreading {
             p,
-            flow_solver: CholeskySolver::default(),
-            heat_solver: CholeskySolver::default(),
+            flow_solver: CholeskySolver::of(num.factorization),
+            heat_solver: CholeskySolver::of(num.factorization),
             v0: volume(&d.mesh),
             ke0,
             speed0: fastest_speed(d, 0.0),
@@ -312,6 +249,8 @@ impl<'a> Spreading<'a> {
             worst_angle: d.mesh.min_angle_deg(),
             worst_bulge: d.mesh.max_boundary_bulge(),
             flat_steps: 0,
+            times: PhaseTimes::default(),
+            started: Instant::now(),
         }
     }
 
@@ -325,7 +264,10 @@ impl<'a> Spreading<'a> {
 
     /// Regenerates the mesh (cutting free sheets off with `detach`), booked.
     fn remesh(&mut self, d: &mut Droplet, detach: bool) -> Result<(), String> {
-        let (new, ke) = remesh_accounted(d, self.p, &mut self.remesh_log, detach)?;
+        let clock = Instant::now();
+        let remeshed = remesh_accounted(d, self.p, &mut self.remesh_log, detach);
+        self.times.remeshing_s += seconds_since(clock);
+        let (new, ke) = remeshed?;
         *d = new;
         self.ke = ke;
         Ok(())
@@ -604,6 +546,7 @@ impl<'a> Spreading<'a> {
                 &mut self.heat_budget,
                 &mut self.solidification,
                 rec,
+                &mut self.times,
                 &|t_s, fraction| {
                     progress(&Progress {
                         phase: "solidifying",
@@ -633,37 +576,50 @@ impl<'a> Spreading<'a> {
         budget.kinetic_J = self.ke;
         budget.surface_J = surface_energy(&d, phys.surface_tension_N_m);
         let vol = volume(&d.mesh);
-        Ok(Outcome {
-            min_angle_deg: self.worst_angle,
-            max_boundary_bulge: self.worst_bulge,
-            warnings: self.warnings(),
-            xi,
-            xi_contact,
-            xi_bulk,
-            t_spread_s: spread_end_t,
-            heat: thermal.then_some(self.heat_budget),
-            solidification: thermal.then(|| std::mem::take(&mut self.solidification)),
-            xi_history: std::mem::take(&mut self.history),
-            kinetic_history: std::mem::take(&mut self.kinetic_history),
-            volume_initial_m3: v0,
+        let heat_budget = thermal.then_some(self.heat_budget);
+        let mut stats = RunStats {
             // the droplet's volume plus what was cut off, against the initial
             volume_rel_error: (vol + log.splashed_volume_m3 - v0) / v0,
-            max_remesh_volume_change: log.max_volume_change,
             volume_restored_rel: log.volume_restored,
-            outline_loops_cut: log.loops_cut,
-            outline_loop_volume_rel: log.loop_volume_m3 / v0,
-            budget,
+            max_remesh_volume_change: log.max_volume_change,
+            outline_loops_cut: OutlineLoops {
+                count: log.loops_cut,
+                volume_rel: log.loop_volume_m3 / v0,
+            },
+            energy_budget: budget,
+            energy_budget_closure_rel_error: budget.closure_rel_error(),
+            heat_budget,
+            heat_budget_closure_rel_error: heat_budget.map(|h| h.closure_rel_error()),
+            sheet: self.attached_sheet.or(self.sheet),
+            splash,
             steps: self.steps,
             rejected_steps: self.rejected,
             remeshes: log.count,
             factorizations: self.flow_solver.numeric_count,
+            warnings: self.warnings(),
+            min_angle_deg: self.worst_angle,
+            max_boundary_bulge: self.worst_bulge,
             max_solve_error_estimate: self.max_solve_error,
             max_contact_violation: self.max_contact_violation,
-            frames: std::mem::replace(rec, Frames::new(0, false, 1.0)).finish(Some(&d)),
+            phase_wall_s: self.times,
+        };
+        let clock = Instant::now();
+        let frames = std::mem::replace(rec, Frames::new(0, false, 1.0)).finish(Some(&d));
+        stats.phase_wall_s.output_s += seconds_since(clock);
+        stats.phase_wall_s = stats.phase_wall_s.close(seconds_since(self.started));
+        Ok(Outcome {
+            xi,
+            xi_contact,
+            xi_bulk,
+            t_spread_s: spread_end_t,
+            solidification: thermal.then(|| std::mem::take(&mut self.solidification)),
+            xi_history: std::mem::take(&mut self.history),
+            kinetic_history: std::mem::take(&mut self.kinetic_history),
+            volume_initial_m3: v0,
+            frames,
             droplet: d,
-            sheet: self.attached_sheet.or(self.sheet),
             stopped_by_sheet,
-            splash,
+            stats,
         })
     }
 
