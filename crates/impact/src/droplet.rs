@@ -105,8 +105,9 @@ pub struct Droplet {
     pub t: f64,
     /// Element mass matrices of the mesh's reference configuration (its generation): mass is
     /// conserved node by node in the Lagrangian motion, so M does not follow the deformed
-    /// volume (which the P0 penalty keeps only in the element mean).
-    pub mass: Vec<ElementMatrix>,
+    /// volume (which the P0 penalty keeps only in the element mean). Fixed for the mesh's life,
+    /// so shared between the copies a step makes.
+    pub mass: std::sync::Arc<Vec<ElementMatrix>>,
     /// Mass per reference volume at each element's quadrature points (kg/m³), and the
     /// reference volume weights: ρ_q dV_q is the (conserved) mass the point carries. Remeshing
     /// resets it to the uniform density on the new mesh.
@@ -189,7 +190,7 @@ pub fn initial_droplet(
         contact_force: vec![0.0; n],
         mesh,
         t: 0.0,
-        mass,
+        mass: std::sync::Arc::new(mass),
         density_q,
         ref_dv,
         substrate: None,
@@ -221,7 +222,7 @@ pub(crate) fn kinetic_energy(d: &Droplet) -> f64 {
     d.mesh
         .tri
         .iter()
-        .zip(&d.mass)
+        .zip(d.mass.iter())
         .map(|(t, m)| 0.5 * quad_form(m, &local(&d.v, t), &local(&d.v, t)))
         .sum()
 }
@@ -286,7 +287,7 @@ pub fn mean_surface_temperature_K(d: &Droplet) -> f64 {
 /// matrices the mechanics uses (each element's mass shared in proportion to its diagonal).
 pub fn nodal_masses(d: &Droplet) -> Vec<f64> {
     let mut out = vec![0.0; d.mesh.x.len()];
-    for (t, m) in d.mesh.tri.iter().zip(&d.mass) {
+    for (t, m) in d.mesh.tri.iter().zip(d.mass.iter()) {
         let diag: [f64; 6] = std::array::from_fn(|a| m[2 * a][2 * a]);
         // one velocity component's block sums to the element mass
         let total: f64 = (0..6)

@@ -48,7 +48,8 @@ fn l2_oscillation_has_lambs_frequency_and_damping() {
         *p = [r * s, zc + z * s];
     }
     d.in_contact.iter_mut().for_each(|c| *c = false);
-    (d.mass, d.ref_dv) = impact::droplet::mass_with_density(&d.mesh, &d.density_q).unwrap();
+    let (mass, ref_dv) = impact::droplet::mass_with_density(&d.mesh, &d.density_q).unwrap();
+    (d.mass, d.ref_dv) = (std::sync::Arc::new(mass), ref_dv);
     let omega = (8.0 * phys.surface_tension_N_m / (phys.density_kg_m3 * radius.powi(3))).sqrt();
     let gamma = 5.0 * mu / phys.density_kg_m3 / radius.powi(2);
     let tau = 1e-8;

@@ -37,13 +37,24 @@ pub fn viscous_matrix(qp: &[QuadPoint; 7], viscosity: f64) -> ElementMatrix {
     for q in qp {
         let b = strain_rows(q);
         for i in 0..12 {
-            for j in 0..12 {
+            for j in 0..=i {
                 let mut s = 0.0;
                 for row in &b {
                     s += row[i] * row[j];
                 }
                 k[i][j] += 2.0 * viscosity * s * q.dv;
             }
+        }
+    }
+    mirror_lower(k)
+}
+
+/// The symmetric matrix of which `k` holds the lower triangle: the element forms are
+/// symmetric, so only j ≤ i is computed.
+fn mirror_lower(mut k: ElementMatrix) -> ElementMatrix {
+    for i in 0..12 {
+        for j in 0..i {
+            k[j][i] = k[i][j];
         }
     }
     k
@@ -82,12 +93,12 @@ pub fn divergence_fluctuation(qp: &[QuadPoint; 7], gamma: f64) -> ElementMatrix 
         let d = divergence_row(q);
         for i in 0..12 {
             let di = d[i] - g[i] / v;
-            for j in 0..12 {
-                k[i][j] += gamma * di * (d[j] - g[j] / v) * q.dv;
+            for j in 0..=i {
+                k[i][j] += gamma * (di * (d[j] - g[j] / v)) * q.dv;
             }
         }
     }
-    k
+    mirror_lower(k)
 }
 
 /// Element pressure p_e = −κ Π₀(∇·v) (Pa) from the element's nodal velocities.

@@ -115,6 +115,85 @@ impl<'a> Assembler<'a> {
     }
 }
 
+/// The lower-triangle sparsity pattern of one mesh's system, built once per mesh from the
+/// dofs each element couples; assemblies then add straight into a value array in this
+/// pattern's order (`slot`), with no triplets, sort or copy per step.
+#[derive(Debug)]
+pub struct SlotPattern {
+    matrix: SymbolicSparseColMat<usize>,
+    /// The slot of each diagonal entry.
+    diag: Vec<usize>,
+}
+
+impl SlotPattern {
+    /// The pattern of an `n` × `n` system whose every clique (the free dofs of one element)
+    /// couples all its members.
+    pub fn from_cliques<'a>(n: usize, cliques: impl Iterator<Item = &'a [usize]>) -> SlotPattern {
+        let mut rows: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
+        for c in cliques {
+            for &i in c {
+                for &j in c {
+                    if j < i {
+                        rows[j].push(i);
+                    }
+                }
+            }
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = vec![];
+        col_ptr.push(0);
+        for r in &mut rows {
+            r.sort_unstable();
+            r.dedup();
+            row_idx.extend_from_slice(r);
+            col_ptr.push(row_idx.len());
+        }
+        let diag = col_ptr[..n].to_vec();
+        let matrix = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        SlotPattern { matrix, diag }
+    }
+
+    /// Unknowns.
+    pub fn n(&self) -> usize {
+        self.matrix.nrows()
+    }
+
+    /// Stored entries (the length of a value array).
+    pub fn nnz(&self) -> usize {
+        self.matrix.row_idx().len()
+    }
+
+    /// The slot of entry (i, j), i ≥ j, of the pattern (None outside it).
+    pub fn slot(&self, i: usize, j: usize) -> Option<usize> {
+        let (lo, hi) = (self.matrix.col_ptr()[j], self.matrix.col_ptr()[j + 1]);
+        self.matrix.row_idx()[lo..hi]
+            .binary_search(&i)
+            .ok()
+            .map(|k| lo + k)
+    }
+
+    /// The slot of diagonal entry i.
+    pub fn diag_slot(&self, i: usize) -> usize {
+        self.diag[i]
+    }
+
+    /// y = A x for the symmetric A stored as its lower triangle in `values`.
+    pub fn symmetric_product(&self, values: &[f64], x: &[f64]) -> Vec<f64> {
+        let (col_ptr, row_idx) = (self.matrix.col_ptr(), self.matrix.row_idx());
+        let mut y = vec![0.0; x.len()];
+        for j in 0..x.len() {
+            for k in col_ptr[j]..col_ptr[j + 1] {
+                let i = row_idx[k];
+                y[i] += values[k] * x[j];
+                if i != j {
+                    y[j] += values[k] * x[i];
+                }
+            }
+        }
+        y
+    }
+}
+
 /// Failure of the linear solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveError(pub String);
@@ -285,13 +364,39 @@ impl CholeskySolver {
         let values: Vec<f64> = triplets.iter().map(|t| t.val).collect();
         let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
+        self.factor_and_solve(a.as_ref(), rhs, |x| residual(triplets, rhs, x))
+    }
+
+    /// Solves the system of `values` in `pattern`'s slots and right-hand side `rhs`.
+    pub fn solve_in_pattern(
+        &mut self,
+        pattern: &SlotPattern,
+        values: &[f64],
+        rhs: &[f64],
+    ) -> Result<Vec<f64>, SolveError> {
+        let a = SparseColMatRef::new(pattern.matrix.as_ref(), values);
+        self.factor_and_solve(a, rhs, |x| {
+            let ax = pattern.symmetric_product(values, x);
+            rhs.iter().zip(ax).map(|(b, y)| b - y).collect()
+        })
+    }
+
+    /// Factorises `a` (analysing it first when its pattern is not the kept factor's) and
+    /// solves; with `refine`, estimates the forward error from one refinement with the
+    /// residual r(x) = b − A x.
+    fn factor_and_solve(
+        &mut self,
+        a: SparseColMatRef<'_, usize, f64>,
+        rhs: &[f64],
+        residual_of: impl Fn(&[f64]) -> Vec<f64>,
+    ) -> Result<Vec<f64>, SolveError> {
         let clock = std::time::Instant::now();
         if !self.factor.as_ref().is_some_and(|f| f.fits(a.symbolic())) {
             self.factor = Some(Factor::new(a.symbolic(), self.kind)?);
             self.symbolic_count += 1;
         }
         let factor = self.factor.as_mut().unwrap();
-        factor.factorize(a.as_ref())?;
+        factor.factorize(a)?;
         self.numeric_count += 1;
         self.factorization_s += clock.elapsed().as_secs_f64();
         let clock = std::time::Instant::now();
@@ -309,7 +414,7 @@ impl CholeskySolver {
             // layer 36 %: 2.2606 → 2.2205; n = 9: 3.3875 → 3.4049): results stay those of the
             // unrefined solve, and that spread is the reproducibility of those cases under
             // round-off.
-            let mut dx = residual(triplets, rhs, &out);
+            let mut dx = residual_of(&out);
             factor.solve_in_place(&mut dx);
             let x_norm = out.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let dx_norm = dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));

@@ -162,7 +162,7 @@ pub fn remesh_droplet(
         in_contact,
         contact_force: vec![0.0; n],
         t: d.t,
-        mass,
+        mass: std::sync::Arc::new(mass),
         density_q,
         ref_dv,
         volume_m3: d.volume_m3 - done.detached_m3,

@@ -19,7 +19,7 @@ use crate::physics::budget::HeatBudget;
 use crate::physics::heat::{self, Face};
 use crate::physics::model::Physics;
 use crate::run::frames::Frames;
-use crate::run::momentum::{step, StepEnergy};
+use crate::run::momentum::{step, FlowSolver, StepEnergy};
 use crate::run::outcome::{seconds_since, PhaseTimes};
 use crate::run::problem::Problem;
 use serde::Serialize;
@@ -170,7 +170,7 @@ pub(crate) fn coupled_step(
     d: &Droplet,
     tau: f64,
     p: &Problem,
-    solver: &mut CholeskySolver,
+    solver: &mut FlowSolver,
     heat_solver: &mut CholeskySolver,
     times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {

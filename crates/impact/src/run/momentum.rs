@@ -31,11 +31,12 @@ use crate::droplet::{element_viscosity, local, quad_form, Droplet};
 use crate::fe::flow::{
     divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
 };
-use crate::fe::linsys::{Assembler, CholeskySolver, DofMap};
+use crate::fe::linsys::{CholeskySolver, DofMap, SlotPattern};
 use crate::fe::mesh::Side;
 use crate::fe::surface::{surface_tension_load, surface_tension_matrix};
 use crate::numerics::{
-    Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL, FRICTION_SPEED_FLOOR_M_S,
+    Factorization, Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL,
+    FRICTION_SPEED_FLOOR_M_S,
 };
 use crate::physics::model::{Physics, Wall};
 use crate::run::outcome::{seconds_since, PhaseTimes};
@@ -57,6 +58,86 @@ pub(crate) struct StepEnergy {
     pub(crate) contact_violation: f64,
 }
 
+/// The flow discretisation of one mesh: its dofs (the axis nodes' radial velocity fixed), the
+/// system's pattern and each element's slots in it. Built once per mesh; a step on the same
+/// mesh reuses it, and the Cholesky analysis with it.
+struct FlowPattern {
+    tri: Vec<[usize; 6]>,
+    on_axis: Vec<bool>,
+    map: DofMap,
+    pattern: SlotPattern,
+    /// Element k's entry (a, b) of its local dofs (2·node + component): its slot, or
+    /// `NO_SLOT` above the diagonal or in a prescribed dof's row or column.
+    element_slots: Vec<[u32; 144]>,
+}
+
+const NO_SLOT: u32 = u32::MAX;
+
+impl FlowPattern {
+    fn of(d: &Droplet) -> FlowPattern {
+        let on_axis = d.mesh.axis_nodes();
+        let map = DofMap::new(d.mesh.x.len(), |i, c| {
+            if on_axis[i] && c == 0 {
+                Some(0.0)
+            } else {
+                None
+            }
+        });
+        let dofs = |t: &[usize; 6]| -> [Option<usize>; 12] {
+            std::array::from_fn(|a| map.index[t[a / 2]][a % 2])
+        };
+        let cliques: Vec<Vec<usize>> = d
+            .mesh
+            .tri
+            .iter()
+            .map(|t| dofs(t).into_iter().flatten().collect())
+            .collect();
+        let pattern = SlotPattern::from_cliques(map.n, cliques.iter().map(|c| c.as_slice()));
+        let element_slots = d
+            .mesh
+            .tri
+            .iter()
+            .map(|t| {
+                let g = dofs(t);
+                std::array::from_fn(|ab| match (g[ab / 12], g[ab % 12]) {
+                    (Some(i), Some(j)) if j <= i => {
+                        pattern.slot(i, j).expect("an element's entry") as u32
+                    }
+                    _ => NO_SLOT,
+                })
+            })
+            .collect();
+        FlowPattern {
+            tri: d.mesh.tri.clone(),
+            on_axis,
+            map,
+            pattern,
+            element_slots,
+        }
+    }
+
+    /// Whether this is the discretisation of `d`'s mesh.
+    fn fits(&self, d: &Droplet) -> bool {
+        self.tri == d.mesh.tri && self.on_axis == d.mesh.axis_nodes()
+    }
+}
+
+/// The flow solver of a run: the discretisation of the current mesh and the Cholesky solver
+/// with its kept factor.
+pub(crate) struct FlowSolver {
+    pub(crate) cholesky: CholeskySolver,
+    mesh: Option<FlowPattern>,
+}
+
+impl FlowSolver {
+    pub(crate) fn of(kind: Factorization) -> FlowSolver {
+        FlowSolver {
+            cholesky: CholeskySolver::of(kind),
+            mesh: None,
+        }
+    }
+}
+
 /// One backward-Euler step of size τ; returns the new droplet or why it failed. Assembly,
 /// the contact iterations and the update are apart (`assemble`, `solve_with_contact`,
 /// `advance_nodes`); `times` books each phase's wall time.
@@ -68,34 +149,31 @@ pub(crate) fn step(
     phys: &Physics,
     num: &Numerics,
     mu: &[f64],
-    solver: &mut CholeskySolver,
+    solver: &mut FlowSolver,
     times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy), String> {
     check_viscosity(d, mu)?;
-    solver.refine = true;
-    solver.forward_error_estimate = 0.0;
-    let on_axis = d.mesh.axis_nodes();
-    let map = DofMap::new(d.mesh.x.len(), |i, c| {
-        if on_axis[i] && c == 0 {
-            Some(0.0)
-        } else {
-            None
-        }
-    });
     let clock = Instant::now();
-    let system = assemble(d, tau, phys, num, mu, &map)?;
+    let FlowSolver { cholesky, mesh } = solver;
+    if !mesh.as_ref().is_some_and(|m| m.fits(d)) {
+        *mesh = Some(FlowPattern::of(d));
+    }
+    let flow = mesh.as_ref().unwrap();
+    let system = assemble(d, tau, phys, num, mu, flow)?;
     times.assembly_s += seconds_since(clock);
+    cholesky.refine = true;
+    cholesky.forward_error_estimate = 0.0;
     let clock = Instant::now();
-    let (factor_s, solve_s) = (solver.factorization_s, solver.solve_s);
-    let contact = solve_with_contact(d, diameter, tau, phys, num, &system, solver)?;
-    let factor_s = solver.factorization_s - factor_s;
-    let solve_s = solver.solve_s - solve_s;
+    let (factor_s, solve_s) = (cholesky.factorization_s, cholesky.solve_s);
+    let contact = solve_with_contact(d, diameter, tau, phys, num, &system, cholesky)?;
+    let factor_s = cholesky.factorization_s - factor_s;
+    let solve_s = cholesky.solve_s - solve_s;
     times.factorization_s += factor_s;
     times.solves_s += solve_s;
     times.contact_s += seconds_since(clock) - factor_s - solve_s;
     let mut energy = element_energies(d, tau, &system.element_ops, &contact.v);
-    energy.solve_error = solver.forward_error_estimate;
-    let new = advance_nodes(d, tau, &on_axis, contact, &mut energy)?;
+    energy.solve_error = cholesky.forward_error_estimate;
+    let new = advance_nodes(d, tau, &flow.on_axis, contact, &mut energy)?;
     Ok((new, energy))
 }
 
@@ -113,11 +191,13 @@ fn check_viscosity(d: &Droplet, mu: &[f64]) -> Result<(), String> {
     ))
 }
 
-/// The assembled flow system of a step without its contact terms: matrix and load, the
-/// diagonal (the contact penalties scale with it) and each element's mass, viscous and
-/// penalty matrices (the step's energy terms use them).
+/// The assembled flow system of a step without its contact terms: the values in the mesh's
+/// pattern and the load, the diagonal (the contact penalties scale with it) and each element's
+/// mass, viscous and penalty matrices (the step's energy terms use them).
 struct FlowSystem<'a> {
-    base: Assembler<'a>,
+    flow: &'a FlowPattern,
+    values: Vec<f64>,
+    rhs: Vec<f64>,
     diag: Vec<f64>,
     element_ops: Vec<ElementOps>,
 }
@@ -126,17 +206,18 @@ struct FlowSystem<'a> {
 type ElementOps = ([[f64; 12]; 12], [[f64; 12]; 12], [[f64; 12]; 12]);
 
 /// Terms (1)-(4) of the step: inertia, viscosity, penalty (+ grad-div), and the semi-implicit
-/// surface tension.
+/// surface tension, added into the values of the mesh's pattern.
 fn assemble<'a>(
     d: &Droplet,
     tau: f64,
     phys: &Physics,
     num: &Numerics,
     mu: &[f64],
-    map: &'a DofMap,
+    flow: &'a FlowPattern,
 ) -> Result<FlowSystem<'a>, String> {
-    let (mesh, x) = (&d.mesh, &d.mesh.x);
-    let mut base = Assembler::new(map, mesh.tri.len() * 78 + 64);
+    let (mesh, x, map) = (&d.mesh, &d.mesh.x, &flow.map);
+    let mut values = vec![0.0; flow.pattern.nnz()];
+    let mut rhs = vec![0.0; map.n];
     let mut diag = vec![0.0; map.n];
     let mut element_ops = Vec::with_capacity(mesh.tri.len());
     for (k, t) in mesh.tri.iter().enumerate() {
@@ -153,40 +234,43 @@ fn assemble<'a>(
             }
         }
         let vn = local(&d.v, t);
-        let mut ke = [[0.0; 12]; 12];
-        let mut fe = [0.0; 12];
-        for i in 0..12 {
-            for j in 0..12 {
-                ke[i][j] = m[i][j] / tau + kv[i][j] + kp[i][j]; // (3) inertia
-                fe[i] += m[i][j] / tau * vn[j];
-            }
-        }
+        let slots = &flow.element_slots[k];
         for a in 0..12 {
-            if let Some(i) = map.index[t[a / 2]][a % 2] {
-                diag[i] += ke[a][a];
+            let Some(i) = map.index[t[a / 2]][a % 2] else {
+                continue;
+            };
+            rhs[i] += (0..12).map(|b| m[a][b] / tau * vn[b]).sum::<f64>(); // (3) inertia
+            for b in 0..12 {
+                let ke = m[a][b] / tau + kv[a][b] + kp[a][b];
+                let (nb, cb) = (t[b / 2], b % 2);
+                if slots[12 * a + b] != NO_SLOT {
+                    values[slots[12 * a + b] as usize] += ke;
+                } else if map.index[nb][cb].is_none() {
+                    rhs[i] -= ke * map.prescribed[nb][cb];
+                }
+                if a == b {
+                    diag[i] += ke;
+                }
             }
         }
-        base.add_element(t, &ke, &fe);
         element_ops.push((m, kv, kp));
     }
-    add_surface_tension(d, tau, phys, &mut base, &mut diag);
-    Ok(FlowSystem {
-        base,
+    let mut system = FlowSystem {
+        flow,
+        values,
+        rhs,
         diag,
         element_ops,
-    })
+    };
+    add_surface_tension(d, tau, phys, &mut system);
+    Ok(system)
 }
 
 /// Term (4): surface tension on the free surface, semi-implicit; edges lying on the substrate
-/// enter with zero entries so that the assembly pattern stays that of the mesh.
-fn add_surface_tension(
-    d: &Droplet,
-    tau: f64,
-    phys: &Physics,
-    base: &mut Assembler<'_>,
-    diag: &mut [f64],
-) {
-    let (mesh, x, map) = (&d.mesh, &d.mesh.x, base.map);
+/// carry none.
+fn add_surface_tension(d: &Droplet, tau: f64, phys: &Physics, system: &mut FlowSystem<'_>) {
+    let (mesh, x) = (&d.mesh, &d.mesh.x);
+    let (map, pattern) = (&system.flow.map, &system.flow.pattern);
     for (e, side) in &mesh.boundary {
         if *side != Side::Surface {
             continue;
@@ -204,19 +288,20 @@ fn add_surface_tension(
                 let Some(i) = map.index[e[a]][c] else {
                     continue;
                 };
-                base.rhs[i] += f[a][c];
+                system.rhs[i] += f[a][c];
                 for b in 0..3 {
                     for c2 in 0..2 {
                         let kv = ks[2 * a + c][2 * b + c2];
                         match map.index[e[b]][c2] {
                             Some(j) if j <= i => {
-                                base.triplets.push(faer::sparse::Triplet::new(i, j, kv))
+                                let slot = pattern.slot(i, j).expect("an edge lies in an element");
+                                system.values[slot] += kv;
                             }
                             _ => {}
                         }
                     }
                 }
-                diag[i] += ks[2 * a + c][2 * a + c];
+                system.diag[i] += ks[2 * a + c][2 * a + c];
             }
         }
     }
@@ -244,7 +329,8 @@ fn solve_with_contact(
     system: &FlowSystem<'_>,
     solver: &mut CholeskySolver,
 ) -> Result<ContactSolution, String> {
-    let (x, map, diag) = (&d.mesh.x, system.base.map, &system.diag);
+    let (x, map, diag) = (&d.mesh.x, &system.flow.map, &system.diag);
+    let pattern = &system.flow.pattern;
     let mut contact = d.in_contact.clone();
     let mut v;
     let mut k_n = vec![0.0; x.len()];
@@ -255,23 +341,18 @@ fn solve_with_contact(
     let mut constrained = contact.clone();
     loop {
         iterations += 1;
-        let mut asm = Assembler {
-            map,
-            triplets: system.base.triplets.clone(),
-            rhs: system.base.rhs.clone(),
-        };
+        // contact touches the diagonal only: the pattern is the mesh's whatever the set
+        let mut values = system.values.clone();
+        let mut rhs = system.rhs.clone();
         for i in 0..x.len() {
             if !contact[i] {
-                // zero entries keep the assembly pattern fixed while the contact set grows
-                asm.add_diagonal(i, 1, 0.0);
-                asm.add_diagonal(i, 0, 0.0);
                 continue;
             }
             let iz = map.index[i][1].unwrap();
             k_n[i] = num.contact_factor * diag[iz];
             let target = landing_velocity(x[i][1], d.v[i][1], tau);
-            asm.add_diagonal(i, 1, k_n[i]); // eq. (20)
-            asm.add_load(i, 1, k_n[i] * target);
+            values[pattern.diag_slot(iz)] += k_n[i]; // eq. (20)
+            rhs[iz] += k_n[i] * target;
             if let Some(ir) = map.index[i][0] {
                 // F_n and v_t of the previous iterate (of the previous step at the first)
                 let (fn_i, vt) = match &iterate {
@@ -289,10 +370,12 @@ fn solve_with_contact(
                     Wall::NoSlip => kmax, // the sticking limit of eq. (22)
                     Wall::Coulomb { friction } => (friction * fn_i.abs() / vt).min(kmax), // eq. (21)-(22)
                 };
-                asm.add_diagonal(i, 0, k_t[i]);
+                values[pattern.diag_slot(ir)] += k_t[i];
             }
         }
-        let sol = solver.solve(&asm).map_err(|e| e.0)?;
+        let sol = solver
+            .solve_in_pattern(pattern, &values, &rhs)
+            .map_err(|e| e.0)?;
         v = map.expand(&sol);
         constrained.clone_from(&contact);
         let mut added = false;
@@ -423,7 +506,7 @@ pub fn advance(
     tau: f64,
     steps: usize,
 ) -> Result<Droplet, String> {
-    let mut solver = CholeskySolver::of(num.factorization);
+    let mut solver = FlowSolver::of(num.factorization);
     let mut times = PhaseTimes::default();
     for _ in 0..steps {
         let mu = element_viscosity(&d, phys, isothermal);

@@ -28,7 +28,7 @@ use crate::remesh::sheet::{detect_sheet, Sheet};
 use crate::run::coupling::Solidification;
 use crate::run::coupling::{coupled_step, first_node_solidified_s, solidify};
 use crate::run::frames::Frames;
-use crate::run::momentum::StepEnergy;
+use crate::run::momentum::{FlowSolver, StepEnergy};
 use crate::run::outcome::{seconds_since, Failure, Outcome, OutlineLoops, PhaseTimes};
 use crate::run::outcome::{Progress, RunStats};
 use crate::run::problem::Problem;
@@ -132,7 +132,7 @@ enum SheetVerdict {
 /// histories and what was seen.
 struct Spreading<'a> {
     p: &'a Problem<'a>,
-    flow_solver: CholeskySolver,
+    flow_solver: FlowSolver,
     heat_solver: CholeskySolver,
     /// Initial volume (m³), kinetic energy (J) and fastest speed (m/s).
     v0: f64,
@@ -208,7 +208,7 @@ impl<'a> Spreading<'a> {
         }
         Spreading {
             p,
-            flow_solver: CholeskySolver::of(num.factorization),
+            flow_solver: FlowSolver::of(num.factorization),
             heat_solver: CholeskySolver::of(num.factorization),
             v0: volume(&d.mesh),
             ke0,
@@ -595,7 +595,7 @@ impl<'a> Spreading<'a> {
             steps: self.steps,
             rejected_steps: self.rejected,
             remeshes: log.count,
-            factorizations: self.flow_solver.numeric_count,
+            factorizations: self.flow_solver.cholesky.numeric_count,
             warnings: self.warnings(),
             min_angle_deg: self.worst_angle,
             max_boundary_bulge: self.worst_bulge,
