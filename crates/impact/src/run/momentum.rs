@@ -28,9 +28,7 @@
 
 use crate::droplet::edge_on_substrate;
 use crate::droplet::{element_viscosity, local, quad_form, Droplet};
-use crate::fe::flow::{
-    divergence_fluctuation, element_nodes, element_pressure, penalty_divergence, viscous_matrix,
-};
+use crate::fe::flow::{element_nodes, element_pressure, viscous_matrix, volumetric_matrix};
 use crate::fe::linsys::{CholeskySolver, DofMap, SlotPattern};
 use crate::fe::mesh::Side;
 use crate::fe::surface::{surface_tension_load, surface_tension_matrix};
@@ -193,7 +191,7 @@ fn check_viscosity(d: &Droplet, mu: &[f64]) -> Result<(), String> {
 
 /// The assembled flow system of a step without its contact terms: the values in the mesh's
 /// pattern and the load, the diagonal (the contact penalties scale with it) and each element's
-/// mass, viscous and penalty matrices (the step's energy terms use them).
+/// viscous and volumetric matrix (the step's dissipation uses it).
 struct FlowSystem<'a> {
     flow: &'a FlowPattern,
     values: Vec<f64>,
@@ -202,8 +200,8 @@ struct FlowSystem<'a> {
     element_ops: Vec<ElementOps>,
 }
 
-/// An element's mass, viscous and penalty (+ grad-div) matrices.
-type ElementOps = ([[f64; 12]; 12], [[f64; 12]; 12], [[f64; 12]; 12]);
+/// An element's viscous plus volumetric (penalty and grad-div) matrix.
+type ElementOps = [[f64; 12]; 12];
 
 /// Terms (1)-(4) of the step: inertia, viscosity, penalty (+ grad-div), and the semi-implicit
 /// surface tension, added into the values of the mesh's pattern.
@@ -223,14 +221,11 @@ fn assemble<'a>(
     for (k, t) in mesh.tri.iter().enumerate() {
         let qp = crate::fe::fem::quadrature(&element_nodes(x, t)).map_err(|q| q.to_string())?;
         let m = d.mass[k];
-        let kv = viscous_matrix(&qp, mu[k]); // (1) viscous
-        let mut kp = penalty_divergence(&qp, num.penalty_factor * mu[k]); // (2) penalty
-        if num.grad_div_factor > 0.0 {
-            let kg = divergence_fluctuation(&qp, num.grad_div_factor * mu[k]);
-            for i in 0..12 {
-                for j in 0..12 {
-                    kp[i][j] += kg[i][j];
-                }
+        let mut kvp = viscous_matrix(&qp, mu[k]); // (1) viscous
+        let kp = volumetric_matrix(&qp, num.penalty_factor * mu[k], num.grad_div_factor * mu[k]); // (2) penalty and grad-div
+        for i in 0..12 {
+            for j in 0..12 {
+                kvp[i][j] += kp[i][j];
             }
         }
         let vn = local(&d.v, t);
@@ -241,7 +236,7 @@ fn assemble<'a>(
             };
             rhs[i] += (0..12).map(|b| m[a][b] / tau * vn[b]).sum::<f64>(); // (3) inertia
             for b in 0..12 {
-                let ke = m[a][b] / tau + kv[a][b] + kp[a][b];
+                let ke = m[a][b] / tau + kvp[a][b];
                 let (nb, cb) = (t[b / 2], b % 2);
                 if slots[12 * a + b] != NO_SLOT {
                     values[slots[12 * a + b] as usize] += ke;
@@ -253,7 +248,7 @@ fn assemble<'a>(
                 }
             }
         }
-        element_ops.push((m, kv, kp));
+        element_ops.push(kvp);
     }
     let mut system = FlowSystem {
         flow,
@@ -420,13 +415,13 @@ fn element_energies(
         ..StepEnergy::default()
     };
     for (k, t) in d.mesh.tri.iter().enumerate() {
-        let (m, kv, kp) = &element_ops[k];
+        let (m, kvp) = (&d.mass[k], &element_ops[k]);
         let (a, b) = (local(v, t), local(&d.v, t));
         let mut dv = [0.0; 12];
         for i in 0..12 {
             dv[i] = a[i] - b[i];
         }
-        let power = quad_form(kv, &a, &a) + quad_form(kp, &a, &a);
+        let power = quad_form(kvp, &a, &a);
         energy.dissipated += tau * power;
         energy.numerical += 0.5 * quad_form(m, &dv, &dv);
         // shared as the lumped capacity is (diagonal of the element mass)
