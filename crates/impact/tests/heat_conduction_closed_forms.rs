@@ -26,9 +26,8 @@
 //! tolerance is 1e-6 K).
 
 use flight::Material;
-use impact::fe::linsys::CholeskySolver;
 use impact::fe::mesh::{Mesh, Outline, Side};
-use impact::physics::heat::{step, Face, HeatNumerics, Thermal};
+use impact::physics::heat::{step, Face, HeatNumerics, HeatSolver, Thermal};
 
 fn zirconia() -> Material {
     Material::zirconia()
@@ -39,7 +38,7 @@ fn run(mesh: &Mesh, faces: &[Face], t0: f64, tau: f64, steps: usize) -> Vec<f64>
     let m = zirconia();
     let mut state = Thermal::from_temperatures(&m, &vec![t0; mesh.x.len()]);
     let mass = masses(mesh, &m);
-    let mut solver = CholeskySolver::default();
+    let mut solver = HeatSolver::default();
     for _ in 0..steps {
         state = step(
             mesh,
@@ -268,7 +267,7 @@ fn freezing_splat_conserves_energy_through_its_faces() {
     let mut state = Thermal::from_temperatures(&m, &vec![3400.0; mesh.x.len()]);
     let mass = masses(&mesh, &m);
     let e0 = state.total_J(&mass);
-    let mut solver = CholeskySolver::default();
+    let mut solver = HeatSolver::default();
     let (mut out, mut worst) = (0.0, 0.0f64);
     for _ in 0..100 {
         let before = state.total_J(&mass);
@@ -332,7 +331,7 @@ fn pure_material_freezes_on_a_cold_face_at_the_neumann_rate() {
         let steps = 20 * 4usize.pow(k as u32);
         let mut state = Thermal::from_temperatures(&m, &vec![t_init; mesh.x.len()]);
         let mass = masses(&mesh, &m);
-        let mut solver = CholeskySolver::default();
+        let mut solver = HeatSolver::default();
         for _ in 0..steps {
             state = step(
                 &mesh,

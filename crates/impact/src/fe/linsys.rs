@@ -7,7 +7,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
     SymmetricOrdering,
 };
-use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::{amd, SupernodalThreshold};
 use faer::sparse::{
     Argsort, Pair, SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef,
     Triplet,
@@ -118,39 +118,78 @@ impl<'a> Assembler<'a> {
 /// The lower-triangle sparsity pattern of one mesh's system, built once per mesh from the
 /// dofs each element couples; assemblies then add straight into a value array in this
 /// pattern's order (`slot`), with no triplets, sort or copy per step.
+///
+/// The pattern is stored in a fill-reducing order (approximate minimum degree, computed once
+/// here), so that a factorisation needs no permutation of the matrix; callers see their own
+/// numbering only (`slot`, `diag_slot`, and the solves' right-hand sides and solutions).
 #[derive(Debug)]
 pub struct SlotPattern {
     matrix: SymbolicSparseColMat<usize>,
-    /// The slot of each diagonal entry.
+    /// The slot of each diagonal entry, by the caller's index.
     diag: Vec<usize>,
+    /// The stored index of each of the caller's.
+    renumber: Vec<usize>,
+}
+
+/// The lower-triangle pattern (row ≥ column) of the cliques, in CSC form.
+fn lower_pattern<'a>(
+    n: usize,
+    cliques: impl Iterator<Item = &'a [usize]>,
+    renumber: &[usize],
+) -> (Vec<usize>, Vec<usize>) {
+    let mut rows: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
+    for c in cliques {
+        for &i in c {
+            for &j in c {
+                let (ri, rj) = (renumber[i], renumber[j]);
+                if rj < ri {
+                    rows[rj].push(ri);
+                }
+            }
+        }
+    }
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = vec![];
+    col_ptr.push(0);
+    for r in &mut rows {
+        r.sort_unstable();
+        r.dedup();
+        row_idx.extend_from_slice(r);
+        col_ptr.push(row_idx.len());
+    }
+    (col_ptr, row_idx)
 }
 
 impl SlotPattern {
     /// The pattern of an `n` × `n` system whose every clique (the free dofs of one element)
-    /// couples all its members.
-    pub fn from_cliques<'a>(n: usize, cliques: impl Iterator<Item = &'a [usize]>) -> SlotPattern {
-        let mut rows: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
-        for c in cliques {
-            for &i in c {
-                for &j in c {
-                    if j < i {
-                        rows[j].push(i);
-                    }
-                }
-            }
-        }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = vec![];
-        col_ptr.push(0);
-        for r in &mut rows {
-            r.sort_unstable();
-            r.dedup();
-            row_idx.extend_from_slice(r);
-            col_ptr.push(row_idx.len());
-        }
-        let diag = col_ptr[..n].to_vec();
+    /// couples all its members, in a fill-reducing order.
+    pub fn from_cliques<'a>(
+        n: usize,
+        cliques: impl Iterator<Item = &'a [usize]> + Clone,
+    ) -> SlotPattern {
+        let identity: Vec<usize> = (0..n).collect();
+        let (col_ptr, row_idx) = lower_pattern(n, cliques.clone(), &identity);
+        let plain = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let (mut fwd, mut inv) = (vec![0usize; n], vec![0usize; n]);
+        let mut scratch = MemBuffer::new(amd::order_scratch::<usize>(n, plain.row_idx().len()));
+        let ordered = amd::order(
+            &mut fwd,
+            &mut inv,
+            plain.as_ref(),
+            amd::Control::default(),
+            MemStack::new(&mut scratch),
+        )
+        .is_ok();
+        // without an order (the ordering refused the pattern) the factorisation still works
+        let renumber = if ordered { inv } else { identity };
+        let (col_ptr, row_idx) = lower_pattern(n, cliques, &renumber);
+        let diag = renumber.iter().map(|&r| col_ptr[r]).collect();
         let matrix = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        SlotPattern { matrix, diag }
+        SlotPattern {
+            matrix,
+            diag,
+            renumber,
+        }
     }
 
     /// Unknowns.
@@ -163,11 +202,13 @@ impl SlotPattern {
         self.matrix.row_idx().len()
     }
 
-    /// The slot of entry (i, j), i ≥ j, of the pattern (None outside it).
+    /// The slot of the symmetric entry (i, j) = (j, i) (None outside the pattern).
     pub fn slot(&self, i: usize, j: usize) -> Option<usize> {
-        let (lo, hi) = (self.matrix.col_ptr()[j], self.matrix.col_ptr()[j + 1]);
+        let (ri, rj) = (self.renumber[i], self.renumber[j]);
+        let (row, col) = (ri.max(rj), ri.min(rj));
+        let (lo, hi) = (self.matrix.col_ptr()[col], self.matrix.col_ptr()[col + 1]);
         self.matrix.row_idx()[lo..hi]
-            .binary_search(&i)
+            .binary_search(&row)
             .ok()
             .map(|k| lo + k)
     }
@@ -177,8 +218,9 @@ impl SlotPattern {
         self.diag[i]
     }
 
-    /// y = A x for the symmetric A stored as its lower triangle in `values`.
-    pub fn symmetric_product(&self, values: &[f64], x: &[f64]) -> Vec<f64> {
+    /// y = A x in the stored order, for the symmetric A stored as its lower triangle in
+    /// `values`.
+    fn symmetric_product(&self, values: &[f64], x: &[f64]) -> Vec<f64> {
         let (col_ptr, row_idx) = (self.matrix.col_ptr(), self.matrix.row_idx());
         let mut y = vec![0.0; x.len()];
         for j in 0..x.len() {
@@ -253,6 +295,8 @@ struct Pattern {
 /// The symbolic factorisation of one compressed pattern, the numeric factor's values and the
 /// scratch space of a factorisation and a solve, allocated once for the pattern.
 struct Factor {
+    /// Analysed in the given order (no fill-reducing permutation of its own).
+    preordered: bool,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     symbolic: SymbolicCholesky<usize>,
@@ -264,7 +308,9 @@ impl Factor {
     fn new(
         a: SymbolicSparseColMatRef<'_, usize>,
         kind: Factorization,
+        ordering: SymmetricOrdering<'_, usize>,
     ) -> Result<Factor, SolveError> {
+        let preordered = matches!(ordering, SymmetricOrdering::Identity);
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: threshold(kind),
             ..Default::default()
@@ -276,6 +322,7 @@ impl Factor {
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         Ok(Factor {
+            preordered,
             col_ptr: a.col_ptr().to_vec(),
             row_idx: a.row_idx().to_vec(),
             values: vec![0.0; symbolic.len_val()],
@@ -364,21 +411,30 @@ impl CholeskySolver {
         let values: Vec<f64> = triplets.iter().map(|t| t.val).collect();
         let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
-        self.factor_and_solve(a.as_ref(), rhs, |x| residual(triplets, rhs, x))
+        self.factor_and_solve(a.as_ref(), rhs, SymmetricOrdering::Amd, |x| {
+            residual(triplets, rhs, x)
+        })
     }
 
-    /// Solves the system of `values` in `pattern`'s slots and right-hand side `rhs`.
+    /// Solves the system of `values` in `pattern`'s slots and right-hand side `rhs` (both
+    /// in the caller's numbering, as the solution). The pattern is already in its
+    /// fill-reducing order: the factorisation keeps it.
     pub fn solve_in_pattern(
         &mut self,
         pattern: &SlotPattern,
         values: &[f64],
         rhs: &[f64],
     ) -> Result<Vec<f64>, SolveError> {
+        let mut b = vec![0.0; rhs.len()];
+        for (i, &r) in pattern.renumber.iter().enumerate() {
+            b[r] = rhs[i];
+        }
         let a = SparseColMatRef::new(pattern.matrix.as_ref(), values);
-        self.factor_and_solve(a, rhs, |x| {
+        let x = self.factor_and_solve(a, &b, SymmetricOrdering::Identity, |x| {
             let ax = pattern.symmetric_product(values, x);
-            rhs.iter().zip(ax).map(|(b, y)| b - y).collect()
-        })
+            b.iter().zip(ax).map(|(b, y)| b - y).collect()
+        })?;
+        Ok(pattern.renumber.iter().map(|&r| x[r]).collect())
     }
 
     /// Factorises `a` (analysing it first when its pattern is not the kept factor's) and
@@ -388,11 +444,17 @@ impl CholeskySolver {
         &mut self,
         a: SparseColMatRef<'_, usize, f64>,
         rhs: &[f64],
+        ordering: SymmetricOrdering<'_, usize>,
         residual_of: impl Fn(&[f64]) -> Vec<f64>,
     ) -> Result<Vec<f64>, SolveError> {
         let clock = std::time::Instant::now();
-        if !self.factor.as_ref().is_some_and(|f| f.fits(a.symbolic())) {
-            self.factor = Some(Factor::new(a.symbolic(), self.kind)?);
+        let preordered = matches!(ordering, SymmetricOrdering::Identity);
+        if !self
+            .factor
+            .as_ref()
+            .is_some_and(|f| f.preordered == preordered && f.fits(a.symbolic()))
+        {
+            self.factor = Some(Factor::new(a.symbolic(), self.kind, ordering)?);
             self.symbolic_count += 1;
         }
         let factor = self.factor.as_mut().unwrap();
@@ -478,5 +540,49 @@ mod tests {
             assert_eq!(solver.symbolic_count, 2, "{kind:?}");
             assert_eq!(solver.numeric_count, 3, "{kind:?}");
         }
+    }
+
+    /// A system assembled into its slot pattern (stored in a fill-reducing order) solves as
+    /// the same system given as triplets: the renumbering is the pattern's own business.
+    #[test]
+    fn a_slot_pattern_solves_as_its_triplets() {
+        let n = 12;
+        // overlapping cliques like elements' (each couples 4 unknowns)
+        let cliques: Vec<Vec<usize>> = (0..5)
+            .map(|e| vec![2 * e, 2 * e + 1, 2 * e + 2, (3 * e + 7) % n])
+            .collect();
+        let pattern = SlotPattern::from_cliques(n, cliques.iter().map(|c| c.as_slice()));
+        let mut values = vec![0.0; pattern.nnz()];
+        let mut triplets = vec![];
+        for i in 0..n {
+            values[pattern.diag_slot(i)] += 10.0;
+            triplets.push(Triplet::new(i, i, 10.0));
+        }
+        for c in &cliques {
+            for &i in c {
+                for &j in c {
+                    if j < i {
+                        let v = -0.5 - 0.01 * (i + j) as f64;
+                        values[pattern.slot(i, j).unwrap()] += v;
+                        triplets.push(Triplet::new(i, j, v));
+                    }
+                }
+            }
+        }
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let by_pattern = CholeskySolver::default()
+            .solve_in_pattern(&pattern, &values, &b)
+            .unwrap();
+        let by_triplets = CholeskySolver::default()
+            .solve_system(n, &triplets, &b)
+            .unwrap();
+        for (p, t) in by_pattern.iter().zip(&by_triplets) {
+            // two factorisations of one well-conditioned system: round-off apart
+            assert!((p - t).abs() < 1e-14, "{p} against {t}");
+        }
+        assert!(
+            pattern.slot(0, 11).is_none(),
+            "unknowns 0 and 11 share no clique"
+        );
     }
 }

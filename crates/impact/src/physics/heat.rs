@@ -34,10 +34,10 @@
 
 use crate::fe::fem::QuadPoint;
 use crate::fe::flow::element_quadrature;
-use crate::fe::linsys::CholeskySolver;
+use crate::fe::linsys::{CholeskySolver, SlotPattern};
 use crate::fe::mesh::Mesh;
 use crate::fe::surface::edge_quadrature;
-use faer::sparse::Triplet;
+use crate::numerics::Factorization;
 use flight::Material;
 
 /// Stefan–Boltzmann constant (W/(m² K⁴)).
@@ -173,6 +173,63 @@ impl Default for HeatNumerics {
     }
 }
 
+/// The conduction system's pattern on one mesh (the P2 nodes each element couples) and each
+/// element's slots in it: built once per mesh, then every Newton iterate adds into the values.
+struct HeatPattern {
+    tri: Vec<[usize; 6]>,
+    pattern: SlotPattern,
+    /// Element k's entry (a, b) of its nodes: its slot, or `u32::MAX` above the diagonal.
+    element_slots: Vec<[u32; 36]>,
+}
+
+impl HeatPattern {
+    fn of(mesh: &Mesh) -> HeatPattern {
+        let pattern =
+            SlotPattern::from_cliques(mesh.x.len(), mesh.tri.iter().map(|t| t.as_slice()));
+        let element_slots = mesh
+            .tri
+            .iter()
+            .map(|t| {
+                std::array::from_fn(|ab| {
+                    let (i, j) = (t[ab / 6], t[ab % 6]);
+                    if j <= i {
+                        pattern.slot(i, j).expect("an element's entry") as u32
+                    } else {
+                        u32::MAX
+                    }
+                })
+            })
+            .collect();
+        HeatPattern {
+            tri: mesh.tri.clone(),
+            pattern,
+            element_slots,
+        }
+    }
+}
+
+/// The heat solver of a run: the pattern of the current mesh and the Cholesky solver with
+/// its kept factor.
+pub struct HeatSolver {
+    pub cholesky: CholeskySolver,
+    mesh: Option<HeatPattern>,
+}
+
+impl HeatSolver {
+    pub fn of(kind: Factorization) -> HeatSolver {
+        HeatSolver {
+            cholesky: CholeskySolver::of(kind),
+            mesh: None,
+        }
+    }
+}
+
+impl Default for HeatSolver {
+    fn default() -> Self {
+        HeatSolver::of(Factorization::default())
+    }
+}
+
 /// One backward-Euler step of size `tau_s` on the mesh (its current geometry). `faces[k]` is
 /// the condition of `mesh.boundary[k]`; `source_W[i]` = Φ_i (W, already integrated against
 /// N_i), or empty.
@@ -189,20 +246,27 @@ pub fn step(
     faces: &[Face],
     source_W: &[f64],
     num: &HeatNumerics,
-    solver: &mut CholeskySolver,
+    solver: &mut HeatSolver,
 ) -> Result<(Thermal, StepHeat), String> {
     let n = mesh.x.len();
+    let HeatSolver {
+        cholesky,
+        mesh: kept,
+    } = solver;
+    if !kept.as_ref().is_some_and(|k| k.tri == mesh.tri) {
+        *kept = Some(HeatPattern::of(mesh));
+    }
+    let hp = kept.as_ref().unwrap();
+    let pattern = &hp.pattern;
     // the conduction matrix is linear (constant λ): assemble it once per step
-    let mut k_trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(21 * mesh.tri.len());
+    let mut k_values = vec![0.0; pattern.nnz()];
     let mut k_elements = Vec::with_capacity(mesh.tri.len());
-    for t in &mesh.tri {
+    for (t, slots) in mesh.tri.iter().zip(&hp.element_slots) {
         let qp = element_quadrature(&mesh.x, t).map_err(|q| q.to_string())?;
         let ke = conduction_matrix(&qp, material.conductivity_W_mK);
-        for a in 0..6 {
-            for b in 0..6 {
-                if t[b] <= t[a] {
-                    k_trip.push(Triplet::new(t[a], t[b], ke[a][b]));
-                }
+        for ab in 0..36 {
+            if slots[ab] != u32::MAX {
+                k_values[slots[ab] as usize] += ke[ab / 6][ab % 6];
             }
         }
         k_elements.push(ke);
@@ -235,10 +299,10 @@ pub fn step(
                 }
             }
         }
-        let mut trip = k_trip.clone();
+        let mut values = k_values.clone();
         for i in 0..n {
             let dtdh = temp[i].1.max(dtdh_floor);
-            trip.push(Triplet::new(i, i, mass_kg[i] / (tau_s * dtdh)));
+            values[pattern.diag_slot(i)] += mass_kg[i] / (tau_s * dtdh);
         }
         let (mut convected, mut radiated) = (0.0, 0.0);
         for ((e, _), (x, face)) in mesh.boundary.iter().zip(edges.iter().zip(faces)) {
@@ -257,15 +321,18 @@ pub fn step(
                     res[e[a]] += q.n[a] * flux * q.ds;
                     for b in 0..3 {
                         if e[b] <= e[a] {
-                            trip.push(Triplet::new(e[a], e[b], q.n[a] * q.n[b] * dflux * q.ds));
+                            let slot = pattern
+                                .slot(e[a], e[b])
+                                .expect("an edge lies in an element");
+                            values[slot] += q.n[a] * q.n[b] * dflux * q.ds;
                         }
                     }
                 }
             }
         }
         let rhs: Vec<f64> = res.iter().map(|r| -r).collect();
-        let dt = solver
-            .solve_system(n, &trip, &rhs)
+        let dt = cholesky
+            .solve_in_pattern(pattern, &values, &rhs)
             .map_err(|e| format!("heat step: {}", e.0))?;
         let mut max_dt = 0.0f64;
         for i in 0..n {

@@ -9,13 +9,13 @@ use crate::droplet::{
     element_viscosity, mean_surface_temperature_K, nodal_masses, solid_fraction, Droplet,
     ThermalState,
 };
-use crate::fe::linsys::CholeskySolver;
 use crate::fe::mesh::Side;
 use crate::numerics::{
     Numerics, HEAT_STEP_RATIO_BOUNDS, SOLID_START_FRACTION, STEP_CUT,
     VISCOSITY_CHANGE_FOR_ANOTHER_PASS,
 };
 use crate::physics::budget::HeatBudget;
+use crate::physics::heat::HeatSolver;
 use crate::physics::heat::{self, Face};
 use crate::physics::model::Physics;
 use crate::run::frames::Frames;
@@ -59,7 +59,7 @@ pub(crate) fn heat_step(
     tau: f64,
     phys: &Physics,
     source_W: &[f64],
-    solver: &mut CholeskySolver,
+    solver: &mut HeatSolver,
 ) -> Result<heat::StepHeat, String> {
     let material = phys.material();
     let state = old.thermal.as_heat_state();
@@ -171,7 +171,7 @@ pub(crate) fn coupled_step(
     tau: f64,
     p: &Problem,
     solver: &mut FlowSolver,
-    heat_solver: &mut CholeskySolver,
+    heat_solver: &mut HeatSolver,
     times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {
     let (diameter, phys, num, isothermal) = (p.diameter_m, p.phys, p.num, p.isothermal);
@@ -216,7 +216,7 @@ pub(crate) fn solidify(
     phys: &Physics,
     num: &Numerics,
     tau_s: f64,
-    solver: &mut CholeskySolver,
+    solver: &mut HeatSolver,
     budget: &mut HeatBudget,
     out: &mut Solidification,
     frames: &mut Frames,

@@ -15,13 +15,13 @@
 
 use crate::droplet::{droplet_enthalpy, kinetic_energy, solid_fraction, surface_energy};
 use crate::droplet::{mean_surface_temperature_K, spreading, volume, Droplet};
-use crate::fe::linsys::CholeskySolver;
 use crate::numerics::{Numerics, SheetAction, LAX_REMESH_ANGLE_DEG};
 use crate::numerics::{
     REJECTIONS_BEFORE_REMESH, SOLID_START_FRACTION, STEP_CUT, STEP_GROWTH, SUBSTRATE_CELL_GROWTH,
     SUBSTRATE_RADIUS_OVER_D, SUBSTRATE_RING_OVER_D, SUBSTRATE_TOP_CELL_M, WARNING_MIN_STEPS,
 };
 use crate::physics::budget::{EnergyBudget, HeatBudget};
+use crate::physics::heat::HeatSolver;
 use crate::physics::model::{Physics, Wall};
 use crate::remesh::regrid::{remesh_accounted, RemeshLog};
 use crate::remesh::sheet::{detect_sheet, Sheet};
@@ -133,7 +133,7 @@ enum SheetVerdict {
 struct Spreading<'a> {
     p: &'a Problem<'a>,
     flow_solver: FlowSolver,
-    heat_solver: CholeskySolver,
+    heat_solver: HeatSolver,
     /// Initial volume (m³), kinetic energy (J) and fastest speed (m/s).
     v0: f64,
     ke0: f64,
@@ -209,7 +209,7 @@ impl<'a> Spreading<'a> {
         Spreading {
             p,
             flow_solver: FlowSolver::of(num.factorization),
-            heat_solver: CholeskySolver::of(num.factorization),
+            heat_solver: HeatSolver::of(num.factorization),
             v0: volume(&d.mesh),
             ke0,
             speed0: fastest_speed(d, 0.0),
