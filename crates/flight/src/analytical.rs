@@ -84,6 +84,7 @@ pub fn neumann_nu(stefan_liquid: f64, stefan_solid: f64) -> f64 {
 }
 
 /// Temperature of the Neumann solution at depth `x` (m) from the heated face at time `t`.
+// the closed form's own parameters, named as in its formula
 #[allow(clippy::too_many_arguments)]
 pub fn neumann_temperature(
     x: f64,

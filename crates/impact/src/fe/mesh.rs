@@ -302,20 +302,21 @@ impl Mesh {
         }
     }
 
-    /// Minimum angle over the vertex triangles (degrees): the remeshing quality measure.
+    /// Minimum angle over the vertex triangles (degrees): the remeshing quality measure. (The
+    /// largest cosine over all angles, one arccosine at the end.)
     pub fn min_angle_deg(&self) -> f64 {
-        let mut worst = 180.0f64;
+        let mut max_cos = -1.0f64;
         for t in &self.tri {
             let p = [self.x[t[0]], self.x[t[1]], self.x[t[2]]];
             for k in 0..3 {
                 let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
                 let u = [b[0] - a[0], b[1] - a[1]];
                 let v = [c[0] - a[0], c[1] - a[1]];
-                let cos = (u[0] * v[0] + u[1] * v[1]) / ((u[0].hypot(u[1])) * (v[0].hypot(v[1])));
-                worst = worst.min(cos.clamp(-1.0, 1.0).acos().to_degrees());
+                let lengths = ((u[0] * u[0] + u[1] * u[1]) * (v[0] * v[0] + v[1] * v[1])).sqrt();
+                max_cos = max_cos.max((u[0] * v[0] + u[1] * v[1]) / lengths);
             }
         }
-        worst
+        max_cos.clamp(-1.0, 1.0).acos().to_degrees()
     }
 
     /// Largest bulge of a boundary edge: the distance of its midside node from the chord's
@@ -323,26 +324,27 @@ impl Mesh {
     /// that has run away along the surface (the contact line's, squeezed along the substrate)
     /// has several chords. Such an edge has no vertex angle to flag it.
     pub fn max_boundary_bulge(&self) -> f64 {
-        let mut worst = 0.0f64;
+        let mut worst_sq = 0.0f64;
         for ([a, m, b], _) in &self.boundary {
             let (pa, pm, pb) = (self.x[*a], self.x[*m], self.x[*b]);
-            let chord = (pb[0] - pa[0]).hypot(pb[1] - pa[1]);
-            let offset = (pm[0] - 0.5 * (pa[0] + pb[0])).hypot(pm[1] - 0.5 * (pa[1] + pb[1]));
-            worst = worst.max(offset / chord);
+            let chord_sq = (pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2);
+            let offset_sq =
+                (pm[0] - 0.5 * (pa[0] + pb[0])).powi(2) + (pm[1] - 0.5 * (pa[1] + pb[1])).powi(2);
+            worst_sq = worst_sq.max(offset_sq / chord_sq);
         }
-        worst
+        worst_sq.sqrt()
     }
 
     /// Shortest vertex-edge length (m).
     pub fn min_edge(&self) -> f64 {
-        let mut h = f64::INFINITY;
+        let mut h_sq = f64::INFINITY;
         for t in &self.tri {
             for k in 0..3 {
                 let (a, b) = (self.x[t[k]], self.x[t[(k + 1) % 3]]);
-                h = h.min((b[0] - a[0]).hypot(b[1] - a[1]));
+                h_sq = h_sq.min((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2));
             }
         }
-        h
+        h_sq.sqrt()
     }
 }
 

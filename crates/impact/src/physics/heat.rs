@@ -236,6 +236,9 @@ impl Default for HeatSolver {
 /// `mass_kg` are the nodal masses m_i: conserved by the Lagrangian motion (the mechanics'
 /// reference-configuration masses), so the step conserves energy exactly; on a mesh at rest,
 /// `lumped_volumes` × ρ.
+// the step's inputs are the terms of its equation (mesh, masses, state, τ, material, faces,
+// source) and its settings and solver: each a different owner's, a struct would only be built
+// to be taken apart here
 #[allow(clippy::too_many_arguments)]
 pub fn step(
     mesh: &Mesh,
@@ -253,7 +256,7 @@ pub fn step(
         cholesky,
         mesh: kept,
     } = solver;
-    if !kept.as_ref().is_some_and(|k| k.tri == mesh.tri) {
+    if kept.as_ref().is_none_or(|k| k.tri != mesh.tri) {
         *kept = Some(HeatPattern::of(mesh));
     }
     let hp = kept.as_ref().unwrap();

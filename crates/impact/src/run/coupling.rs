@@ -165,7 +165,9 @@ pub struct Solidification {
 /// source; when the temperatures moved the element viscosities by more than 5 %, the mechanics
 /// is repeated with the viscosity of the new temperatures, up to `coupling_iterations` passes.
 /// Isothermal runs do the mechanics only.
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+// the step's three results (the new state, its energy terms, its heat) are named where they
+// are taken apart, one line below each call; a struct for them would be built to be unpacked
+#[allow(clippy::type_complexity)]
 pub(crate) fn coupled_step(
     d: &Droplet,
     tau: f64,
@@ -174,11 +176,11 @@ pub(crate) fn coupled_step(
     heat_solver: &mut HeatSolver,
     times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy, Option<heat::StepHeat>), String> {
-    let (diameter, phys, num, isothermal) = (p.diameter_m, p.phys, p.num, p.isothermal);
+    let (phys, num, isothermal) = (p.phys, p.num, p.isothermal);
     let mut mu = element_viscosity(d, phys, isothermal);
     let mut pass = 0;
     loop {
-        let (mut nd, e) = step(d, diameter, tau, phys, num, &mu, solver, times)?;
+        let (mut nd, e) = step(d, tau, p, &mu, solver, times)?;
         if isothermal.is_some() {
             return Ok((nd, e, None));
         }

@@ -38,6 +38,7 @@ use crate::numerics::{
 };
 use crate::physics::model::{Physics, Wall};
 use crate::run::outcome::{seconds_since, PhaseTimes};
+use crate::run::problem::Problem;
 use std::time::Instant;
 
 /// Per-step energy terms.
@@ -139,17 +140,15 @@ impl FlowSolver {
 /// One backward-Euler step of size τ; returns the new droplet or why it failed. Assembly,
 /// the contact iterations and the update are apart (`assemble`, `solve_with_contact`,
 /// `advance_nodes`); `times` books each phase's wall time.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn step(
     d: &Droplet,
-    diameter: f64,
     tau: f64,
-    phys: &Physics,
-    num: &Numerics,
+    p: &Problem,
     mu: &[f64],
     solver: &mut FlowSolver,
     times: &mut PhaseTimes,
 ) -> Result<(Droplet, StepEnergy), String> {
+    let (diameter, phys, num) = (p.diameter_m, p.phys, p.num);
     check_viscosity(d, mu)?;
     let clock = Instant::now();
     let FlowSolver { cholesky, mesh } = solver;
@@ -505,7 +504,13 @@ pub fn advance(
     let mut times = PhaseTimes::default();
     for _ in 0..steps {
         let mu = element_viscosity(&d, phys, isothermal);
-        d = step(&d, diameter, tau, phys, num, &mu, &mut solver, &mut times)?.0;
+        let p = Problem {
+            diameter_m: diameter,
+            phys,
+            num,
+            isothermal,
+        };
+        d = step(&d, tau, &p, &mu, &mut solver, &mut times)?.0;
     }
     Ok(d)
 }

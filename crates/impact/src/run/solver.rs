@@ -177,7 +177,10 @@ fn contact_vertices(d: &Droplet) -> usize {
 }
 
 fn fastest_speed(d: &Droplet, floor: f64) -> f64 {
-    d.v.iter().map(|v| v[0].hypot(v[1])).fold(floor, f64::max)
+    d.v.iter()
+        .map(|v| v[0] * v[0] + v[1] * v[1])
+        .fold(floor * floor, f64::max)
+        .sqrt()
 }
 
 impl<'a> Spreading<'a> {
