@@ -146,6 +146,153 @@ pub struct Integration {
     pub stats: Stats,
 }
 
+impl BookedHeat {
+    /// Books an accepted step of size `step`: `τ Σ_j b_j P_j` over the stages' surface heat
+    /// `heat`, with the weights `b` that advanced X.
+    fn book_step(&mut self, step: f64, b: &[f64], heat: &[SurfaceHeat]) {
+        for (j, p) in heat.iter().enumerate() {
+            let w = step * b[j];
+            self.convection_J += w * p.convection_W;
+            self.radiation_J += w * p.radiation_W;
+            self.evaporation_J += w * p.evaporation_W;
+            self.total_J += w * p.total_W;
+            self.gross_J += w * p.total_W.abs();
+        }
+    }
+}
+
+/// What one step works on: the stage rates K_j, stage states Z_j and stage surface heat P_j,
+/// the capacity C held over the step and its inverse, Z*, and the error estimate e.
+struct StepWork {
+    k: Vec<Vec<f64>>,
+    z: Vec<Vec<f64>>,
+    heat: Vec<SurfaceHeat>,
+    capacity: Vec<f64>,
+    inv_capacity: Vec<f64>,
+    z_star: Vec<f64>,
+    e: Vec<f64>,
+}
+
+impl StepWork {
+    fn new(x: &[f64], stages: usize) -> StepWork {
+        let n = x.len();
+        StepWork {
+            k: vec![vec![0.0; n]; stages],
+            z: vec![x.to_vec(); stages],
+            heat: vec![SurfaceHeat::default(); stages],
+            capacity: vec![0.0; n],
+            inv_capacity: vec![0.0; n],
+            z_star: vec![0.0; n],
+            e: vec![0.0; n],
+        }
+    }
+
+    /// C and 1/C of a step that starts at `x`.
+    fn hold_capacity<O: ImplicitOperator>(&mut self, op: &O, x: &[f64]) {
+        op.capacity(x, &mut self.capacity);
+        for (inv, c) in self.inv_capacity.iter_mut().zip(&self.capacity) {
+            *inv = 1.0 / c;
+        }
+    }
+
+    /// `Z_i* = Xⁿ + τ Σ_{j<i} a_ij K_j / C` of stage `i`.
+    fn form_z_star(&mut self, tableau: &Tableau, i: usize, step: f64, x: &[f64]) {
+        let a = &tableau.a[i];
+        for m in 0..x.len() {
+            let mut sum = 0.0;
+            for j in 0..i {
+                sum += a[j] * self.k[j][m];
+            }
+            self.z_star[m] = x[m] + step * sum * self.inv_capacity[m];
+        }
+    }
+
+    /// The initial guess of stage `i` into Z_i (an initial guess only; the converged stage does
+    /// not depend on it): the start rate for the first implicit stage, then the line through Xⁿ
+    /// and the previous stage (a parabola through the previous step's state was tried: no fewer
+    /// iterations).
+    fn predict_stage(&mut self, tableau: &Tableau, i: usize, step: f64, x: &[f64]) {
+        let (lo, hi) = self.z.split_at_mut(i);
+        let zi = &mut hi[0];
+        if i == 1 {
+            let h = tableau.c[1] * step;
+            for m in 0..x.len() {
+                zi[m] = x[m] + h * self.k[0][m] * self.inv_capacity[m];
+            }
+        } else {
+            let ratio = tableau.c[i] / tableau.c[i - 1];
+            for m in 0..x.len() {
+                zi[m] = x[m] + ratio * (lo[i - 1][m] - x[m]);
+            }
+        }
+    }
+
+    /// Solves the implicit stages 1..s of a step of size `step` from (`t`, `x`), counting the
+    /// iterations in `stats`; the first stage solve that gives up ends the step with its reason.
+    fn solve_stages<O: ImplicitOperator>(
+        &mut self,
+        op: &mut O,
+        tableau: &Tableau,
+        t: f64,
+        step: f64,
+        x: &[f64],
+        stats: &mut Stats,
+    ) -> std::result::Result<(), String> {
+        for i in 1..tableau.stages() {
+            self.form_z_star(tableau, i, step, x);
+            self.predict_stage(tableau, i, step, x);
+            let stage = Stage {
+                time_s: t + tableau.c[i] * step,
+                gamma_tau_s: tableau.a[i][i] * step,
+                capacity: &self.capacity,
+                z_star: &self.z_star,
+            };
+            match op.solve_stage(stage, &mut self.z[i], &mut self.k[i]) {
+                Ok((p, iterations)) => {
+                    self.heat[i] = p;
+                    stats.iterations += iterations;
+                }
+                Err(f) => {
+                    stats.iterations += f.iterations;
+                    return Err(f.reason);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The step's error estimate in kelvin: `e = τ Σ_j E_j K_j / C`, filtered by
+    /// (C − a_ss τ J)⁻¹ C where the tableau asks it.
+    fn error_estimate_K<O: ImplicitOperator>(
+        &mut self,
+        op: &mut O,
+        tableau: &Tableau,
+        step: f64,
+    ) -> f64 {
+        let s = tableau.stages();
+        for m in 0..self.e.len() {
+            let mut sum = 0.0;
+            for j in 0..s {
+                sum += tableau.error[j] * self.k[j][m];
+            }
+            self.e[m] = step * sum * self.inv_capacity[m];
+        }
+        if tableau.filter {
+            op.filter_error(tableau.a[s - 1][s - 1] * step, &self.capacity, &mut self.e);
+        }
+        op.error_K(&self.e)
+    }
+
+    /// Advances to the accepted step's end: X takes Z_s, and the last stage's rate and heat
+    /// become the next step's first (explicit) stage.
+    fn advance(&mut self, x: &mut Vec<f64>) {
+        let s = self.k.len();
+        std::mem::swap(x, &mut self.z[s - 1]);
+        self.k.swap(0, s - 1);
+        self.heat[0] = self.heat[s - 1];
+    }
+}
+
 /// Integrates `op` with `tableau` from `x` at `t_start_s` to `t_end_s` within `limits`;
 /// `on_step(op, t, x, P)` sees every accepted state and its surface heat, and may end the run
 /// there (`ControlFlow::Break`: the integration's `time_s` is then that step's).
@@ -158,75 +305,19 @@ pub fn integrate<O: ImplicitOperator>(
     t_end_s: f64,
     mut on_step: impl FnMut(&O, f64, &[f64], &SurfaceHeat) -> ControlFlow<()>,
 ) -> Result<Integration> {
-    let n = op.size();
-    let s = tableau.stages();
     let mut control = StepController::new(limits, tableau.error_order);
-    let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; s];
-    let mut z: Vec<Vec<f64>> = vec![x.clone(); s];
-    let mut heat: Vec<SurfaceHeat> = vec![SurfaceHeat::default(); s];
-    let mut capacity = vec![0.0; n];
-    let mut inv_capacity = vec![0.0; n];
-    let mut z_star = vec![0.0; n];
-    let mut e = vec![0.0; n];
+    let mut work = StepWork::new(&x, tableau.stages());
     let mut booked = BookedHeat::default();
     let mut stats = Stats::default();
     let mut t = t_start_s;
-    heat[0] = op.rate(t, &x, &mut k[0]);
+    work.heat[0] = op.rate(t, &x, &mut work.k[0]);
     stats.iterations += 1;
     let mut tau = control.first_step_s();
     let eps_end = 1e-12 * (t_end_s - t_start_s).abs().max(1e-300);
     while t < t_end_s - eps_end {
         let step = tau.min(t_end_s - t);
-        op.capacity(&x, &mut capacity);
-        for m in 0..n {
-            inv_capacity[m] = 1.0 / capacity[m];
-        }
-        // --- stages
-        let mut failure = None;
-        for i in 1..s {
-            let a = &tableau.a[i];
-            for m in 0..n {
-                let mut sum = 0.0;
-                for j in 0..i {
-                    sum += a[j] * k[j][m];
-                }
-                z_star[m] = x[m] + step * sum * inv_capacity[m];
-            }
-            // predictor (an initial guess only; the converged stage does not depend on it): the
-            // start rate for the first implicit stage, then the line through Xⁿ and the previous
-            // stage (a parabola through the previous step's state was tried: no fewer iterations)
-            let (lo, hi) = z.split_at_mut(i);
-            let zi = &mut hi[0];
-            if i == 1 {
-                let h = tableau.c[1] * step;
-                for m in 0..n {
-                    zi[m] = x[m] + h * k[0][m] * inv_capacity[m];
-                }
-            } else {
-                let ratio = tableau.c[i] / tableau.c[i - 1];
-                for m in 0..n {
-                    zi[m] = x[m] + ratio * (lo[i - 1][m] - x[m]);
-                }
-            }
-            let stage = Stage {
-                time_s: t + tableau.c[i] * step,
-                gamma_tau_s: a[i] * step,
-                capacity: &capacity,
-                z_star: &z_star,
-            };
-            match op.solve_stage(stage, zi, &mut k[i]) {
-                Ok((p, iterations)) => {
-                    heat[i] = p;
-                    stats.iterations += iterations;
-                }
-                Err(f) => {
-                    stats.iterations += f.iterations;
-                    failure = Some(f.reason);
-                    break;
-                }
-            }
-        }
-        if let Some(reason) = failure {
+        work.hold_capacity(op, &x);
+        if let Err(reason) = work.solve_stages(op, tableau, t, step, &x, &mut stats) {
             stats.rejected_steps += 1;
             match control.after_failed_solve(step) {
                 Some(retry) => {
@@ -244,18 +335,7 @@ pub fn integrate<O: ImplicitOperator>(
                 }
             }
         }
-        // --- error estimate
-        for m in 0..n {
-            let mut sum = 0.0;
-            for j in 0..s {
-                sum += tableau.error[j] * k[j][m];
-            }
-            e[m] = step * sum * inv_capacity[m];
-        }
-        if tableau.filter {
-            op.filter_error(tableau.a[s - 1][s - 1] * step, &capacity, &mut e);
-        }
-        let error_K = op.error_K(&e);
+        let error_K = work.error_estimate_K(op, tableau, step);
         match control.judge(step, error_K) {
             Verdict::Retry { step_s } => {
                 stats.rejected_steps += 1;
@@ -274,19 +354,8 @@ pub fn integrate<O: ImplicitOperator>(
             }
             Verdict::Accept { next_s } => tau = next_s,
         }
-        // --- accept: book the stage heat with the weights that advanced X
-        let b = tableau.weights();
-        for (j, p) in heat.iter().enumerate() {
-            let w = step * b[j];
-            booked.convection_J += w * p.convection_W;
-            booked.radiation_J += w * p.radiation_W;
-            booked.evaporation_J += w * p.evaporation_W;
-            booked.total_J += w * p.total_W;
-            booked.gross_J += w * p.total_W.abs();
-        }
-        std::mem::swap(&mut x, &mut z[s - 1]);
-        k.swap(0, s - 1);
-        heat[0] = heat[s - 1];
+        booked.book_step(step, tableau.weights(), &work.heat);
+        work.advance(&mut x);
         t += step;
         stats.steps += 1;
         if !x.iter().all(|v| v.is_finite()) {
@@ -294,7 +363,7 @@ pub fn integrate<O: ImplicitOperator>(
                 message: format!("non-finite state at t = {t:.6e} s"),
             });
         }
-        if on_step(op, t, &x, &heat[0]).is_break() {
+        if on_step(op, t, &x, &work.heat[0]).is_break() {
             break;
         }
     }
