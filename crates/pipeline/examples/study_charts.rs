@@ -34,8 +34,12 @@
 use impact::physics::reduced::{fit_xi, madejski_xi};
 use pipeline::plot::{write_chart, Chart, Series, Style};
 use std::collections::HashMap;
+use std::path::Path;
 
-fn table(path: &str) -> Vec<HashMap<String, String>> {
+/// One row of a study table: its values by column name.
+type Row = HashMap<String, String>;
+
+fn table(path: &str) -> Vec<Row> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let mut lines = text
         .lines()
@@ -52,17 +56,49 @@ fn table(path: &str) -> Vec<HashMap<String, String>> {
         .collect()
 }
 
-fn num(row: &HashMap<String, String>, key: &str) -> Option<f64> {
+fn num(row: &Row, key: &str) -> Option<f64> {
     row.get(key).and_then(|v| v.parse().ok())
+}
+
+/// The points (`key`, `value`) of the rows of `t` that have both (`value` at least 1e-16, for
+/// log axes).
+fn column(t: &[Row], key: &str, value: &dyn Fn(&Row) -> Option<f64>) -> Vec<(f64, f64)> {
+    t.iter()
+        .filter_map(|r| Some((num(r, key)?, value(r)?.max(1e-16))))
+        .collect()
+}
+
+/// A dashed line through `a` and `b`: a reference level or a stop threshold.
+fn level(name: &str, a: (f64, f64), b: (f64, f64)) -> Series {
+    Series {
+        name: name.into(),
+        points: vec![a, b],
+        style: Style::Dashed,
+    }
 }
 
 fn main() {
     let out = std::path::PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "docs".into()));
     std::fs::create_dir_all(&out).unwrap();
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/studies/");
-    work_precision_charts(root, &out);
-    stability_charts(root, &out);
+    flight_work_precision_chart(root, &out);
+    apparent_capacity_failure_chart(root, &out);
+    impact_work_precision_chart(root, &out);
+    lumped_error_chart(root, &out);
+    penalty_contact_chart(root, &out);
+    remesh_angle_chart(root, &out);
     shell_state_chart(root, &out);
+    model_errors_re_chart(root, &out);
+    model_errors_grid_chart(root, &out);
+    println!(
+        "written the study charts (PNG and SVG) to {}/",
+        out.display()
+    );
+}
+
+/// `model-errors-re`: the error of ξ of madejski, the fit, the energy balance with freezing and
+/// fem-isothermal against the thermal solver over Table III n = 1-10.
+fn model_errors_re_chart(root: &str, out: &Path) {
     let thermal = table(&format!("{root}impact-table3-thermal.csv"));
     let isothermal = table(&format!("{root}impact-table3-isothermal.csv"));
     let (rho, sigma) = (5550.0, 0.5);
@@ -76,29 +112,7 @@ fn main() {
         let we = rho * v * v * d * 1e-6 / sigma;
         madejski.push((re, 100.0 * (madejski_xi(re, we) / xi - 1.0)));
         fit.push((re, 100.0 * (fit_xi(re) / xi - 1.0)));
-        // the energy balance needs the case's contact coefficient: from its scene
-        let scene: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(format!("{root}../scenes/impact-table3-n{}.json", r["n"]))
-                .unwrap(),
-        )
-        .unwrap();
-        let freezing = impact::physics::reduced::Freezing {
-            diameter_m: d * 1e-6,
-            velocity_m_s: v,
-            melt_temperature_K: num(r, "T0_K").unwrap(),
-            material: flight::Material::zirconia(),
-            alpha_c_W_m2K: scene["alpha_c_W_m2K"].as_f64().unwrap_or(1e6),
-            substrate_temperature_K: scene["substrate_temperature_K"].as_f64().unwrap_or(1200.0),
-        };
-        let regime = impact::physics::reduced::Regime {
-            reynolds: re,
-            viscosity_Pa_s: f64::NAN, // not looked at by the balance
-            viscosity_temperature_K: f64::NAN,
-            weber: we,
-            melted_fraction: 1.0,
-            liquid_fraction: 1.0,
-        };
-        let eb = impact::physics::reduced::energy_balance_xi(&regime, &freezing).xi;
+        let eb = energy_balance_xi(root, r, re, we);
         balance.push((re, 100.0 * (eb / xi - 1.0)));
         if let Some(x) = isothermal
             .iter()
@@ -108,6 +122,11 @@ fn main() {
             iso.push((re, 100.0 * (x / xi - 1.0)));
         }
     }
+    let points = |name: &str, points| Series {
+        name: name.into(),
+        points,
+        style: Style::Points,
+    };
     let chart = Chart {
         title: "Reduced models against the thermal solver, Table III n = 1-10".into(),
         x_label: "Re".into(),
@@ -115,34 +134,47 @@ fn main() {
         log_x: true,
         log_y: false,
         series: vec![
-            Series {
-                name: "madejski, eq. (1)".into(),
-                points: madejski,
-                style: Style::Points,
-            },
-            Series {
-                name: "fit 0.925 Re^0.2, eq. (38)".into(),
-                points: fit,
-                style: Style::Points,
-            },
-            Series {
-                name: "energy balance with freezing".into(),
-                points: balance,
-                style: Style::Points,
-            },
-            Series {
-                name: "fem-isothermal".into(),
-                points: iso,
-                style: Style::Points,
-            },
-            Series {
-                name: "zero".into(),
-                points: vec![(300.0, 0.0), (6000.0, 0.0)],
-                style: Style::Dashed,
-            },
+            points("madejski, eq. (1)", madejski),
+            points("fit 0.925 Re^0.2, eq. (38)", fit),
+            points("energy balance with freezing", balance),
+            points("fem-isothermal", iso),
+            level("zero", (300.0, 0.0), (6000.0, 0.0)),
         ],
     };
     write_chart(&chart, &out.join("model-errors-re")).unwrap();
+}
+
+/// ξ of the energy balance with freezing for the Table III row `r` (Reynolds `re`, Weber
+/// `we`): the balance needs the case's contact coefficient and substrate temperature, read from
+/// its scene.
+fn energy_balance_xi(root: &str, r: &Row, re: f64, we: f64) -> f64 {
+    let scene: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{root}../scenes/impact-table3-n{}.json", r["n"]))
+            .unwrap(),
+    )
+    .unwrap();
+    let freezing = impact::physics::reduced::Freezing {
+        diameter_m: num(r, "d_um").unwrap() * 1e-6,
+        velocity_m_s: num(r, "V_m_s").unwrap(),
+        melt_temperature_K: num(r, "T0_K").unwrap(),
+        material: flight::Material::zirconia(),
+        alpha_c_W_m2K: scene["alpha_c_W_m2K"].as_f64().unwrap_or(1e6),
+        substrate_temperature_K: scene["substrate_temperature_K"].as_f64().unwrap_or(1200.0),
+    };
+    let regime = impact::physics::reduced::Regime {
+        reynolds: re,
+        viscosity_Pa_s: f64::NAN, // not looked at by the balance
+        viscosity_temperature_K: f64::NAN,
+        weber: we,
+        melted_fraction: 1.0,
+        liquid_fraction: 1.0,
+    };
+    impact::physics::reduced::energy_balance_xi(&regime, &freezing).xi
+}
+
+/// `model-errors-grid`: every reduced model's error of ξ over Re × melted fraction, the points
+/// outside a model's stated range left out.
+fn model_errors_grid_chart(root: &str, out: &Path) {
     let grid = table(&format!("{root}impact-model-grid.csv"));
     let mut series: Vec<Series> = vec![];
     for model in ["madejski", "energy-balance", "fit", "decoupled"] {
@@ -166,11 +198,7 @@ fn main() {
             }
         }
     }
-    series.push(Series {
-        name: "zero".into(),
-        points: vec![(250.0, 0.0), (6000.0, 0.0)],
-        style: Style::Dashed,
-    });
+    series.push(level("zero", (250.0, 0.0), (6000.0, 0.0)));
     write_chart(
         &Chart {
             title: "Reduced models against the thermal solver (two samples: A and A(1+1e-5))"
@@ -184,19 +212,17 @@ fn main() {
         &out.join("model-errors-grid"),
     )
     .unwrap();
-    println!(
-        "written the study charts (PNG and SVG) to {}/",
-        out.display()
-    );
 }
 
-/// The flight and impact work-precision and stability charts.
-fn work_precision_charts(root: &str, out: &std::path::Path) {
+/// `flight-work-precision`: the time schemes at the default cell count, enthalpy law: time
+/// error (against the same cells at 0.001 K) versus CPU time, one point per step tolerance, the
+/// default marked.
+fn flight_work_precision_chart(root: &str, out: &Path) {
     let wp = table(&format!("{root}flight/flight-work-precision.csv"));
-    // the time schemes at the default cell count, enthalpy law: time error (against the same
-    // cells at 0.001 K) versus CPU time, one point per step tolerance
     let default = flight::Settings::default();
     let cells = default.cells.to_string();
+    let cost_and_error =
+        |r: &Row| Some((num(r, "cpu_s")? * 1e3, num(r, "time_error_K")?.max(1e-3)));
     let mut series: Vec<Series> = vec![];
     let mut keys: Vec<(String, String, String)> = wp
         .iter()
@@ -214,7 +240,7 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
                     && &r["method"] == method
                     && &r["scheme"] == scheme
             })
-            .filter_map(|r| Some((num(r, "cpu_s")? * 1e3, num(r, "time_error_K")?.max(1e-3))))
+            .filter_map(cost_and_error)
             .collect();
         series.push(Series {
             // one colour per scheme (the name's first part), one line style per path
@@ -242,7 +268,7 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
                 && r["method"] == "enthalpy"
                 && r["scheme"] == "tr-bdf2"
         })
-        .filter_map(|r| Some((num(r, "cpu_s")? * 1e3, num(r, "time_error_K")?.max(1e-3))))
+        .filter_map(cost_and_error)
         .collect();
     series.push(Series {
         name: format!(
@@ -266,6 +292,11 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
         &out.join("flight-work-precision"),
     )
     .unwrap();
+}
+
+/// `flight-apparent-capacity-failure`: the latent heat lost against the mushy band's width, per
+/// method and fixed step.
+fn apparent_capacity_failure_chart(root: &str, out: &Path) {
     let fail = table(&format!(
         "{root}flight/flight-apparent-capacity-failure.csv"
     ));
@@ -305,9 +336,12 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
         &out.join("flight-apparent-capacity-failure"),
     )
     .unwrap();
-    let conv = table(&format!("{root}impact-convergence.csv"));
-    let finest = conv
-        .iter()
+}
+
+/// The finished run of the impact convergence table with the most cells per diameter and, among
+/// those, the smallest Courant number: the reference of the others.
+fn finest_run(conv: &[Row]) -> &Row {
+    conv.iter()
         .filter(|r| r["status"] == "ok")
         .max_by(|a, b| {
             (
@@ -320,58 +354,58 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
                 ))
                 .unwrap()
         })
-        .expect("a finished run");
-    let (n_ref, c_ref, xi_ref) = (
+        .expect("a finished run")
+}
+
+/// `impact-work-precision`: the relative error of ξ (solid) and of t_s (dashed) against the
+/// finest run versus wall time, one line per Courant number over the meshes; the thermal n = 1
+/// run's cost and shift of ξ, and the default run, marked.
+fn impact_work_precision_chart(root: &str, out: &Path) {
+    let conv = table(&format!("{root}impact-convergence.csv"));
+    let finest = finest_run(&conv);
+    let (n_ref, c_ref, xi_ref, t_ref) = (
         num(finest, "cells_per_diameter").unwrap(),
         num(finest, "courant").unwrap(),
         num(finest, "xi").unwrap(),
+        num(finest, "t_spread_s").unwrap(),
     );
     let mut courants: Vec<String> = conv.iter().map(|r| r["courant"].clone()).collect();
     courants.sort();
     courants.dedup();
-    let err = |r: &HashMap<String, String>| {
+    // the finished runs at Courant number `c` but the reference
+    let compared = |c: &String| -> Vec<&Row> {
+        conv.iter()
+            .filter(|r| &r["courant"] == c && r["status"] == "ok")
+            .filter(|r| {
+                !(num(r, "cells_per_diameter") == Some(n_ref) && num(r, "courant") == Some(c_ref))
+            })
+            .collect()
+    };
+    let xi_error = |r: &Row| {
         Some((
             num(r, "wall_s")?,
             (num(r, "xi")? / xi_ref - 1.0).abs().max(1e-6),
+        ))
+    };
+    let t_error = |r: &Row| {
+        Some((
+            num(r, "wall_s")?,
+            (num(r, "t_spread_s")? / t_ref - 1.0).abs().max(1e-6),
         ))
     };
     let mut series: Vec<Series> = courants
         .iter()
         .map(|c| Series {
             name: format!("Courant {c}, ξ (d/12 … d/48)"),
-            points: conv
-                .iter()
-                .filter(|r| &r["courant"] == c && r["status"] == "ok")
-                .filter(|r| {
-                    !(num(r, "cells_per_diameter") == Some(n_ref)
-                        && num(r, "courant") == Some(c_ref))
-                })
-                .filter_map(err)
-                .collect(),
+            points: compared(c).into_iter().filter_map(xi_error).collect(),
             style: Style::Line,
         })
         .collect();
-    let t_ref = num(finest, "t_spread_s").unwrap();
-    for c in &courants {
-        series.push(Series {
-            name: format!("Courant {c}, t_s"),
-            points: conv
-                .iter()
-                .filter(|r| &r["courant"] == c && r["status"] == "ok")
-                .filter(|r| {
-                    !(num(r, "cells_per_diameter") == Some(n_ref)
-                        && num(r, "courant") == Some(c_ref))
-                })
-                .filter_map(|r| {
-                    Some((
-                        num(r, "wall_s")?,
-                        (num(r, "t_spread_s")? / t_ref - 1.0).abs().max(1e-6),
-                    ))
-                })
-                .collect(),
-            style: Style::Dashed,
-        });
-    }
+    series.extend(courants.iter().map(|c| Series {
+        name: format!("Courant {c}, t_s"),
+        points: compared(c).into_iter().filter_map(t_error).collect(),
+        style: Style::Dashed,
+    }));
     // the same case with heat coupled, run to complete solidification (Table III n = 1): its
     // cost, and how far the coupling moves ξ from the isothermal reference (physics, not error)
     let thermal = table(&format!("{root}impact-table3-thermal.csv"));
@@ -389,7 +423,7 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
         points: conv
             .iter()
             .filter(|r| r["cells_per_diameter"] == "24" && r["courant"] == "0.2")
-            .filter_map(err)
+            .filter_map(xi_error)
             .collect(),
         style: Style::Points,
     });
@@ -409,8 +443,9 @@ fn work_precision_charts(root: &str, out: &std::path::Path) {
     .unwrap();
 }
 
-/// The lumped-flight, penalty/contact and remeshing-threshold charts.
-fn stability_charts(root: &str, out: &std::path::Path) {
+/// `flight-lumped-error`: the lumped particle's mean-temperature error against radial
+/// conduction versus the largest Biot number, per conductivity, with the estimate 1.5 Bi.
+fn lumped_error_chart(root: &str, out: &Path) {
     let lumped = table(&format!("{root}flight/flight-lumped.csv"));
     let mut ks: Vec<String> = lumped
         .iter()
@@ -434,11 +469,11 @@ fn stability_charts(root: &str, out: &std::path::Path) {
             style: Style::Points,
         })
         .collect();
-    series.push(Series {
-        name: "estimate 1.5 Bi (auto accepts lumped where it is within --tolerance)".into(),
-        points: vec![(5e-4, 7.5e-4), (0.4, 0.6)],
-        style: Style::Dashed,
-    });
+    series.push(level(
+        "estimate 1.5 Bi (auto accepts lumped where it is within --tolerance)",
+        (5e-4, 7.5e-4),
+        (0.4, 0.6),
+    ));
     write_chart(
         &Chart {
             title: "flight: lumped particle against radial conduction (5-80 µm, 3 jet paths)"
@@ -452,10 +487,14 @@ fn stability_charts(root: &str, out: &std::path::Path) {
         &out.join("flight-lumped-error"),
     )
     .unwrap();
+}
 
+/// `impact-penalty-contact`: the flow solve's error estimate and the contact miss against the
+/// penalty factors, the change of ξ against each default, and the thresholds that stop a run.
+fn penalty_contact_chart(root: &str, out: &Path) {
     let penalty = table(&format!("{root}impact-penalty.csv"));
     let contact = table(&format!("{root}impact-contact.csv"));
-    let xi_ref = |t: &[HashMap<String, String>], key: &str, default: &str| {
+    let xi_ref = |t: &[Row], key: &str, default: &str| {
         t.iter()
             .find(|r| r[key] == default)
             .and_then(|r| num(r, "xi"))
@@ -465,14 +504,6 @@ fn stability_charts(root: &str, out: &std::path::Path) {
         xi_ref(&penalty, "penalty_factor", "1e7"),
         xi_ref(&contact, "contact_factor", "1e4"),
     );
-    let column = |t: &[HashMap<String, String>],
-                  key: &str,
-                  value: &dyn Fn(&HashMap<String, String>) -> Option<f64>|
-     -> Vec<(f64, f64)> {
-        t.iter()
-            .filter_map(|r| Some((num(r, key)?, value(r)?.max(1e-16))))
-            .collect()
-    };
     let series = vec![
         Series {
             name: "flow-solve error estimate, penalty κ/μ".into(),
@@ -500,16 +531,8 @@ fn stability_charts(root: &str, out: &std::path::Path) {
             }),
             style: Style::Points,
         },
-        Series {
-            name: "stop: solve error 1e-6".into(),
-            points: vec![(1e-2, 1e-6), (1e13, 1e-6)],
-            style: Style::Dashed,
-        },
-        Series {
-            name: "stop: contact miss 1e-3".into(),
-            points: vec![(1e-2, 1e-3), (1e13, 1e-3)],
-            style: Style::Dashed,
-        },
+        level("stop: solve error 1e-6", (1e-2, 1e-6), (1e13, 1e-6)),
+        level("stop: contact miss 1e-3", (1e-2, 1e-3), (1e13, 1e-3)),
     ];
     write_chart(
         &Chart {
@@ -524,40 +547,35 @@ fn stability_charts(root: &str, out: &std::path::Path) {
         &out.join("impact-penalty-contact"),
     )
     .unwrap();
+}
 
+/// `impact-remesh-angle`: remeshes per step, wall time and steps against the remeshing
+/// threshold, with the warning level of remeshing more than every other step.
+fn remesh_angle_chart(root: &str, out: &Path) {
     let angle = table(&format!("{root}impact-remesh-angle.csv"));
     let wall_ref = angle
         .iter()
         .find(|r| r["remesh_angle_deg"] == "15")
         .and_then(|r| num(r, "wall_s"))
         .unwrap();
+    let line = |name: &str, value: &dyn Fn(&Row) -> Option<f64>| Series {
+        name: name.into(),
+        points: column(&angle, "remesh_angle_deg", value),
+        style: Style::Line,
+    };
     let series = vec![
-        Series {
-            name: "remeshes per step".into(),
-            points: column(&angle, "remesh_angle_deg", &|r| {
-                Some(num(r, "remeshes")? / num(r, "steps")?)
-            }),
-            style: Style::Line,
-        },
-        Series {
-            name: "wall time / wall time at 15° (default)".into(),
-            points: column(&angle, "remesh_angle_deg", &|r| {
-                Some(num(r, "wall_s")? / wall_ref)
-            }),
-            style: Style::Line,
-        },
-        Series {
-            name: "steps / 1000".into(),
-            points: column(&angle, "remesh_angle_deg", &|r| {
-                Some(num(r, "steps")? / 1000.0)
-            }),
-            style: Style::Line,
-        },
-        Series {
-            name: "warning: more remeshes than half the steps".into(),
-            points: vec![(2.0, 0.5), (35.0, 0.5)],
-            style: Style::Dashed,
-        },
+        line("remeshes per step", &|r| {
+            Some(num(r, "remeshes")? / num(r, "steps")?)
+        }),
+        line("wall time / wall time at 15° (default)", &|r| {
+            Some(num(r, "wall_s")? / wall_ref)
+        }),
+        line("steps / 1000", &|r| Some(num(r, "steps")? / 1000.0)),
+        level(
+            "warning: more remeshes than half the steps",
+            (2.0, 0.5),
+            (35.0, 0.5),
+        ),
     ];
     write_chart(
         &Chart {
@@ -576,7 +594,7 @@ fn stability_charts(root: &str, out: &std::path::Path) {
 /// The radial profiles at impact through the two jets, with the solidus, the liquidus and the
 /// paper's melted boundaries (Fig. 14: a solid core under a molten shell, the boundary at the
 /// solidus where (r/R)³ = 1 − A).
-fn shell_state_chart(root: &str, out: &std::path::Path) {
+fn shell_state_chart(root: &str, out: &Path) {
     let rows = table(&format!("{root}flight-shell-state.csv"));
     let mut series = vec![];
     for (jet, style, label) in [
