@@ -139,261 +139,284 @@ fn flight_particle_10_um() -> Particle {
     Particle::from_profile(&p, None, None, "10 um profile").unwrap()
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness|heat-step|coupling|pins) OUT.csv [quick]";
-    let study = args.get(1).expect(usage).as_str();
-    let out = args.get(2).expect(usage).clone();
-    let quick = args.iter().any(|a| a == "quick");
-    let base = Numerics {
-        trace: std::env::var_os("SPLAT_TRACE").is_some(),
-        ..Numerics::default()
+/// One run of a study: its settings (the CSV's first columns), the case and its numerics.
+type Run = (String, Case, Numerics);
+
+/// The thermal n = 1 case: the reference with heat and solidification.
+fn thermal_reference() -> Case {
+    Case {
+        thermal: true,
+        ..reference()
+    }
+}
+
+/// The two-layer 36 % particle of Table IV (40 µm, core at 2800 K), thermal.
+fn two_layer_0_36() -> Case {
+    Case {
+        diameter_m: 40e-6,
+        two_layer: Some((0.36, 2800.0)),
+        ..thermal_reference()
+    }
+}
+
+/// One run of `case` per value of `values`, each with `set(value)` applied to `base` and the
+/// value's `label` as its settings.
+fn one_per_value<T: Copy>(
+    case: &Case,
+    base: Numerics,
+    values: &[T],
+    label: impl Fn(T) -> String,
+    set: impl Fn(&mut Numerics, T),
+) -> Vec<Run> {
+    values
+        .iter()
+        .map(|&v| {
+            let mut num = base;
+            set(&mut num, v);
+            (label(v), case.clone(), num)
+        })
+        .collect()
+}
+
+/// Initial mesh size d/N × Courant number C of τ = C h_min/|v|_max (`quick`: two meshes, one C).
+fn mesh_study(quick: bool, base: Numerics) -> (&'static str, Vec<Run>) {
+    let sizes: &[f64] = if quick {
+        &[12.0, 16.0]
+    } else {
+        &[12.0, 16.0, 24.0, 32.0, 48.0]
     };
-    let mut runs: Vec<(String, Case, Numerics)> = vec![];
-    let r = reference();
-    let settings_header = match study {
-        "mesh" => {
-            let sizes: &[f64] = if quick {
-                &[12.0, 16.0]
-            } else {
-                &[12.0, 16.0, 24.0, 32.0, 48.0]
-            };
-            let courants: &[f64] = if quick { &[0.2] } else { &[0.4, 0.2, 0.1] };
-            for &n in sizes {
-                for &c in courants {
-                    runs.push((
-                        format!("{n},{c}"),
-                        r.clone(),
-                        Numerics {
-                            mesh_size_over_d: 1.0 / n,
-                            courant: c,
-                            ..base
-                        },
-                    ));
-                }
-            }
-            "cells_per_diameter,courant"
+    let courants: &[f64] = if quick { &[0.2] } else { &[0.4, 0.2, 0.1] };
+    let mut runs = vec![];
+    for &n in sizes {
+        for &c in courants {
+            runs.push((
+                format!("{n},{c}"),
+                reference(),
+                Numerics {
+                    mesh_size_over_d: 1.0 / n,
+                    courant: c,
+                    ..base
+                },
+            ));
         }
-        "grad-div" => {
-            for g in [0.0, 10.0, 30.0, 100.0, 300.0, 1000.0] {
+    }
+    ("cells_per_diameter,courant", runs)
+}
+
+/// γ/μ of the grad-div term at the default mesh and step.
+fn grad_div_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = one_per_value(
+        &reference(),
+        base,
+        &[0.0, 10.0, 30.0, 100.0, 300.0, 1000.0],
+        |g| format!("{g}"),
+        |num, g| num.grad_div_factor = g,
+    );
+    ("grad_div_over_mu", runs)
+}
+
+/// Elements across the splat × smallest element size d/M of the remesher.
+fn splat_resolution_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let mut runs = vec![];
+    for across in [3.0, 4.0, 6.0] {
+        for m in [200.0, 400.0, 800.0] {
+            runs.push((
+                format!("{across},{m}"),
+                reference(),
+                Numerics {
+                    elements_across: across,
+                    min_size_over_d: 1.0 / m,
+                    ..base
+                },
+            ));
+        }
+    }
+    ("elements_across,min_size_d_over", runs)
+}
+
+/// The height (d/M) below which gas pockets under the lamella are closed, for n = 1 and n = 6
+/// (d = 40 µm, the case whose lamella traps pockets).
+fn pocket_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let n6 = Case {
+        diameter_m: 40e-6,
+        ..reference()
+    };
+    let mut runs = vec![];
+    for (name, case) in [("n1", reference()), ("n6", n6)] {
+        runs.extend(one_per_value(
+            &case,
+            base,
+            &[800.0, 400.0, 200.0, 100.0],
+            |m| format!("{name},{m}"),
+            |num, m| num.pocket_height_over_d = 1.0 / m,
+        ));
+    }
+    ("case,pocket_height_d_over", runs)
+}
+
+/// The heat-only phase's step control (largest temperature change per step), thermal n = 1 to
+/// complete solidification.
+fn heat_step_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = one_per_value(
+        &thermal_reference(),
+        base,
+        &[40.0, 20.0, 10.0, 5.0, 2.5],
+        |dt_k| format!("{dt_k}"),
+        |num, dt_k| num.heat_dT_K = dt_k,
+    );
+    ("heat_dT_K", runs)
+}
+
+/// Passes of the staggered flow-heat coupling per step (eq. (33)): thermal n = 1 and the
+/// two-layer 36 % particle of Table IV (40 µm, core at 2800 K).
+fn coupling_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let mut runs = vec![];
+    for (name, case) in [
+        ("n1", thermal_reference()),
+        ("two-layer-0.36", two_layer_0_36()),
+    ] {
+        runs.extend(one_per_value(
+            &case,
+            base,
+            &[1, 2, 4],
+            |passes| format!("{name},{passes}"),
+            |num, passes| num.coupling_iterations = passes,
+        ));
+    }
+    ("case,coupling_iterations", runs)
+}
+
+/// The cases whose ξ the tests pin (tests/xi_is_pinned_by_self_convergence.rs), to the end of
+/// spreading (the heat-only phase that follows does not move the outline), over d/16-d/48 ×
+/// C = 0.2 / 0.1.
+fn pins_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let n1 = thermal_reference();
+    let flown = Case {
+        particle: Some(flight_particle_3_5_mm()),
+        ..n1.clone()
+    };
+    // the cheap pair the tests pin (a 40 µm particle costs the CI 4-8x more)
+    let layered_20 = Case {
+        two_layer: Some((0.36, 2800.0)),
+        ..n1.clone()
+    };
+    let flown_10 = Case {
+        particle: Some(flight_particle_10_um()),
+        ..n1.clone()
+    };
+    let mut runs = vec![];
+    for (name, case) in [
+        ("n1-thermal", n1),
+        ("two-layer-0.36", two_layer_0_36()),
+        ("flight-3.5mm", flown),
+        ("two-layer-0.36-20um", layered_20),
+        ("flight-10um", flown_10),
+    ] {
+        for n in [16.0, 20.0, 24.0, 32.0, 48.0] {
+            for c in [0.2, 0.1] {
                 runs.push((
-                    format!("{g}"),
-                    r.clone(),
-                    Numerics {
-                        grad_div_factor: g,
-                        ..base
-                    },
-                ));
-            }
-            "grad_div_over_mu"
-        }
-        "splat-resolution" => {
-            for across in [3.0, 4.0, 6.0] {
-                for m in [200.0, 400.0, 800.0] {
-                    runs.push((
-                        format!("{across},{m}"),
-                        r.clone(),
-                        Numerics {
-                            elements_across: across,
-                            min_size_over_d: 1.0 / m,
-                            ..base
-                        },
-                    ));
-                }
-            }
-            "elements_across,min_size_d_over"
-        }
-        "pocket" => {
-            let n6 = Case {
-                diameter_m: 40e-6,
-                ..reference()
-            };
-            for (name, case) in [("n1", &r), ("n6", &n6)] {
-                for m in [800.0, 400.0, 200.0, 100.0] {
-                    runs.push((
-                        format!("{name},{m}"),
-                        case.clone(),
-                        Numerics {
-                            pocket_height_over_d: 1.0 / m,
-                            ..base
-                        },
-                    ));
-                }
-            }
-            "case,pocket_height_d_over"
-        }
-        "heat-step" => {
-            // the heat-only phase's step control, thermal n = 1 to complete solidification
-            let case = Case {
-                thermal: true,
-                ..reference()
-            };
-            for dt_k in [40.0, 20.0, 10.0, 5.0, 2.5] {
-                runs.push((
-                    format!("{dt_k}"),
+                    format!("{name},{n},{c}"),
                     case.clone(),
                     Numerics {
-                        heat_dT_K: dt_k,
+                        mesh_size_over_d: 1.0 / n,
+                        courant: c,
+                        t_solid_max_s: 0.0,
                         ..base
                     },
                 ));
             }
-            "heat_dT_K"
         }
-        "coupling" => {
-            // passes of the staggered flow-heat coupling per step (eq. (33)): thermal n = 1 and
-            // the two-layer 36 % particle of Table IV (40 µm, core at 2800 K)
-            let n1 = Case {
-                thermal: true,
-                ..reference()
-            };
-            let layered = Case {
-                diameter_m: 40e-6,
-                two_layer: Some((0.36, 2800.0)),
-                ..n1.clone()
-            };
-            for (name, case) in [("n1", n1), ("two-layer-0.36", layered)] {
-                for passes in [1, 2, 4] {
-                    runs.push((
-                        format!("{name},{passes}"),
-                        case.clone(),
-                        Numerics {
-                            coupling_iterations: passes,
-                            ..base
-                        },
-                    ));
-                }
-            }
-            "case,coupling_iterations"
-        }
-        "pins" => {
-            // the cases whose ξ the tests pin (tests/xi_is_pinned_by_self_convergence.rs), to
-            // the end of spreading (the heat-only phase that follows does not move the outline)
-            let n1 = Case {
-                thermal: true,
-                ..reference()
-            };
-            let layered = Case {
-                diameter_m: 40e-6,
-                two_layer: Some((0.36, 2800.0)),
-                ..n1.clone()
-            };
-            let flown = Case {
-                particle: Some(flight_particle_3_5_mm()),
-                ..n1.clone()
-            };
-            // the cheap pair the tests pin (a 40 µm particle costs the CI 4-8x more)
-            let layered_20 = Case {
-                two_layer: Some((0.36, 2800.0)),
-                ..n1.clone()
-            };
-            let flown_10 = Case {
-                particle: Some(flight_particle_10_um()),
-                ..n1.clone()
-            };
-            for (name, case) in [
-                ("n1-thermal", n1),
-                ("two-layer-0.36", layered),
-                ("flight-3.5mm", flown),
-                ("two-layer-0.36-20um", layered_20),
-                ("flight-10um", flown_10),
-            ] {
-                for n in [16.0, 20.0, 24.0, 32.0, 48.0] {
-                    for c in [0.2, 0.1] {
-                        runs.push((
-                            format!("{name},{n},{c}"),
-                            case.clone(),
-                            Numerics {
-                                mesh_size_over_d: 1.0 / n,
-                                courant: c,
-                                t_solid_max_s: 0.0,
-                                ..base
-                            },
-                        ));
-                    }
-                }
-            }
-            "case,cells_per_diameter,courant"
-        }
-        "penalty" => {
-            // κ/μ of the volumetric penalty: too weak loses volume (the remesh-drift guard stops
-            // the run), too strong ill-conditions the flow system (the refinement estimate)
-            for k in [1e3, 1e5, 1e7, 1e9, 1e10, 1e11, 1e12, 1e13] {
-                runs.push((
-                    format!("{k:e}"),
-                    r.clone(),
-                    Numerics {
-                        penalty_factor: k,
-                        ..base
-                    },
-                ));
-            }
-            "penalty_factor"
-        }
-        "contact" => {
-            // k_n relative to the node's diagonal: too small misses the contact condition,
-            // too large ill-conditions the system
-            for k in [1e-2, 1.0, 1e1, 1e2, 1e4, 1e8, 1e12] {
-                runs.push((
-                    format!("{k:e}"),
-                    r.clone(),
-                    Numerics {
-                        contact_factor: k,
-                        ..base
-                    },
-                ));
-            }
-            "contact_factor"
-        }
-        "remesh-angle" => {
-            // the minimum angle that triggers a remesh, thermal n = 1 (the transfer's
-            // diffusion of the temperature field shows in the enthalpy budget)
-            let case = Case {
-                thermal: true,
-                ..reference()
-            };
-            for a in [2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0] {
-                runs.push((
-                    format!("{a}"),
-                    case.clone(),
-                    Numerics {
-                        remesh_angle_deg: a,
-                        ..base
-                    },
-                ));
-            }
-            "remesh_angle_deg"
-        }
-        "viscosity" => {
-            // A of eq. (37) below the paper's range, isothermal n = 1 geometry
-            for a in [9.7, 4.0, 2.0, 1.4, 1.0, 0.7, 0.5] {
-                let mut case = reference();
-                case.phys.viscosity_A_mPa_s = a;
-                runs.push((format!("{a}"), case, base));
-            }
-            "viscosity_A_mPa_s"
-        }
-        "sheet-thickness" => {
-            for h in [50e-9, 100e-9, 200e-9] {
-                let mut case = reference();
-                case.phys.viscosity_A_mPa_s = 0.97;
-                case.phys.sheet_thickness_m = h;
-                runs.push((format!("{h:e}"), case, base));
-            }
-            "sheet_thickness_m"
-        }
-        _ => panic!("{usage}"),
-    };
-    // SPLAT_ONLY=SETTINGS runs only the row with these settings (debugging one case);
-    // SPLAT_PREFIX=P only the rows whose settings start with P (one case of a study)
-    if let Ok(only) = std::env::var("SPLAT_ONLY") {
-        runs.retain(|(settings, _, _)| *settings == only);
     }
-    if let Ok(prefix) = std::env::var("SPLAT_PREFIX") {
-        runs.retain(|(settings, _, _)| settings.starts_with(&prefix));
-    }
-    let mut csv = format!("{settings_header},{HEADER}\n");
-    // two runs at a time, rows in the order of `runs`
+    ("case,cells_per_diameter,courant", runs)
+}
+
+/// κ/μ of the volumetric penalty: too weak loses volume (the remesh-drift guard stops the run),
+/// too strong ill-conditions the flow system (the refinement estimate).
+fn penalty_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = one_per_value(
+        &reference(),
+        base,
+        &[1e3, 1e5, 1e7, 1e9, 1e10, 1e11, 1e12, 1e13],
+        |k| format!("{k:e}"),
+        |num, k| num.penalty_factor = k,
+    );
+    ("penalty_factor", runs)
+}
+
+/// k_n relative to the node's diagonal: too small misses the contact condition, too large
+/// ill-conditions the system.
+fn contact_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = one_per_value(
+        &reference(),
+        base,
+        &[1e-2, 1.0, 1e1, 1e2, 1e4, 1e8, 1e12],
+        |k| format!("{k:e}"),
+        |num, k| num.contact_factor = k,
+    );
+    ("contact_factor", runs)
+}
+
+/// The minimum angle that triggers a remesh, thermal n = 1 (the transfer's diffusion of the
+/// temperature field shows in the enthalpy budget).
+fn remesh_angle_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = one_per_value(
+        &thermal_reference(),
+        base,
+        &[2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0],
+        |a| format!("{a}"),
+        |num, a| num.remesh_angle_deg = a,
+    );
+    ("remesh_angle_deg", runs)
+}
+
+/// A of eq. (37) below the paper's range, isothermal n = 1 geometry.
+fn viscosity_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = [9.7, 4.0, 2.0, 1.4, 1.0, 0.7, 0.5]
+        .into_iter()
+        .map(|a| {
+            let mut case = reference();
+            case.phys.viscosity_A_mPa_s = a;
+            (format!("{a}"), case, base)
+        })
+        .collect();
+    ("viscosity_A_mPa_s", runs)
+}
+
+/// The rupture thickness of the sheet criterion (cut-off films), for n = 10 (A = 0.97).
+fn sheet_thickness_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let runs = [50e-9, 100e-9, 200e-9]
+        .into_iter()
+        .map(|h| {
+            let mut case = reference();
+            case.phys.viscosity_A_mPa_s = 0.97;
+            case.phys.sheet_thickness_m = h;
+            (format!("{h:e}"), case, base)
+        })
+        .collect();
+    ("sheet_thickness_m", runs)
+}
+
+/// The settings' header and the runs of the study named `study`, or None for an unknown name.
+fn study_runs(study: &str, quick: bool, base: Numerics) -> Option<(&'static str, Vec<Run>)> {
+    Some(match study {
+        "mesh" => mesh_study(quick, base),
+        "grad-div" => grad_div_study(base),
+        "splat-resolution" => splat_resolution_study(base),
+        "pocket" => pocket_study(base),
+        "heat-step" => heat_step_study(base),
+        "coupling" => coupling_study(base),
+        "pins" => pins_study(base),
+        "penalty" => penalty_study(base),
+        "contact" => contact_study(base),
+        "remesh-angle" => remesh_angle_study(base),
+        "viscosity" => viscosity_study(base),
+        "sheet-thickness" => sheet_thickness_study(base),
+        _ => return None,
+    })
+}
+
+/// The CSV rows of `runs` (settings, then `row`), two runs at a time, in the order of `runs`.
+fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
     let next = std::sync::atomic::AtomicUsize::new(0);
     let rows = std::sync::Mutex::new(vec![String::new(); runs.len()]);
     std::thread::scope(|s| {
@@ -409,9 +432,34 @@ fn main() {
             });
         }
     });
-    for line in rows.into_inner().unwrap() {
+    rows.into_inner().unwrap()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness|heat-step|coupling|pins) OUT.csv [quick]";
+    let study = args.get(1).expect(usage).as_str();
+    let out = args.get(2).expect(usage).clone();
+    let quick = args.iter().any(|a| a == "quick");
+    let base = Numerics {
+        trace: std::env::var_os("SPLAT_TRACE").is_some(),
+        ..Numerics::default()
+    };
+    let (settings_header, mut runs) =
+        study_runs(study, quick, base).unwrap_or_else(|| panic!("{usage}"));
+    // SPLAT_ONLY=SETTINGS runs only the row with these settings (debugging one case);
+    // SPLAT_PREFIX=P only the rows whose settings start with P (one case of a study)
+    if let Ok(only) = std::env::var("SPLAT_ONLY") {
+        runs.retain(|(settings, _, _)| *settings == only);
+    }
+    if let Ok(prefix) = std::env::var("SPLAT_PREFIX") {
+        runs.retain(|(settings, _, _)| settings.starts_with(&prefix));
+    }
+    let mut csv = format!("{settings_header},{HEADER}\n");
+    for line in run_two_at_a_time(&runs) {
         csv.push_str(&line);
     }
+    // written whole, then renamed (a reader never sees half a table)
     let tmp = format!("{out}.tmp");
     std::fs::File::create(&tmp)
         .and_then(|mut f| f.write_all(csv.as_bytes()))
