@@ -22,6 +22,14 @@
 //! cargo run --release -p impact --example convergence -- coupling OUT.csv
 //!     passes of the staggered flow-heat coupling per step (1, 2, 4): thermal n = 1 and the
 //!     two-layer 36 % particle (Table IV)
+//! cargo run --release -p impact --example convergence -- penalty OUT.csv
+//!     κ/μ of the volumetric penalty (too weak loses volume, too strong ill-conditions)
+//! cargo run --release -p impact --example convergence -- contact OUT.csv
+//!     the contact stiffness k_n over the node's diagonal
+//! cargo run --release -p impact --example convergence -- remesh-angle OUT.csv
+//!     the minimum angle that triggers a remesh, thermal n = 1
+//! cargo run --release -p impact --example convergence -- viscosity OUT.csv
+//!     A of eq. (37) below the paper's range, isothermal n = 1 geometry
 //! ```
 //!
 //! Each row: the varied settings, ξ, ξ_contact, t_s, volume error, energy-budget closure, the
@@ -437,7 +445,7 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|sheet-thickness|heat-step|coupling|pins) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
