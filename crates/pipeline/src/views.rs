@@ -2,10 +2,9 @@
 //! core, the solidification map) and a flight particle's charts (its temperature at impact,
 //! the gas it saw), each written into the scene's directory.
 
-use crate::plot::{
-    write_chart, write_field, write_mesh, write_mesh_snapshots, Chart, Series, Style,
-};
+use crate::plot::{write_chart, Chart, Series, Style};
 use crate::run::Scene;
+use crate::sections::{write_field, write_mesh, write_mesh_snapshots};
 use crate::vtk::{write_series, Run};
 use flight::run::{Case, Gas};
 use impact::io::output::ImpactLine;
