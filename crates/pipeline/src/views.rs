@@ -2,9 +2,10 @@
 //! core, the solidification map) and a flight particle's charts (its temperature at impact,
 //! the gas it saw), each written into the scene's directory.
 
+use crate::fields::{write_field, write_states};
 use crate::plot::{write_chart, Chart, Series, Style};
 use crate::run::Scene;
-use crate::sections::{write_field, write_mesh, write_mesh_snapshots};
+use crate::sections::{write_mesh, write_mesh_snapshots};
 use crate::vtk::{write_series, Run};
 use flight::run::{Case, Gas};
 use impact::io::output::ImpactLine;
@@ -188,14 +189,14 @@ pub(crate) fn write_impact_views(
         ]);
     }
     // Fig. 15: the unmelted core under the splat (particles partly solid at impact)
-    let marker = last.unmelted_marker();
-    if marker.iter().any(|&u| u > 0.0) {
-        write_field(
+    let unmelted: Vec<bool> = last.unmelted_marker().iter().map(|&u| u > 0.0).collect();
+    if unmelted.contains(&true) {
+        write_states(
             last,
-            &marker,
+            &unmelted,
             &dir.join("unmelted-core"),
-            &format!("{}: unmelted at impact (1), molten (0)", scene.name),
-            "unmelted",
+            &format!("{}: the material unmelted at impact", scene.name),
+            ["unmelted at impact", "molten at impact"],
         )?;
         files.extend([dir.join("unmelted-core.png"), dir.join("unmelted-core.svg")]);
     }
