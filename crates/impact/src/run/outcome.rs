@@ -69,7 +69,10 @@ pub struct RunStats {
     pub steps: usize,
     pub rejected_steps: usize,
     pub remeshes: usize,
+    /// Numeric factorisations of the flow systems (every contact iterate), and of the heat
+    /// systems (every Newton iterate, coupled and heat-only).
     pub factorizations: usize,
+    pub heat_factorizations: usize,
     /// Conditions that did not stop the run but that a user should know of (too eager or too
     /// lax remeshing, a heat budget that does not close, outlines cut).
     pub warnings: Vec<String>,

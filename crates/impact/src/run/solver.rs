@@ -599,6 +599,7 @@ impl<'a> Spreading<'a> {
             rejected_steps: self.rejected,
             remeshes: log.count,
             factorizations: self.flow_solver.cholesky.numeric_count,
+            heat_factorizations: self.heat_solver.cholesky.numeric_count,
             warnings: self.warnings(),
             min_angle_deg: self.worst_angle,
             max_boundary_bulge: self.worst_bulge,
