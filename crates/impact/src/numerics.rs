@@ -215,3 +215,270 @@ pub const SUBSTRATE_CELL_GROWTH: f64 = 1.1;
 /// than every second step, or on flat elements (`LAX_REMESH_ANGLE_DEG`) in more than a tenth of
 /// its steps, is told so.
 pub const WARNING_MIN_STEPS: usize = 50;
+
+// The accepted values of every setting: `Numerics::validate` holds a run's numerics to them, and
+// the user guide's table of the scene's `numerics` keys states them (the test
+// `user_guide_numerics_table_is_the_code_s` reads the table back). Each range admits every value
+// the studies ran (data/studies/README.md, `examples/convergence.rs`) and refuses what cannot
+// be a setting: a negative size or factor, a zero that divides, a non-finite number.
+
+/// One setting's value and what it accepts (`Numerics::keys`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Setting {
+    /// A finite number in [lo, hi].
+    Real { value: f64, lo: f64, hi: f64 },
+    /// `null` (off) or a finite number in [lo, hi].
+    RealOrOff {
+        value: Option<f64>,
+        lo: f64,
+        hi: f64,
+    },
+    /// An integer in [lo, hi].
+    Count { value: usize, lo: usize, hi: usize },
+    /// `true` or `false`.
+    Flag(bool),
+    /// One of the words (the serde names of an enum's variants).
+    Word {
+        value: &'static str,
+        accepted: &'static [&'static str],
+    },
+}
+
+/// A number as the texts print it: plain between 1e-3 and 1e6, else with an exponent (both
+/// the shortest digits that read back to the same number).
+fn number_text(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+impl Setting {
+    /// Whether the value is accepted.
+    pub fn holds(&self) -> bool {
+        let within = |v: f64, lo: f64, hi: f64| v.is_finite() && lo <= v && v <= hi;
+        match *self {
+            Setting::Real { value, lo, hi } => within(value, lo, hi),
+            Setting::RealOrOff { value, lo, hi } => value.is_none_or(|v| within(v, lo, hi)),
+            Setting::Count { value, lo, hi } => (lo..=hi).contains(&value),
+            Setting::Flag(_) => true,
+            Setting::Word { value, accepted } => accepted.contains(&value),
+        }
+    }
+
+    /// The value as JSON writes it (`null` for off).
+    pub fn value_text(&self) -> String {
+        match *self {
+            Setting::Real { value, .. }
+            | Setting::RealOrOff {
+                value: Some(value), ..
+            } => number_text(value),
+            Setting::RealOrOff { value: None, .. } => "null".into(),
+            Setting::Count { value, .. } => format!("{value}"),
+            Setting::Flag(b) => format!("{b}"),
+            Setting::Word { value, .. } => value.into(),
+        }
+    }
+
+    /// What is accepted, short (the user guide's column): `[0.001, 1]`, `integer in [1, 100]`,
+    /// `null (off) or [0.5, 1e9]`, `true or false`, `` `stop`, `detach`, `continue` ``.
+    pub fn range_text(&self) -> String {
+        let interval = |lo: f64, hi: f64| format!("[{}, {}]", number_text(lo), number_text(hi));
+        match *self {
+            Setting::Real { lo, hi, .. } => interval(lo, hi),
+            Setting::RealOrOff { lo, hi, .. } => format!("null (off) or {}", interval(lo, hi)),
+            Setting::Count { lo, hi, .. } => {
+                format!("integer in {}", interval(lo as f64, hi as f64))
+            }
+            Setting::Flag(_) => "true or false".into(),
+            Setting::Word { accepted, .. } => accepted
+                .iter()
+                .map(|w| format!("`{w}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        }
+    }
+
+    /// What is accepted, as an error message says it.
+    pub fn accepted_text(&self) -> String {
+        match self {
+            Setting::Real { .. } => format!("a finite number in {}", self.range_text()),
+            Setting::RealOrOff { lo, hi, .. } => format!(
+                "null (off) or a finite number in [{}, {}]",
+                number_text(*lo),
+                number_text(*hi)
+            ),
+            Setting::Count { .. } => format!("an {}", self.range_text()),
+            Setting::Flag(_) | Setting::Word { .. } => self.range_text(),
+        }
+    }
+}
+
+impl Numerics {
+    /// Every field, by its key (the serde name), with its value and its accepted range. The
+    /// destructuring names every field: a new one does not compile until it has a range here.
+    pub fn keys(&self) -> Vec<(&'static str, Setting)> {
+        let Numerics {
+            mesh_size_over_d,
+            min_size_over_d,
+            elements_across,
+            penalty_factor,
+            grad_div_factor,
+            contact_factor,
+            contact_gap_over_d,
+            pocket_height_over_d,
+            sticking_factor,
+            courant,
+            dt_max_s,
+            dt_min_s,
+            kinetic_stop,
+            remesh_angle_deg,
+            remesh_bulge,
+            max_steps,
+            t_max_s,
+            max_contact_iterations,
+            stall_fraction,
+            stall_steps,
+            remesh_on_touchdown,
+            transfer_by_projection,
+            max_volume_drift,
+            max_solve_error,
+            max_contact_violation,
+            sheet,
+            coupling_iterations,
+            heat_dt_max_s,
+            heat_dT_K,
+            t_solid_max_s,
+            factorization,
+            trace,
+        } = *self;
+        let real = |value, lo, hi| Setting::Real { value, lo, hi };
+        let count = |value, lo, hi| Setting::Count { value, lo, hi };
+        let sheet = match sheet {
+            SheetAction::Stop => "stop",
+            SheetAction::Detach => "detach",
+            SheetAction::Continue => "continue",
+        };
+        let factorization = match factorization {
+            Factorization::Auto => "auto",
+            Factorization::Simplicial => "simplicial",
+            Factorization::Supernodal => "supernodal",
+        };
+        vec![
+            // the studies: d/8 … d/48; coarser than d/4 is not a sphere
+            ("mesh_size_over_d", real(mesh_size_over_d, 1e-3, 0.25)),
+            // the studies: d/800 … d/200
+            ("min_size_over_d", real(min_size_over_d, 1e-5, 0.25)),
+            // the studies: 3 … 6; it divides the splat's thickness
+            ("elements_across", real(elements_across, 1.0, 100.0)),
+            // the penalty study: 10 … 1e13 (κ/μ; zero leaves the volume free)
+            ("penalty_factor", real(penalty_factor, 1.0, 1e15)),
+            // the grad-div study: 0 (off) … 1000
+            ("grad_div_factor", real(grad_div_factor, 0.0, 1e6)),
+            // the contact study: 1e-2 … 1e12; k_n ≤ 0 is no contact (or no factorisation)
+            ("contact_factor", real(contact_factor, 1e-6, 1e15)),
+            ("contact_gap_over_d", real(contact_gap_over_d, 0.0, 0.1)),
+            // the pocket study: d/800 … d/100; 0 closes none
+            ("pocket_height_over_d", real(pocket_height_over_d, 0.0, 0.5)),
+            // k_max = this k_n: zero would let no node stick
+            ("sticking_factor", real(sticking_factor, 1e-6, 1e6)),
+            // the mesh study: 0.1 … 0.4; beyond 1 a node crosses its smallest edge in a step
+            ("courant", real(courant, 1e-3, 1.0)),
+            ("dt_max_s", real(dt_max_s, 1e-15, 1e-3)),
+            ("dt_min_s", real(dt_min_s, 1e-20, 1e-6)),
+            // its logarithm divides the progress estimate: not 0 (never stops), not 1
+            ("kinetic_stop", real(kinetic_stop, 1e-12, 0.5)),
+            // the remesh-angle study: 2 … 35; 0 remeshes on touchdown only, above 45 every step
+            ("remesh_angle_deg", real(remesh_angle_deg, 0.0, 45.0)),
+            // the bulge study: 2 … 5; below half a chord a straight edge's node is off
+            (
+                "remesh_bulge",
+                Setting::RealOrOff {
+                    value: remesh_bulge,
+                    lo: 0.5,
+                    hi: 1e9,
+                },
+            ),
+            ("max_steps", count(max_steps, 1, 1_000_000_000)),
+            ("t_max_s", real(t_max_s, 1e-9, 1.0)),
+            (
+                "max_contact_iterations",
+                count(max_contact_iterations, 1, 100),
+            ),
+            // 0: never stalls
+            ("stall_fraction", real(stall_fraction, 0.0, 1.0)),
+            ("stall_steps", count(stall_steps, 1, 1_000_000_000)),
+            ("remesh_on_touchdown", Setting::Flag(remesh_on_touchdown)),
+            (
+                "transfer_by_projection",
+                Setting::Flag(transfer_by_projection),
+            ),
+            // zero would stop every remesh (none conserves the volume exactly)
+            ("max_volume_drift", real(max_volume_drift, 1e-9, 1.0)),
+            ("max_solve_error", real(max_solve_error, 1e-16, 1.0)),
+            (
+                "max_contact_violation",
+                real(max_contact_violation, 1e-12, 1.0),
+            ),
+            (
+                "sheet",
+                Setting::Word {
+                    value: sheet,
+                    accepted: &["stop", "detach", "continue"],
+                },
+            ),
+            // the coupling study: 1 … 4
+            ("coupling_iterations", count(coupling_iterations, 1, 100)),
+            ("heat_dt_max_s", real(heat_dt_max_s, 1e-12, 1.0)),
+            // the heat-step study: 2.5 … 40 K
+            ("heat_dT_K", real(heat_dT_K, 1e-3, 1e4)),
+            // 0: stop at the end of spreading (the pins study)
+            ("t_solid_max_s", real(t_solid_max_s, 0.0, 10.0)),
+            (
+                "factorization",
+                Setting::Word {
+                    value: factorization,
+                    accepted: &["auto", "simplicial", "supernodal"],
+                },
+            ),
+            ("trace", Setting::Flag(trace)),
+        ]
+    }
+
+    /// Checks every field against its accepted range (`keys`); an error names the key
+    /// (`numerics.courant`), the value and the range.
+    pub fn validate(&self) -> Result<(), String> {
+        self.validate_as(&|key| format!("field `numerics.{key}`"))
+    }
+
+    /// `validate`, the error naming a key as `name(key)` says (e.g. with its flag).
+    pub fn validate_as(&self, name: &dyn Fn(&str) -> String) -> Result<(), String> {
+        for (key, setting) in self.keys() {
+            if !setting.holds() {
+                return Err(format!(
+                    "{} = {}: accepted {}",
+                    name(key),
+                    setting.value_text(),
+                    setting.accepted_text()
+                ));
+            }
+        }
+        // the smallest step below the largest of both phases: else every step is refused
+        for (key, largest) in [
+            ("dt_max_s", self.dt_max_s),
+            ("heat_dt_max_s", self.heat_dt_max_s),
+        ] {
+            if self.dt_min_s > largest {
+                return Err(format!(
+                    "{} = {} and {} = {}: accepted dt_min_s ≤ {key}",
+                    name("dt_min_s"),
+                    number_text(self.dt_min_s),
+                    name(key),
+                    number_text(largest)
+                ));
+            }
+        }
+        Ok(())
+    }
+}
