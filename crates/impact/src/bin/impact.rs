@@ -24,7 +24,8 @@ use std::io::{BufRead, Write};
 )]
 struct Cli {
     /// Settings as JSON (schema splat.impact-scene/1, the keys of these flags with
-    /// underscores); flags given here override the file's values.
+    /// underscores, `--numerics KEY=VALUE` the key KEY of its `numerics` object); flags given
+    /// here override the file's values.
     #[arg(long)]
     scene: Option<std::path::PathBuf>,
     /// Uniform initial temperature (K) [default none: flight profile lines are read on stdin];
@@ -138,9 +139,64 @@ struct Cli {
     /// goes on; `stop` ends the run at the first sheet without ξ; `continue` follows it.
     #[arg(long, value_parser = ["detach", "stop", "continue"])]
     sheet: Option<String>,
+    /// A numerical parameter, KEY=VALUE (repeatable; the scene's `numerics` object) [default:
+    /// each key's, listed by --help].
+    #[arg(long, value_name = "KEY=VALUE", long_help = numerics_help())]
+    numerics: Vec<String>,
     /// No progress line on stderr (it is also off when stderr is not a terminal).
     #[arg(long)]
     quiet: bool,
+}
+
+/// `--numerics`' long help: the syntax, then every key with its default and accepted values.
+fn numerics_help() -> String {
+    let mut help = String::from(
+        "A numerical parameter, KEY=VALUE: a key of the scene's `numerics` object, VALUE read as \
+         JSON (a bare word as a string), e.g. --numerics courant=0.1 --numerics sheet=stop. \
+         Repeatable (the last of a key counts); over the scene's value of that key, nested or \
+         flat. mesh_size_over_d, remesh_bulge, max_steps and sheet are also flags of their own: \
+         give each once. Keys, with default and accepted values (docs/user-guide.md, \
+         \"Numerical parameters\"):",
+    );
+    for (key, setting) in impact::numerics::Numerics::default().keys() {
+        help += &format!(
+            "\n  {key} = {}  ({})",
+            setting.value_text(),
+            setting.range_text()
+        );
+    }
+    help
+}
+
+/// The `--numerics` flags as a `numerics` object, the later of a key counting.
+fn numerics_flags(cli: &Cli) -> serde_json::Map<String, serde_json::Value> {
+    let mut given = serde_json::Map::new();
+    for pair in &cli.numerics {
+        let Some((key, text)) = pair.split_once('=') else {
+            fail(
+                &format!("command line: --numerics {pair}: accepted KEY=VALUE (e.g. courant=0.1)"),
+                EXIT_INPUT,
+            )
+        };
+        let value = serde_json::from_str(text)
+            .unwrap_or_else(|_| serde_json::Value::String(text.to_string()));
+        given.insert(key.trim().to_string(), value);
+    }
+    // a flag of its own and the same key of --numerics
+    for (key, flat) in [
+        ("mesh_size_over_d", cli.mesh_size_over_d.is_some()),
+        ("remesh_bulge", cli.remesh_bulge.is_some()),
+        ("max_steps", cli.max_steps.is_some()),
+        ("sheet", cli.sheet.is_some()),
+    ] {
+        if flat && given.contains_key(key) {
+            fail(
+                &format!("command line: {}", impact::io::scene::flat_and_nested(key)),
+                EXIT_INPUT,
+            );
+        }
+    }
+    given
 }
 
 /// Defaults, overlaid by the scene file, overlaid by the flags given.
@@ -193,19 +249,25 @@ fn settings(cli: &Cli) -> Settings {
     if let Some(v) = &cli.mushy_viscosity {
         s.mushy_viscosity = v.clone();
     }
+    // a numerics flag replaces the scene's value of its key, flat or nested
     if cli.mesh_size_over_d.is_some() {
         s.mesh_size_over_d = cli.mesh_size_over_d;
+        s.numerics.remove("mesh_size_over_d");
     }
     if cli.remesh_bulge.is_some() {
         s.remesh_bulge = cli.remesh_bulge;
+        s.numerics.remove("remesh_bulge");
     }
     if cli.max_steps.is_some() {
         s.max_steps = cli.max_steps;
+        s.numerics.remove("max_steps");
     }
     s.frames = cli.frames.unwrap_or(s.frames);
     if let Some(v) = &cli.sheet {
         s.sheet = v.clone();
+        s.numerics.remove("sheet");
     }
+    s.override_numerics(numerics_flags(cli));
     // the scene alone passed its checks (`Settings::load`): a value out of range now came from
     // a flag
     s.validate()

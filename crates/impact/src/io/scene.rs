@@ -4,6 +4,11 @@
 //!
 //! Precedence: defaults < scene file < flags given on the command line. Every value is checked
 //! (`Settings::validate`) and an error names the key, its flag, the value and the accepted range.
+//!
+//! The numerical parameters (`crate::numerics::Numerics`) are the scene's `numerics` object,
+//! each field a key (`"numerics": {"courant": 0.1}`), and `--numerics KEY=VALUE` on the command
+//! line; four of them are also flat keys and flags of their own (`NUMERICS_ALSO_FLAT`), each to
+//! be given in one place of a layer.
 
 use crate::numerics::Numerics;
 use crate::physics::model::Wall;
@@ -77,6 +82,10 @@ pub struct Settings {
     /// to the end of spreading; `"stop"` ends the run at the first sheet without ξ (status
     /// `lamella-sheet`); `"continue"` reports it and follows the film.
     pub sheet: String,
+    /// Numerical parameters: keys of `Numerics` and their values (JSON), over its defaults; the
+    /// keys of `NUMERICS_ALSO_FLAT` here or flat, not both.
+    #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
+    pub numerics: serde_json::Map<String, serde_json::Value>,
     /// Reference values (e.g. the paper's) passed through to the result line.
     pub reference: Option<serde_json::Value>,
 }
@@ -109,6 +118,7 @@ impl Default for Settings {
             max_steps: None,
             frames: 0,
             sheet: "detach".into(),
+            numerics: serde_json::Map::new(),
             reference: None,
         }
     }
@@ -167,6 +177,19 @@ fn flag(field: &str) -> String {
     field.replace('_', "-")
 }
 
+/// The `Numerics` keys that are also flat keys (and flags) of their own, from before the
+/// `numerics` object.
+pub const NUMERICS_ALSO_FLAT: [&str; 4] =
+    ["mesh_size_over_d", "remesh_bulge", "max_steps", "sheet"];
+
+/// The refusal of a setting given both flat and in `numerics`.
+pub fn flat_and_nested(key: &str) -> String {
+    format!(
+        "fields `{key}` (--{}) and `numerics.{key}` (--numerics {key}=VALUE) are the same setting, both given: give one",
+        flag(key)
+    )
+}
+
 impl Settings {
     /// Reads a scene file: JSON object with the keys of `Settings` (unknown keys refused),
     /// `schema` required.
@@ -187,6 +210,14 @@ impl Settings {
                     "field `schema` = {}: accepted \"{SCENE_SCHEMA}\"",
                     other.map_or("missing".into(), |s| format!("\"{s}\""))
                 )))
+            }
+        }
+        // (`validate` sees a flat `sheet` equal to the default as not given: here it is seen)
+        if let Some(nested) = value.get("numerics").and_then(|n| n.as_object()) {
+            for key in NUMERICS_ALSO_FLAT {
+                if nested.contains_key(key) && value.get(key).is_some_and(|v| !v.is_null()) {
+                    return Err(invalid(flat_and_nested(key)));
+                }
             }
         }
         let mut s: Settings = serde_json::from_value(value).map_err(|e| invalid(e.to_string()))?;
@@ -261,19 +292,87 @@ impl Settings {
         if let Some(sigma) = self.surface_tension_N_m {
             check("surface_tension_N_m", sigma, 0.0, 10.0)?;
         }
-        if let Some(h) = self.mesh_size_over_d {
-            check("mesh_size_over_d", h, 1e-3, 0.25)?;
-        }
-        if let Some(b) = self.remesh_bulge {
-            check("remesh_bulge", b, 0.5, 1e9)?;
-        }
-        if let Some(n) = self.max_steps {
-            check("max_steps", n as f64, 1.0, 1e9)?;
-        }
         check("frames", self.frames as f64, 0.0, 1e4)?;
         crate::numerics::SheetAction::parse(&self.sheet)
             .map_err(|e| format!("field `sheet` (--sheet) = {e}"))?;
-        Ok(())
+        // the numerics, each range in `Numerics::keys`, named as given: flat or nested
+        self.numerics_given()?.validate_as(&|key| {
+            if self.flat_given(key) {
+                format!("field `{key}` (--{})", flag(key))
+            } else {
+                format!("field `numerics.{key}` (--numerics {key}=VALUE)")
+            }
+        })
+    }
+
+    /// Whether a key of `NUMERICS_ALSO_FLAT` is given flat (a `sheet` at its default counts as
+    /// not given: a scene file's explicit one is caught by `load`).
+    fn flat_given(&self, key: &str) -> bool {
+        match key {
+            "mesh_size_over_d" => self.mesh_size_over_d.is_some(),
+            "remesh_bulge" => self.remesh_bulge.is_some(),
+            "max_steps" => self.max_steps.is_some(),
+            "sheet" => self.sheet != Settings::default().sheet,
+            _ => false,
+        }
+    }
+
+    /// The numerics of the `numerics` object and the flat keys over the defaults: each key
+    /// known, of its type, and given in one place.
+    fn numerics_given(&self) -> Result<Numerics, String> {
+        use serde_json::{Map, Value};
+        let keys = Numerics::default().keys();
+        let known: Vec<&str> = keys.iter().map(|(k, _)| *k).collect();
+        for (key, value) in &self.numerics {
+            let Some((_, setting)) = keys.iter().find(|(k, _)| k == key) else {
+                return Err(format!(
+                    "field `numerics.{key}` (--numerics {key}=VALUE): not a numerical parameter; accepted {}",
+                    known.join(", ")
+                ));
+            };
+            if self.flat_given(key) {
+                return Err(flat_and_nested(key));
+            }
+            let alone = Map::from_iter([(key.clone(), value.clone())]);
+            // of the wrong type (a string "NaN" among them): the range says what is accepted
+            serde_json::from_value::<Numerics>(Value::Object(alone)).map_err(|_| {
+                format!(
+                    "field `numerics.{key}` (--numerics {key}=VALUE) = {value}: accepted {}",
+                    setting.accepted_text()
+                )
+            })?;
+        }
+        let mut num: Numerics = serde_json::from_value(Value::Object(self.numerics.clone()))
+            .map_err(|e| format!("field `numerics`: {e}"))?;
+        if let Some(h) = self.mesh_size_over_d {
+            num.mesh_size_over_d = h;
+        }
+        if let Some(b) = self.remesh_bulge {
+            num.remesh_bulge = Some(b);
+        }
+        if let Some(n) = self.max_steps {
+            num.max_steps = n;
+        }
+        if !self.numerics.contains_key("sheet") {
+            num.sheet = crate::numerics::SheetAction::parse(&self.sheet)
+                .map_err(|e| format!("field `sheet` (--sheet) = {e}"))?;
+        }
+        Ok(num)
+    }
+
+    /// Command-line `--numerics` values over these settings: each replaces the value of its
+    /// key, in `numerics` or flat.
+    pub fn override_numerics(&mut self, given: serde_json::Map<String, serde_json::Value>) {
+        for (key, value) in given {
+            match key.as_str() {
+                "mesh_size_over_d" => self.mesh_size_over_d = None,
+                "remesh_bulge" => self.remesh_bulge = None,
+                "max_steps" => self.max_steps = None,
+                "sheet" => self.sheet = Settings::default().sheet,
+                _ => {}
+            }
+            self.numerics.insert(key, value);
+        }
     }
 
     /// The `material` key's material (a file or a shipped name, `flight::Material::load`), or
@@ -286,19 +385,9 @@ impl Settings {
         }
     }
 
+    /// The run's numerics: the defaults, overridden by the `numerics` object and the flat keys.
     pub fn numerics(&self) -> Numerics {
-        let mut num = Numerics::default();
-        if let Some(h) = self.mesh_size_over_d {
-            num.mesh_size_over_d = h;
-        }
-        if let Some(b) = self.remesh_bulge {
-            num.remesh_bulge = Some(b);
-        }
-        if let Some(n) = self.max_steps {
-            num.max_steps = n;
-        }
-        num.sheet = crate::numerics::SheetAction::parse(&self.sheet).expect("validated");
-        num
+        self.numerics_given().expect("validated")
     }
 }
 
