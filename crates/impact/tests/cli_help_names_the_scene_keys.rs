@@ -4,6 +4,8 @@
 //! (`viscosity_A_mPa_s` once was `--viscosity-A`). The same quantity has the same name as in
 //! `flight`: `--initial-temperature-K` and `--ambient-temperature-K` are accepted (flags and
 //! keys), and give the same result line as `--uniform-temperature-K` / `--gas-temperature-K`.
+//! `--numerics KEY=VALUE` is the scene's `numerics` object, and its help names every key of it
+//! (every field of `impact::numerics::Numerics`) with its default and accepted values.
 
 mod common;
 use common::impact_binary as impact;
@@ -12,7 +14,10 @@ use common::impact_binary as impact;
 fn every_flag_is_a_scene_key() {
     let (code, help, _) = impact(&["--help"]);
     assert_eq!(code, 0);
-    let keys = serde_json::to_value(impact::io::scene::Settings::default()).unwrap();
+    // (the `numerics` object is written only when it holds a key)
+    let mut settings = impact::io::scene::Settings::default();
+    settings.numerics.insert("courant".into(), 0.2.into());
+    let keys = serde_json::to_value(settings).unwrap();
     let keys = keys.as_object().unwrap();
     let mut flags = 0;
     for line in help.lines().filter(|l| l.starts_with("      --")) {
@@ -105,4 +110,27 @@ fn every_flag_is_described() {
             );
         }
     }
+}
+
+/// `--numerics`' help lists every key of the `numerics` object, each with its default and its
+/// accepted values as `Numerics::validate` holds them.
+#[test]
+fn the_numerics_flag_names_every_numerics_key() {
+    let (code, help, _) = impact(&["--help"]);
+    assert_eq!(code, 0);
+    let listed: Vec<&str> = help
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.contains(" = ") && l.ends_with(')'))
+        .collect();
+    let keys = impact::numerics::Numerics::default().keys();
+    for (key, setting) in &keys {
+        let line = format!(
+            "{key} = {}  ({})",
+            setting.value_text(),
+            setting.range_text()
+        );
+        assert!(listed.contains(&line.as_str()), "no `{line}` in --help");
+    }
+    assert_eq!(listed.len(), keys.len(), "{listed:#?}");
 }
