@@ -408,6 +408,30 @@ mod tests {
         assert!(serde_json::from_str::<Settings>(r#"{"frictoin": 0.2}"#).is_err());
     }
 
+    /// Without a `numerics` object a run's numerics are the defaults with the flat keys, as
+    /// before the object: the same result lines.
+    #[test]
+    fn flat_keys_alone_give_the_defaults_with_those_keys() {
+        assert_eq!(Settings::default().numerics(), Numerics::default());
+        let flat = Settings {
+            mesh_size_over_d: Some(1.0 / 16.0),
+            remesh_bulge: Some(2.0),
+            max_steps: Some(30),
+            sheet: "stop".into(),
+            ..Settings::default()
+        };
+        assert_eq!(
+            flat.numerics(),
+            Numerics {
+                mesh_size_over_d: 1.0 / 16.0,
+                remesh_bulge: Some(2.0),
+                max_steps: 30,
+                sheet: crate::numerics::SheetAction::Stop,
+                ..Numerics::default()
+            }
+        );
+    }
+
     #[test]
     fn out_of_range_values_name_the_key_and_the_flag() {
         let s = Settings {
