@@ -176,8 +176,8 @@ impl Default for HeatNumerics {
 /// A Newton iterate after the first solves with the previous iterate's factor while the
 /// last update was at most this fraction of the one before (else it factorises anew). Not
 /// tuned: a quarter keeps the simplified iteration's linear convergence within a few
-/// iterates of Newton's. Measured (thermal n = 1 of Table III): heat factorisations 3124 →
-/// see the closing study in docs/studies.md, "Speed (impact)".
+/// iterates of Newton's. Measured on thermal n = 1 of Table III: 3124 heat factorisations →
+/// 2239 over its 1264 heat steps, t_es 7.7340506 → 7.7340514 µs (the 1e-6 K tolerance).
 pub const SIMPLIFIED_NEWTON_CONTRACTION: f64 = 0.25;
 
 /// The conduction system's pattern on one mesh (the P2 nodes each element couples) and each
