@@ -33,6 +33,9 @@ use crate::history::GasHistory;
 use crate::plasma::{drag_coefficient_of, GasProperties, PlasmaTable};
 use serde::{Deserialize, Serialize};
 
+/// The jet shipped as the default (13,000 K nozzle temperature).
+pub const DEFAULT_JET: &str = include_str!("../../../data/jets/ar-h2-13000K.json");
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Jet {
@@ -437,7 +440,7 @@ mod tests {
 
     #[test]
     fn adaptive_path_matches_fine_fixed_step_rk4() {
-        let jet = Jet::from_json(crate::scene::DEFAULT_JET, "jet").unwrap();
+        let jet = Jet::from_json(DEFAULT_JET, "jet").unwrap();
         let table = PlasmaTable::ar_h2();
         for d in [20e-6, 40e-6, 80e-6] {
             let tr = jet.trajectory(&table, d, 5550.0, 2880.0, 0.0035).unwrap();

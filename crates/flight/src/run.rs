@@ -98,7 +98,7 @@ impl Case {
 /// `Case::reference`) flown through the shipped 13,000 K jet `offset_m` off its axis: the
 /// flight particles of the tests and studies.
 pub fn shipped_jet_profile(diameter_m: f64, offset_m: f64) -> Result<Profile> {
-    let jet = Jet::from_json(crate::scene::DEFAULT_JET, "data/jets/ar-h2-13000K.json")?;
+    let jet = Jet::from_json(crate::jet::DEFAULT_JET, "data/jets/ar-h2-13000K.json")?;
     let case = Case {
         diameter_m,
         ..Case::reference(Gas::Jet { jet, offset_m })
@@ -402,7 +402,7 @@ mod tests {
     #[test]
     fn shared_axis_paths_give_each_particles_own_profile_bit_for_bit() {
         let table = PlasmaTable::ar_h2();
-        let jet = Jet::from_json(crate::scene::DEFAULT_JET, "jet").unwrap();
+        let jet = Jet::from_json(crate::jet::DEFAULT_JET, "jet").unwrap();
         let mut cases = vec![];
         for d in [20e-6, 40e-6] {
             for offset_m in [0.0, 0.004] {

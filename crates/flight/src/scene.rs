@@ -198,9 +198,6 @@ pub fn load_history(path: &Path) -> Result<GasHistory> {
     GasHistory::from_csv(&read_text(path)?, &path.display().to_string())
 }
 
-/// The jet shipped as the default (13,000 K nozzle temperature).
-pub const DEFAULT_JET: &str = include_str!("../../../data/jets/ar-h2-13000K.json");
-
 /// Values given on the command line, each overriding the scene's (empty lists and `None`: the
 /// scene's value, or the default).
 #[derive(Debug, Clone, Default)]
@@ -446,7 +443,7 @@ fn gases(
     let jet = match (&o.jet, &scene.jet) {
         (Some(p), _) => Jet::from_json(&read_text(p)?, &p.display().to_string())?,
         (None, Some(j)) => load_jet(j, dir)?,
-        (None, None) => Jet::from_json(DEFAULT_JET, "data/jets/ar-h2-13000K.json")?,
+        (None, None) => Jet::from_json(crate::jet::DEFAULT_JET, "data/jets/ar-h2-13000K.json")?,
     };
     let offsets = if !o.offset_m.is_empty() {
         o.offset_m.clone()

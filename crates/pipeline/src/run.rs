@@ -338,13 +338,15 @@ pub fn execute_announcing(
     let mut frames_written = 0;
     if !line.all_frames().is_empty() {
         let (views, frames) =
-            crate::views::write_impact_views(&line, scene, dir).map_err(io_failure)?;
+            crate::views::write_impact_views(&line, &scene.name, scene.reference.as_ref(), dir)
+                .map_err(io_failure)?;
         files.extend(views);
         frames_written = frames;
     }
     if let (Some(p), Some((case, _)), Some(h)) = (&profile, &scene.flight, &gas_seen) {
-        files
-            .extend(crate::views::write_flight_charts(scene, case, p, h, dir).map_err(io_failure)?);
+        files.extend(
+            crate::views::write_flight_charts(&scene.name, case, p, h, dir).map_err(io_failure)?,
+        );
     }
     let status = match line.outcome.result() {
         _ if failed.is_some() => SceneStatus::Failed,
@@ -446,7 +448,7 @@ pub const KD_REMESH_BULGE: f64 = 2.0;
 /// impact's initial mesh size (tests use a coarse one); `frames` per scene
 /// (`DEFAULT_STUDY_FRAMES`; the tests take fewer).
 pub fn default_study(mesh_size_over_d: Option<f64>, frames: usize) -> Result<Vec<Scene>, Failure> {
-    let jet = flight::jet::Jet::from_json(flight::scene::DEFAULT_JET, "embedded 13,000 K jet")
+    let jet = flight::jet::Jet::from_json(flight::jet::DEFAULT_JET, "embedded 13,000 K jet")
         .map_err(|e| bad(e.to_string()))?;
     let impact = Settings {
         mesh_size_over_d,

@@ -4,7 +4,6 @@
 
 use crate::fields::{write_field, write_states};
 use crate::plot::{write_chart, Chart, Series, Style};
-use crate::run::Scene;
 use crate::sections::{write_mesh, write_mesh_snapshots};
 use crate::vtk::{write_series, Run};
 use flight::run::{Case, Gas};
@@ -37,7 +36,7 @@ fn melting_levels(m: &flight::Material, rmax: f64) -> Vec<Series> {
 /// and liquidus (`temperature-at-impact`) and, on a jet, the gas it saw on its path
 /// (`gas-history`, the searched path of an inverse flight). Returns the files written.
 pub(crate) fn write_flight_charts(
-    scene: &Scene,
+    name: &str,
     case: &Case,
     p: &flight::profile::Profile,
     gas_seen: &flight::history::GasHistory,
@@ -54,7 +53,7 @@ pub(crate) fn write_flight_charts(
     let chart = Chart {
         title: format!(
             "Temperature at impact, {} (melted {:.0} %)",
-            scene.name,
+            name,
             100.0 * p.melted_fraction
         ),
         x_label: "r (µm)".into(),
@@ -80,7 +79,7 @@ pub(crate) fn write_flight_charts(
         let chart = Chart {
             title: format!(
                 "Gas temperature seen in flight, {} (path offset {:.3} mm)",
-                scene.name,
+                name,
                 p.offset_m.unwrap_or(0.0) * 1e3
             ),
             x_label: "t (ms)".into(),
@@ -105,32 +104,29 @@ pub(crate) fn write_flight_charts(
 }
 
 /// The VTK series and the impact charts of a finite-element result line with frames: `xi`,
-/// `mesh-final`, `mesh-snapshots`, `unmelted-core`, `solidification-time`; with the number of
+/// `mesh-final`, `mesh-snapshots`, `unmelted-core`, `solidification-time`, titled with the
+/// scene's `name`, the reference's ξ (when given) drawn on the ξ chart; with the number of
 /// frames written.
 pub(crate) fn write_impact_views(
     line: &ImpactLine,
-    scene: &Scene,
+    name: &str,
+    reference: Option<&serde_json::Value>,
     dir: &Path,
 ) -> Result<(Vec<PathBuf>, usize), String> {
     let mut files = vec![];
     let run = Run::from_line(line).map_err(|e| format!("impact frames: {e}"))?;
-    files.extend(write_series(&run.frames, 24, dir, &scene.name)?);
+    files.extend(write_series(&run.frames, 24, dir, name)?);
     // charts
     let fem = line.outcome.result().and_then(|r| r.fem());
     let xi_points: Vec<(f64, f64)> = fem
         .map(|f| f.xi_history.iter().map(|p| (p[0] * 1e6, p[1])).collect())
         .unwrap_or_default();
     let mut series = vec![Series {
-        name: format!("{} (simulation)", scene.name),
+        name: format!("{} (simulation)", name),
         points: xi_points.clone(),
         style: Style::Line,
     }];
-    if let Some(x) = scene
-        .reference
-        .as_ref()
-        .and_then(|r| r.get("xi"))
-        .and_then(|x| x.as_f64())
-    {
+    if let Some(x) = reference.and_then(|r| r.get("xi")).and_then(|x| x.as_f64()) {
         let t_end = xi_points.last().map_or(1.0, |p| p.0);
         series.push(Series {
             name: format!("paper: ξ = {x}"),
@@ -139,7 +135,7 @@ pub(crate) fn write_impact_views(
         });
     }
     let xi_chart = Chart {
-        title: format!("Spreading of {}", scene.name),
+        title: format!("Spreading of {}", name),
         x_label: "t (µs)".into(),
         y_label: "ξ = 2 r_max / d".into(),
         log_x: false,
@@ -152,7 +148,7 @@ pub(crate) fn write_impact_views(
     write_mesh(
         last,
         &dir.join("mesh-final"),
-        &format!("{} at t = {:.3} µs", scene.name, last.t_s * 1e6),
+        &format!("{} at t = {:.3} µs", name, last.t_s * 1e6),
     )?;
     files.extend([dir.join("mesh-final.png"), dir.join("mesh-final.svg")]);
     // the spreading on common axes: the frames nearest to 0, 0.1, 0.3 and 1 of the spreading
@@ -182,7 +178,7 @@ pub(crate) fn write_impact_views(
         picks
     };
     if spreading.len() > 1 {
-        write_mesh_snapshots(&spreading, &dir.join("mesh-snapshots"), &scene.name)?;
+        write_mesh_snapshots(&spreading, &dir.join("mesh-snapshots"), name)?;
         files.extend([
             dir.join("mesh-snapshots.png"),
             dir.join("mesh-snapshots.svg"),
@@ -195,7 +191,7 @@ pub(crate) fn write_impact_views(
             last,
             &unmelted,
             &dir.join("unmelted-core"),
-            &format!("{}: the material unmelted at impact", scene.name),
+            &format!("{}: the material unmelted at impact", name),
             ["unmelted at impact", "molten at impact"],
         )?;
         files.extend([dir.join("unmelted-core.png"), dir.join("unmelted-core.svg")]);
@@ -211,10 +207,7 @@ pub(crate) fn write_impact_views(
             last,
             &times_us,
             &dir.join("solidification-time"),
-            &format!(
-                "{}: solidification time (grey: unmelted or molten)",
-                scene.name
-            ),
+            &format!("{}: solidification time (grey: unmelted or molten)", name),
             "t (µs)",
         )?;
         files.extend([

@@ -187,6 +187,45 @@ struct HeatPattern {
     pattern: SlotPattern,
     /// Element k's entry (a, b) of its nodes: its slot, or `u32::MAX` above the diagonal.
     element_slots: Vec<[u32; 36]>,
+    /// The conduction matrix of the last geometry seen.
+    conduction: Option<Conduction>,
+}
+
+/// The conduction matrix K of one geometry (node positions) and conductivity: in the pattern's
+/// slots, and element by element (the residual's K T).
+struct Conduction {
+    x: Vec<[f64; 2]>,
+    conductivity_W_mK: f64,
+    values: Vec<f64>,
+    elements: Vec<[[f64; 6]; 6]>,
+}
+
+impl Conduction {
+    fn of(
+        mesh: &Mesh,
+        material: &Material,
+        element_slots: &[[u32; 36]],
+        pattern: &SlotPattern,
+    ) -> Result<Conduction, String> {
+        let mut values = vec![0.0; pattern.nnz()];
+        let mut elements = Vec::with_capacity(mesh.tri.len());
+        for (t, slots) in mesh.tri.iter().zip(element_slots) {
+            let qp = element_quadrature(&mesh.x, t).map_err(|q| q.to_string())?;
+            let ke = conduction_matrix(&qp, material.conductivity_W_mK);
+            for ab in 0..36 {
+                if slots[ab] != u32::MAX {
+                    values[slots[ab] as usize] += ke[ab / 6][ab % 6];
+                }
+            }
+            elements.push(ke);
+        }
+        Ok(Conduction {
+            x: mesh.x.clone(),
+            conductivity_W_mK: material.conductivity_W_mK,
+            values,
+            elements,
+        })
+    }
 }
 
 impl HeatPattern {
@@ -211,6 +250,7 @@ impl HeatPattern {
             tri: mesh.tri.clone(),
             pattern,
             element_slots,
+            conduction: None,
         }
     }
 }
@@ -266,21 +306,28 @@ pub fn step(
     if kept.as_ref().is_none_or(|k| k.tri != mesh.tri) {
         *kept = Some(HeatPattern::of(mesh));
     }
-    let hp = kept.as_ref().unwrap();
-    let pattern = &hp.pattern;
-    // the conduction matrix is linear (constant λ): assemble it once per step
-    let mut k_values = vec![0.0; pattern.nnz()];
-    let mut k_elements = Vec::with_capacity(mesh.tri.len());
-    for (t, slots) in mesh.tri.iter().zip(&hp.element_slots) {
-        let qp = element_quadrature(&mesh.x, t).map_err(|q| q.to_string())?;
-        let ke = conduction_matrix(&qp, material.conductivity_W_mK);
-        for ab in 0..36 {
-            if slots[ab] != u32::MAX {
-                k_values[slots[ab] as usize] += ke[ab / 6][ab % 6];
-            }
-        }
-        k_elements.push(ke);
+    let hp = kept.as_mut().unwrap();
+    // the conduction matrix is linear (constant λ): assembled once per geometry, so once for
+    // the whole heat-only phase, whose mesh is at rest
+    let fresh = hp
+        .conduction
+        .as_ref()
+        .is_some_and(|c| c.x == mesh.x && c.conductivity_W_mK == material.conductivity_W_mK);
+    if !fresh {
+        hp.conduction = Some(Conduction::of(
+            mesh,
+            material,
+            &hp.element_slots,
+            &hp.pattern,
+        )?);
     }
+    let hp = &*hp;
+    let pattern = &hp.pattern;
+    let Conduction {
+        values: k_values,
+        elements: k_elements,
+        ..
+    } = hp.conduction.as_ref().unwrap();
     let edges: Vec<[[f64; 2]; 3]> = mesh
         .boundary
         .iter()
@@ -304,7 +351,7 @@ pub fn step(
                     - source_W.get(i).copied().unwrap_or(0.0)
             })
             .collect();
-        for (t, ke) in mesh.tri.iter().zip(&k_elements) {
+        for (t, ke) in mesh.tri.iter().zip(k_elements) {
             for a in 0..6 {
                 for b in 0..6 {
                     res[t[a]] += ke[a][b] * temp[t[b]].0;

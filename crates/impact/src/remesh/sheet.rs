@@ -69,6 +69,8 @@ pub fn detect_sheet(
     }
     let perimeter = arc[n];
     let exclusion = 4.0 * h;
+    // every pair of boundary nodes is looked at: squared distances, no root
+    let h_sq = h * h;
     let thin: Vec<bool> = (0..n)
         .map(|k| {
             if !free[k] {
@@ -80,7 +82,7 @@ pub fn detect_sheet(
                 let along = along.min(perimeter - along);
                 let q = x[nodes[j]];
                 along > exclusion
-                    && (q[0] - p[0]).hypot(q[1] - p[1]) < h
+                    && (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < h_sq
                     && (!free_faces_only || free[j])
             })
         })

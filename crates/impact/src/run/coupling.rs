@@ -20,9 +20,8 @@ use crate::physics::heat::{self, Face};
 use crate::physics::model::Physics;
 use crate::run::frames::Frames;
 use crate::run::momentum::{step, FlowSolver, StepEnergy};
-use crate::run::outcome::{seconds_since, PhaseTimes};
+use crate::run::outcome::{seconds_since, PhaseTimes, Solidification};
 use crate::run::problem::Problem;
-use serde::Serialize;
 use std::time::Instant;
 
 /// Thermal condition of each boundary edge: the substrate (both end nodes in contact) is the
@@ -137,27 +136,6 @@ pub(crate) fn conduct_into_substrate(d: &mut Droplet, phys: &Physics, tau: f64) 
     let mut next = (**substrate).clone();
     next.advance(tau, &deposits);
     d.substrate = Some(std::sync::Arc::new(next));
-}
-
-/// Solidification of a thermal run.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct Solidification {
-    /// Volume fraction below the solidus at impact.
-    pub initial_solid_fraction: f64,
-    /// First time the solid fraction grew by 10⁻³ of the volume (the mass-based t_ss).
-    pub t_solid_start_s: Option<f64>,
-    /// First time a node molten at impact fell below the solidus: the paper's t_ss, "the
-    /// instant of first appearance of solidification" (Table III).
-    pub t_first_node_solid_s: Option<f64>,
-    /// Time at which the whole splat is below the solidus (t_es).
-    pub t_solid_end_s: Option<f64>,
-    /// Steps of the heat-only phase after the end of spreading.
-    pub heat_only_steps: usize,
-    /// Why the splat was not followed to complete solidification (`t_solid_max_s` reached).
-    pub unfinished: Option<String>,
-    /// Area-weighted mean temperature of the free surface, [t (s), T (K)] after each step (the
-    /// paper's Fig. 11).
-    pub surface_temperature_history: Vec<[f64; 2]>,
 }
 
 /// One step of the coupled problem (eq. (33)), staggered: the mechanics with the viscosity of

@@ -7,7 +7,6 @@
 use crate::droplet::Droplet;
 use crate::physics::budget::{EnergyBudget, HeatBudget};
 use crate::remesh::sheet::{Sheet, Splash};
-use crate::run::coupling::Solidification;
 use serde::{Deserialize, Serialize};
 
 /// Why a run stopped without finishing.
@@ -132,6 +131,27 @@ impl PhaseTimes {
 /// Seconds since `start`.
 pub(crate) fn seconds_since(start: std::time::Instant) -> f64 {
     start.elapsed().as_secs_f64()
+}
+
+/// Solidification of a thermal run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Solidification {
+    /// Volume fraction below the solidus at impact.
+    pub initial_solid_fraction: f64,
+    /// First time the solid fraction grew by 10⁻³ of the volume (the mass-based t_ss).
+    pub t_solid_start_s: Option<f64>,
+    /// First time a node molten at impact fell below the solidus: the paper's t_ss, "the
+    /// instant of first appearance of solidification" (Table III).
+    pub t_first_node_solid_s: Option<f64>,
+    /// Time at which the whole splat is below the solidus (t_es).
+    pub t_solid_end_s: Option<f64>,
+    /// Steps of the heat-only phase after the end of spreading.
+    pub heat_only_steps: usize,
+    /// Why the splat was not followed to complete solidification (`t_solid_max_s` reached).
+    pub unfinished: Option<String>,
+    /// Area-weighted mean temperature of the free surface, [t (s), T (K)] after each step (the
+    /// paper's Fig. 11).
+    pub surface_temperature_history: Vec<[f64; 2]>,
 }
 
 /// Loops cut off self-crossing outlines at remeshing (`remesh::untangle`), and the volume they

@@ -25,12 +25,11 @@ use crate::physics::heat::HeatSolver;
 use crate::physics::model::{Physics, Wall};
 use crate::remesh::regrid::{remesh_accounted, RemeshLog};
 use crate::remesh::sheet::{detect_sheet, Sheet};
-use crate::run::coupling::Solidification;
 use crate::run::coupling::{coupled_step, first_node_solidified_s, solidify};
 use crate::run::frames::Frames;
 use crate::run::momentum::{FlowSolver, StepEnergy};
 use crate::run::outcome::{seconds_since, Failure, Outcome, OutlineLoops, PhaseTimes};
-use crate::run::outcome::{Progress, RunStats};
+use crate::run::outcome::{Progress, RunStats, Solidification};
 use crate::run::problem::Problem;
 use std::time::Instant;
 
