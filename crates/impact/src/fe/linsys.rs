@@ -437,32 +437,6 @@ impl CholeskySolver {
         Ok(pattern.renumber.iter().map(|&r| x[r]).collect())
     }
 
-    /// Solves with the factor of the last `solve_in_pattern` on `pattern` (a simplified-Newton
-    /// iterate: the matrix has moved little since), without refinement; an error when the
-    /// kept factor is not of this pattern.
-    pub fn solve_with_kept_factor(
-        &mut self,
-        pattern: &SlotPattern,
-        rhs: &[f64],
-    ) -> Result<Vec<f64>, SolveError> {
-        let clock = std::time::Instant::now();
-        let factor = self
-            .factor
-            .as_mut()
-            .filter(|f| f.preordered && f.fits(pattern.matrix.as_ref()))
-            .ok_or_else(|| SolveError("no factor of this pattern to solve with".into()))?;
-        let mut x = vec![0.0; rhs.len()];
-        for (i, &r) in pattern.renumber.iter().enumerate() {
-            x[r] = rhs[i];
-        }
-        factor.solve_in_place(&mut x);
-        if !x.iter().all(|v| v.is_finite()) {
-            return Err(SolveError("non-finite solution".into()));
-        }
-        self.solve_s += clock.elapsed().as_secs_f64();
-        Ok(pattern.renumber.iter().map(|&r| x[r]).collect())
-    }
-
     /// Factorises `a` (analysing it first when its pattern is not the kept factor's) and
     /// solves; with `refine`, estimates the forward error from one refinement with the
     /// residual r(x) = b − A x.

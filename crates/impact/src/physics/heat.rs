@@ -173,13 +173,6 @@ impl Default for HeatNumerics {
     }
 }
 
-/// A Newton iterate after the first solves with the previous iterate's factor while the
-/// last update was at most this fraction of the one before (else it factorises anew). Not
-/// tuned: a quarter keeps the simplified iteration's linear convergence within a few
-/// iterates of Newton's. Measured on thermal n = 1 of Table III: 3124 heat factorisations →
-/// 2239 over its 1264 heat steps, t_es 7.7340506 → 7.7340514 µs (the 1e-6 K tolerance).
-pub const SIMPLIFIED_NEWTON_CONTRACTION: f64 = 0.25;
-
 /// The conduction system's pattern on one mesh (the P2 nodes each element couples) and each
 /// element's slots in it: built once per mesh, then every Newton iterate adds into the values.
 struct HeatPattern {
@@ -337,8 +330,6 @@ pub fn step(
     let dtdh_floor = 1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK);
     let mut h = state.enthalpy_J_kg.clone();
     let mut report = StepHeat::default();
-    // the last update's size (K) and its ratio to the one before (0 after the first)
-    let (mut last_max_dt, mut contraction) = (f64::INFINITY, 0.0f64);
     for it in 0..num.max_iterations {
         let temp: Vec<(f64, f64)> = h
             .iter()
@@ -390,24 +381,15 @@ pub fn step(
             }
         }
         let rhs: Vec<f64> = res.iter().map(|r| -r).collect();
-        // simplified Newton: after the first iterate the Jacobian has moved little (dT/dH is
-        // constant outside the mushy band, the radiative term's T³ barely changes), so the
-        // last factor solves while the updates contract fast enough
-        let simplified = it > 0 && contraction < SIMPLIFIED_NEWTON_CONTRACTION;
-        let dt = if simplified {
-            cholesky.solve_with_kept_factor(pattern, &rhs)
-        } else {
-            cholesky.solve_in_pattern(pattern, &values, &rhs)
-        }
-        .map_err(|e| format!("heat step: {}", e.0))?;
+        let dt = cholesky
+            .solve_in_pattern(pattern, &values, &rhs)
+            .map_err(|e| format!("heat step: {}", e.0))?;
         let mut max_dt = 0.0f64;
         for i in 0..n {
             let dtdh = temp[i].1.max(dtdh_floor);
             h[i] = material.kink_limited_enthalpy(h[i], dt[i] / dtdh);
             max_dt = max_dt.max(dt[i].abs());
         }
-        contraction = if it == 0 { 0.0 } else { max_dt / last_max_dt };
-        last_max_dt = max_dt;
         report.newton_iterations = it + 1;
         report.convected_J = convected * tau_s;
         report.radiated_J = radiated * tau_s;
