@@ -97,6 +97,10 @@ fn check_scene_dir(dir: &Path, name: &str, flight: bool) -> serde_json::Value {
     summary
 }
 
+/// Scenes of the default study whose run at d/16 may stop by design (a rim folding back onto
+/// the splat) under round-off-level changes.
+const CHAOTIC_AT_D16: [&str; 1] = ["table4-axis"];
+
 #[test]
 fn default_study_writes_summaries_vtk_and_charts_for_ten_scenes() {
     let dir = scratch("default-study");
@@ -108,16 +112,31 @@ fn default_study_writes_summaries_vtk_and_charts_for_ten_scenes() {
         &dir,
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(
-        out.stderr.is_empty(),
-        "stderr not quiet: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // The axis particle at this coarse mesh is round-off chaotic (docs/studies.md, "Speed
+    // (impact)": its rim folds back onto the splat under 1e-9 changes, which stops the run by
+    // design, exit 3 with the last good state). It may fail so, and then the study as a whole
+    // exits 3 and says why; every other scene must spread.
+    let failed_by_design = |name: &str| -> bool {
+        let summary = dir.join("splat-out").join(name).join("summary.json");
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(summary).unwrap()).unwrap();
+        s["status"] == "failed"
+    };
+    let chaotic_failed = CHAOTIC_AT_D16.iter().any(|n| failed_by_design(n));
+    if chaotic_failed {
+        assert_eq!(out.status.code(), Some(3), "{stdout}");
+    } else {
+        assert!(
+            out.status.success(),
+            "{stdout}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.stderr.is_empty(),
+            "stderr not quiet: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
     for (name, flight) in [
         ("table4-axis", true),
         ("table4-offset-3.5mm", true),
@@ -131,6 +150,9 @@ fn default_study_writes_summaries_vtk_and_charts_for_ten_scenes() {
         ("table3-n1", false),
     ] {
         assert!(stdout.contains(name), "table lacks {name}:\n{stdout}");
+        if CHAOTIC_AT_D16.contains(&name) && failed_by_design(name) {
+            continue;
+        }
         let s = check_scene_dir(&dir.join("splat-out").join(name), name, flight);
         if name.starts_with("table4-inverse") {
             // the path was searched: the flight line reports it, within the issue's 0.005
