@@ -13,13 +13,17 @@ fn main() {
 
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn reference_case_to_end_of_spreading() -> f64 {
-    let num = Numerics::default();
+    isothermal_reference_xi(&Numerics::default())
+}
+
+/// ξ of the isothermal reference (sticking contact) with the numerics `num`.
+fn isothermal_reference_xi(num: &Numerics) -> f64 {
     let phys = Physics {
         wall: impact::physics::model::Wall::NoSlip,
         ..Physics::default()
     };
     Particle::uniform(20e-6, 180.0, 3400.0)
-        .solve(&phys, &num, true, 0)
+        .solve(&phys, num, true, 0)
         .unwrap()
         .xi
 }
@@ -39,22 +43,15 @@ fn reference_case_thermal_to_complete_solidification() -> f64 {
 }
 
 /// The factorisation study: the isothermal reference with each Cholesky variant
-/// (`Numerics::factorization`); the default is the faster at equal ξ.
+/// (`Numerics::factorization`); ξ equal to the 8th digit, the supernodal default 1.01-1.06×
+/// faster on the whole run in two sittings (docs/studies.md, "Speed (impact)").
 #[divan::bench(sample_count = 3, sample_size = 1, args = [
     impact::numerics::Factorization::Simplicial,
     impact::numerics::Factorization::Supernodal,
 ])]
 fn reference_case_by_factorization(kind: impact::numerics::Factorization) -> f64 {
-    let num = Numerics {
+    isothermal_reference_xi(&Numerics {
         factorization: kind,
         ..Numerics::default()
-    };
-    let phys = Physics {
-        wall: impact::physics::model::Wall::NoSlip,
-        ..Physics::default()
-    };
-    Particle::uniform(20e-6, 180.0, 3400.0)
-        .solve(&phys, &num, true, 0)
-        .unwrap()
-        .xi
+    })
 }

@@ -77,10 +77,11 @@ pub struct Numerics {
     pub heat_dT_K: f64,
     /// Give up solidifying after this physical time (s).
     pub t_solid_max_s: f64,
-    /// The Cholesky variant of the flow and heat solves. Supernodal by the bench
-    /// `cargo bench -p impact --bench reference_impact` (the factorisation study: the n = 1
-    /// isothermal run's factorisations 1.6× faster than faer's own choice, simplicial at this
-    /// size, ξ moved in the 8th digit).
+    /// The Cholesky variant of the flow and heat solves. Supernodal: on the n = 1 isothermal
+    /// run its factorisations took 1.3-1.5 s against 2.1-2.3 s with the sparse library's own
+    /// choice (simplicial at this size; `phase_wall_s.factorization_s`), ξ moved in the 8th
+    /// digit; the whole run 1.01-1.06× faster (`cargo bench -p impact --bench reference_impact`,
+    /// `reference_case_by_factorization`).
     pub factorization: Factorization,
     /// Log steps and rejections on stderr.
     pub trace: bool,

@@ -192,11 +192,6 @@ impl SlotPattern {
         }
     }
 
-    /// Unknowns.
-    pub fn n(&self) -> usize {
-        self.matrix.nrows()
-    }
-
     /// Stored entries (the length of a value array).
     pub fn nnz(&self) -> usize {
         self.matrix.row_idx().len()

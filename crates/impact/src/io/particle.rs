@@ -566,8 +566,9 @@ impl Lines<'_> {
                 let frames = frames(&o.frames);
                 let mut details = self.fem_details(&o, initial_elements);
                 let times = &mut details.stats.phase_wall_s;
-                times.output_s += clock.elapsed().as_secs_f64();
-                *times = times.close(times.total_s + clock.elapsed().as_secs_f64());
+                let line_s = clock.elapsed().as_secs_f64();
+                times.output_s += line_s;
+                *times = times.close(times.total_s + line_s);
                 // a run stopped by the sheet criterion has not finished spreading: no ξ
                 let status = if o.stopped_by_sheet {
                     Status::LamellaSheet
