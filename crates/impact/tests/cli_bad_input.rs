@@ -1,6 +1,8 @@
-//! # `impact` refuses bad input with exit code 2, naming the field, and prints no result line
+//! # `impact` refuses bad input with exit code 2, naming the field
 //!
-//! Goal: out-of-range flags and malformed profile lines on stdin stop before any computation.
+//! Goal: out-of-range flags stop before any computation and print no result line; a malformed
+//! profile line on stdin stops the stream there (the lines before it, answered as they arrived,
+//! stay whole).
 
 mod common;
 
@@ -110,11 +112,18 @@ fn malformed_profile_lines_are_refused() {
     }
     // no velocity in the profile (a gas history has none) and none given
     assert_refused(&[], &line, "velocity");
-    assert_refused(
-        &["--velocity-m-s", "180"],
+    // profile lines are answered as they arrive: a bad second line stops the stream with exit
+    // code 2 naming it, after the first line's result was written whole
+    let (code, out, err) = impact(
+        &["--velocity-m-s", "180", "--model", "fit"],
         &format!("{line}\n{{}}\n"),
-        "stdin line 2",
     );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("stdin line 2"), "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 1, "{out}");
+    let first: serde_json::Value = serde_json::from_str(lines[0]).expect("a whole JSON line");
+    assert_eq!(first["model"], "fit");
 }
 
 /// A run that cannot finish (here: a step budget too small for the spreading) stops with exit

@@ -42,7 +42,7 @@ fn alumina() -> flight::Material {
 
 fn freeze(material: flight::Material) -> Outcome {
     let p = Particle::uniform(20e-6, 180.0, T0_K).with_material(material);
-    let phys = Settings::default().physics(&p);
+    let phys = Settings::default().prepare().unwrap().physics(&p);
     let num = Numerics {
         mesh_size_over_d: 1.0 / 12.0,
         ..Numerics::default()

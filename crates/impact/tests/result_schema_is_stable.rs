@@ -43,7 +43,7 @@ fn lines() -> Vec<(&'static str, ImpactLine)> {
         ..Settings::default()
     };
     let run = |p: &Particle, s: &Settings, fails: bool| {
-        let (line, failure) = simulate(p, s, &[]);
+        let (line, failure) = simulate(p, &s.prepare().unwrap(), &[]);
         assert_eq!(failure.is_some(), fails, "{failure:?}");
         line
     };

@@ -186,7 +186,7 @@ fn model_xi(p: &Particle, model: &str) -> f64 {
         model: model.into(),
         ..Settings::default()
     };
-    let (line, failure) = impact::io::particle::simulate(p, &settings, &[]);
+    let (line, failure) = impact::io::particle::simulate(p, &settings.prepare().unwrap(), &[]);
     assert!(failure.is_none(), "{model}: {failure:?}");
     let r = line.outcome.result().expect("a reduced model spreads");
     assert_eq!(r.model.name(), model, "{line}");

@@ -23,7 +23,7 @@ fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
         ..Settings::default()
     };
     let p = Particle::two_layer(20e-6, 180.0, 3400.0, 0.5, 2800.0);
-    let (line, failed) = simulate(&p, &settings, &[]);
+    let (line, failed) = simulate(&p, &settings.prepare().unwrap(), &[]);
     assert!(failed.is_none(), "{failed:?}");
     let fem = line
         .outcome
@@ -34,7 +34,10 @@ fn two_layer_core_mass_is_kept_to_two_percent_through_remeshing() {
     let marked = core.volume_fraction + core.stray_volume_fraction;
     // the initial marker: nodes below the solidus at t = 0, by nodal mass
     let d0 = p
-        .droplet(&settings.physics(&p), &settings.numerics())
+        .droplet(
+            &settings.prepare().unwrap().physics(&p),
+            &settings.numerics(),
+        )
         .unwrap();
     let m = nodal_masses(&d0);
     let solid: f64 = m

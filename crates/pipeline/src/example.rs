@@ -1,4 +1,4 @@
-//! `pipeline example scene|sweep`: a runnable example file on stdout and what each of its keys
+//! `pipeline example scene|sweep|population`: a runnable example file on stdout and what each of its keys
 //! means on stderr, so that `pipeline example scene > my-scene.json` starts a new scene.
 
 /// An example scene (`splat.scene/1`): the 7 mm flight particle through impact.
@@ -67,6 +67,37 @@ splat.sweep/1 keys (pipeline sweep FILE --out OUT):
            varying fastest)
 Each scene runs into OUT/NAME/ (skipped if its summary.json exists: a sweep resumes) and
 prints one JSON line; --shard i/N runs the scenes k with k mod N = i.";
+
+/// An example population (`splat.population/1`): the shipped 20-60 µm zirconia powder.
+pub const POPULATION: &str = include_str!("../../../data/populations/zro2-20-60um.json");
+
+/// What each key of a population means.
+pub const POPULATION_KEYS: &str = "\
+splat.population/1 keys (pipeline population FILE --out OUT):
+  schema       \"splat.population/1\" (required)
+  name         the population's name [default the file's stem]
+  description  free text
+  particles    N, 1 to 1000000 (required)
+  seed         the random seed: particle k is drawn from (seed, k) alone (required)
+  flight       the flight stage: an object with the keys of a flight scene (splat.flight-scene/1;
+               `flight --help`), or its path; without `jet`, the shipped 13,000 K jet. Not
+               accepted: diameter_m, offset_m, target_melted_fraction, history (drawn per
+               particle), model_tolerance (see tolerance)
+  size         {\"log_normal\": {\"d50_m\", \"sigma_ln\" (of ln d), \"basis\": \"number\"|\"volume\",
+               \"min_m\", \"max_m\" (the cut)}} or {\"sieve\": [{\"min_m\", \"max_m\", \"mass_fraction\"}, ...]}
+  injection    {\"offset_m\": {\"fixed\": {\"offset_m\"}} | {\"uniform\": {\"min_m\", \"max_m\"}} |
+               {\"gaussian_2d\": {\"centre_m\", \"std_m\"}} (paths spread as a 2D normal about a point
+               off the axis), \"velocity_m_s\": \"jet\" | {\"normal\": {\"mean_m_s\", \"std_m_s\"}}}
+  impact       the impact settings: an object with the keys of `impact --scene`, or its path.
+               Not accepted: uniform_temperature_K, melted_fraction, core_temperature_K,
+               diameter_m, velocity_m_s (from flight), model_tolerance (see tolerance)
+  tolerance    {\"flight\": 0.01, \"impact\": 0.25}: the relative error `auto` may accept in each
+               stage [these defaults]
+  check        {\"subsample\": 3}: particles of each reduced model rerun with the full solvers
+               [default 3; 0: no check]
+Paths are relative to the file; unknown keys are refused (exit code 2). Rows go to
+OUT/particles.csv as particles finish; rerunning the same command goes on where it stopped;
+--shard i/N runs the particles k with k mod N = i.";
 
 #[cfg(test)]
 mod tests {

@@ -9,6 +9,12 @@ pub use flight::error::EXIT_INTERRUPTED as INTERRUPTED;
 pub use flight::interrupt::writing;
 
 static FINISHED: AtomicUsize = AtomicUsize::new(0);
+static PARTICLES: AtomicUsize = AtomicUsize::new(0);
+
+/// Counts a population particle whose row is written; called while `writing()` is held.
+pub fn particle_finished() {
+    PARTICLES.fetch_add(1, Ordering::SeqCst);
+}
 
 /// Counts a scene whose files (and line) are all written; called while `writing()` is held.
 pub fn scene_finished() {
@@ -19,6 +25,10 @@ pub fn scene_finished() {
 pub fn install() {
     flight::interrupt::install(|| {
         let n = FINISHED.load(Ordering::SeqCst);
+        let p = PARTICLES.load(Ordering::SeqCst);
+        if p > 0 {
+            return format!("pipeline: interrupted; {p} particle row(s) written in this run, each whole; rerun the same command to go on from there");
+        }
         format!("pipeline: interrupted; {n} scene(s) finished in this run, each with all its files (and its line); a scene in progress left nothing")
     });
 }

@@ -7,6 +7,7 @@ pub mod example;
 pub mod fields;
 pub mod interrupt;
 pub mod plot;
+pub mod population;
 pub mod run;
 pub mod sections;
 pub mod sweep;

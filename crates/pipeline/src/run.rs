@@ -22,7 +22,7 @@ use flight::run::{run_case_recording, Case, Gas};
 use flight::scene::{build_cases, build_cases_of, Overrides};
 use impact::io::output::ImpactOutcome;
 use impact::io::particle::{simulate_with_progress, Particle};
-use impact::io::scene::Settings;
+use impact::io::scene::{Prepared, Settings};
 use impact::physics::reduced::Model;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -318,9 +318,10 @@ pub fn execute_announcing(
     announce: &dyn Fn(&Outcome),
 ) -> Result<Outcome, Failure> {
     let command: Vec<String> = std::env::args().collect();
-    let (particle, profile, gas_seen) = fly(scene, &command, progress)?;
+    let run = scene.impact.prepare().map_err(bad)?;
+    let (particle, profile, gas_seen) = fly(scene, &run, &command, progress)?;
     progress("impact");
-    let (line, failed) = simulate_with_progress(&particle, &scene.impact, &command, &|s| {
+    let (line, failed) = simulate_with_progress(&particle, &run, &command, &|s| {
         progress(&format!(
             "impact, {} {:.0} % (t = {:.3} µs, ξ = {:.2})",
             s.phase,
@@ -401,7 +402,12 @@ type Flown = (
 
 /// The scene's particle at impact: flown (`flight`, with its profile and the gas history it
 /// saw on its path) or uniform (from the impact settings). `progress` is told "flight".
-fn fly(scene: &Scene, command: &[String], progress: &dyn Fn(&str)) -> Result<Flown, Failure> {
+fn fly(
+    scene: &Scene,
+    run: &Prepared,
+    command: &[String],
+    progress: &dyn Fn(&str),
+) -> Result<Flown, Failure> {
     match &scene.flight {
         Some((case, inputs)) => {
             progress("flight");
@@ -419,14 +425,13 @@ fn fly(scene: &Scene, command: &[String], progress: &dyn Fn(&str)) -> Result<Flo
             )
             .map_err(bad)?;
             if let Some(name) = &scene.impact.material {
-                let given = scene.impact.material().map_err(bad)?;
-                p.check_material(&given, name, &format!("scene {}", scene.name))
+                p.check_material(&run.material, name, &format!("scene {}", scene.name))
                     .map_err(bad)?;
             }
             Ok((p, Some(profile), Some(gas_seen)))
         }
         None => {
-            let p = scene.impact.particle().expect("checked by Scene::load");
+            let p = run.particle().expect("checked by Scene::load");
             Ok((p, None, None))
         }
     }

@@ -289,8 +289,10 @@ fn scene_parsers_never_panic() {
         write(b);
         match impact::io::scene::Settings::load(&file) {
             Ok(s) => {
-                if let Some(p) = s.particle() {
-                    let _ = s.physics(&p);
+                // a loaded scene prepares (nothing in it fails a second parse)
+                let run = s.prepare().expect("a loaded scene prepares");
+                if let Some(p) = run.particle() {
+                    let _ = run.physics(&p);
                 }
                 true
             }

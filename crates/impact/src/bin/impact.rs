@@ -11,7 +11,7 @@
 use clap::Parser;
 use flight::error::{EXIT_INPUT, EXIT_IO, EXIT_NUMERICS};
 use impact::io::particle::Particle;
-use impact::io::scene::Settings;
+use impact::io::scene::{Prepared, Settings};
 use impact::physics::model::Wall;
 use std::io::{BufRead, Write};
 
@@ -280,50 +280,31 @@ fn fail(msg: &str, code: i32) -> ! {
     std::process::exit(code)
 }
 
-/// The particles to run, each with the name its stderr notices give it: `stdin line N` for a
-/// profile line, the particle's kind for the one of `--uniform-temperature-K` or a scene.
-fn particles(cli: &Settings) -> Vec<(String, Particle)> {
-    if let Some(p) = cli.particle() {
-        let name = match &p.source {
-            impact::io::output::Source::Uniform {
-                uniform_temperature_K,
-            } => format!("uniform particle at {uniform_temperature_K} K"),
-            impact::io::output::Source::TwoLayer { .. } => "two-layer particle".to_string(),
-            impact::io::output::Source::Profile { profile, .. } => profile.clone(),
-        };
-        return vec![(name, p)];
+/// The particle of `--uniform-temperature-K` or a scene, with the name its stderr notices give
+/// it (its kind); None: the particles are flight profile lines on stdin.
+fn given_particle(run: &Prepared) -> Option<(String, Particle)> {
+    let p = run.particle()?;
+    let name = match &p.source {
+        impact::io::output::Source::Uniform {
+            uniform_temperature_K,
+        } => format!("uniform particle at {uniform_temperature_K} K"),
+        impact::io::output::Source::TwoLayer { .. } => "two-layer particle".to_string(),
+        impact::io::output::Source::Profile { profile, .. } => profile.clone(),
+    };
+    Some((name, p))
+}
+
+/// The particle of one profile line (`what` names it: `stdin line N`), held against a given
+/// `--material`; a line that is not a flight profile is an input error.
+fn profile_particle(line: &str, what: &str, run: &Prepared) -> Result<Particle, String> {
+    let p: flight::profile::Profile =
+        serde_json::from_str(line).map_err(|e| format!("{what}: not a flight profile ({e})"))?;
+    let s = &run.settings;
+    let particle = Particle::from_profile(&p, s.velocity_m_s, s.diameter_m, what)?;
+    if let Some(name) = &s.material {
+        particle.check_material(&run.material, name, what)?;
     }
-    let stdin = std::io::stdin();
-    let mut out = vec![];
-    // a --material is read once, then held against every profile's
-    let given = cli
-        .material
-        .as_ref()
-        .map(|name| (name, cli.material().expect("validated")));
-    for (k, line) in stdin.lock().lines().enumerate() {
-        let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), EXIT_IO));
-        if line.trim().is_empty() {
-            continue;
-        }
-        let what = format!("stdin line {}", k + 1);
-        let p: flight::profile::Profile = serde_json::from_str(&line)
-            .unwrap_or_else(|e| fail(&format!("{what}: not a flight profile ({e})"), EXIT_INPUT));
-        let particle = Particle::from_profile(&p, cli.velocity_m_s, cli.diameter_m, &what)
-            .unwrap_or_else(|e| fail(&e, EXIT_INPUT));
-        if let Some((name, m)) = &given {
-            particle
-                .check_material(m, name, &what)
-                .unwrap_or_else(|e| fail(&e, EXIT_INPUT));
-        }
-        out.push((what, particle));
-    }
-    if out.is_empty() {
-        fail(
-            "no --uniform-temperature-K and no profile lines on stdin",
-            EXIT_INPUT,
-        );
-    }
-    out
+    Ok(particle)
 }
 
 /// A progress bar on stderr when it is a terminal and not `--quiet` (indicatif draws nothing
@@ -349,44 +330,78 @@ fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
 fn main() {
     let parsed = Cli::parse();
     let quiet = parsed.quiet;
-    let cli = settings(&parsed);
+    let run = settings(&parsed)
+        .prepare()
+        .unwrap_or_else(|e| fail(&format!("command line: {e}"), EXIT_INPUT));
     flight::interrupt::install(|| "impact: interrupted; every line written is complete".into());
     let command: Vec<String> = std::env::args().collect();
     let mut code = 0;
-    let stdout = std::io::stdout();
-    for (name, p) in particles(&cli) {
-        let bar = progress_bar(quiet);
-        let (line, failed) =
-            impact::io::particle::simulate_with_progress(&p, &cli, &command, &|s| {
-                bar.set_prefix(s.phase);
-                bar.set_position((1000.0 * s.fraction) as u64);
-                bar.set_message(format!(
-                    "t = {:.3} µs, ξ = {:.3}, {} steps",
-                    s.t_s * 1e6,
-                    s.xi,
-                    s.steps
-                ));
-            });
-        bar.finish_and_clear();
-        if let Some(why) = failed {
-            eprintln!("impact: {why}");
-            code = EXIT_NUMERICS;
+    if let Some((name, p)) = given_particle(&run) {
+        answer(&name, &p, &run, &command, quiet, &mut code);
+        std::process::exit(code);
+    }
+    // profile lines are answered as they arrive: a line that is not a profile stops the run
+    // (exit 2) after the lines before it were answered, each line written whole
+    let mut any = false;
+    for (k, line) in std::io::stdin().lock().lines().enumerate() {
+        let line = line.unwrap_or_else(|e| fail(&format!("stdin: {e}"), EXIT_IO));
+        if line.trim().is_empty() {
+            continue;
         }
-        // a model outside its range and the run's warnings, also where a reader of stdout
-        // alone would miss them
-        for notice in line.notices() {
-            eprintln!("impact: {name}: {notice}");
-        }
-        if !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-            for l in line.summary().lines() {
-                eprintln!("impact: {name}: {l}");
-            }
-        }
-        let _whole_line = flight::interrupt::writing();
-        let mut out = stdout.lock();
-        if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
-            std::process::exit(0); // reader closed the pipe
-        }
+        let what = format!("stdin line {}", k + 1);
+        let p = profile_particle(&line, &what, &run).unwrap_or_else(|e| fail(&e, EXIT_INPUT));
+        answer(&what, &p, &run, &command, quiet, &mut code);
+        any = true;
+    }
+    if !any {
+        fail(
+            "no --uniform-temperature-K and no profile lines on stdin",
+            EXIT_INPUT,
+        );
     }
     std::process::exit(code);
+}
+
+/// Runs one particle and writes its line to stdout whole (an interruption waits for it);
+/// a numerical failure sets `code` to 3 and says why on stderr.
+fn answer(
+    name: &str,
+    p: &Particle,
+    run: &Prepared,
+    command: &[String],
+    quiet: bool,
+    code: &mut i32,
+) {
+    let bar = progress_bar(quiet);
+    let (line, failed) = impact::io::particle::simulate_with_progress(p, run, command, &|s| {
+        bar.set_prefix(s.phase);
+        bar.set_position((1000.0 * s.fraction) as u64);
+        bar.set_message(format!(
+            "t = {:.3} µs, ξ = {:.3}, {} steps",
+            s.t_s * 1e6,
+            s.xi,
+            s.steps
+        ));
+    });
+    bar.finish_and_clear();
+    if let Some(why) = failed {
+        eprintln!("impact: {why}");
+        *code = EXIT_NUMERICS;
+    }
+    // a model outside its range and the run's warnings, also where a reader of stdout
+    // alone would miss them
+    for notice in line.notices() {
+        eprintln!("impact: {name}: {notice}");
+    }
+    if !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        for l in line.summary().lines() {
+            eprintln!("impact: {name}: {l}");
+        }
+    }
+    let _whole_line = flight::interrupt::writing();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if writeln!(out, "{line}").and_then(|_| out.flush()).is_err() {
+        std::process::exit(0); // reader closed the pipe
+    }
 }

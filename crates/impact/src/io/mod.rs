@@ -4,5 +4,6 @@
 
 pub mod output;
 pub mod particle;
+pub mod prediction;
 pub mod record;
 pub mod scene;

@@ -8,8 +8,9 @@ use crate::io::output::{
     ImpactResult, ModelReason, MushyLaw, Provenance, ReducedDetails, Source, Status,
     SubstrateReport, TwoLayer, RESULT_SCHEMA,
 };
+use crate::io::prediction::Prediction;
 use crate::io::record::Frame;
-use crate::io::scene::{substrate_material, Settings};
+use crate::io::scene::{Prepared, Settings};
 use crate::numerics::Numerics;
 use crate::physics::model::Physics;
 use crate::physics::reduced::{Model, Regime};
@@ -300,50 +301,48 @@ impl Particle {
 
 /// What the settings make of a particle (here, not in `scene`, so that the settings do not
 /// depend on the particle).
-impl Settings {
+impl Prepared {
     /// The particle of a run without profile input: uniform, or two-layer when
     /// `melted_fraction` is given (None: the run reads flight profiles), of the `material`.
     pub fn particle(&self) -> Option<Particle> {
-        let t0 = self.uniform_temperature_K?;
+        let s = &self.settings;
+        let t0 = s.uniform_temperature_K?;
         let (d, v) = (
-            self.diameter_m.unwrap_or(20e-6),
-            self.velocity_m_s.unwrap_or(180.0),
+            s.diameter_m.unwrap_or(20e-6),
+            s.velocity_m_s.unwrap_or(180.0),
         );
-        let p = match (self.melted_fraction, self.core_temperature_K) {
+        let p = match (s.melted_fraction, s.core_temperature_K) {
             (Some(a), Some(t_core)) => Particle::two_layer(d, v, t0, a, t_core),
             _ => Particle::uniform(d, v, t0),
         };
-        Some(p.with_material(self.material().expect("validated")))
+        Some(p.with_material(self.material))
     }
 
     /// The physics of a run on particle `p`: its material's melt (viscosity law, solid
     /// viscosity, density, and the surface tension at its mean initial temperature) unless a
     /// key sets one, and the other keys.
     pub fn physics(&self, p: &Particle) -> Physics {
-        let m = p.material;
+        let (s, m) = (&self.settings, p.material);
         let melt = m
             .melt_or_paper()
             .expect("checked when the particle was made");
         Physics {
-            wall: self.friction,
+            wall: s.friction,
             density_kg_m3: melt.density_kg_m3,
-            viscosity_A_mPa_s: self.viscosity_A_mPa_s.unwrap_or(melt.viscosity_A_mPa_s),
+            viscosity_A_mPa_s: s.viscosity_A_mPa_s.unwrap_or(melt.viscosity_A_mPa_s),
             viscosity_B_K: melt.viscosity_B_K,
             solidus_K: m.solidus_K,
             liquidus_K: m.liquidus_K,
-            solid_viscosity_Pa_s: self
-                .solid_viscosity_Pa_s
-                .unwrap_or(melt.solid_viscosity_Pa_s),
-            mushy_viscosity: crate::physics::model::MushyViscosity::parse(&self.mushy_viscosity)
-                .expect("validated"),
-            surface_tension_N_m: self
+            solid_viscosity_Pa_s: s.solid_viscosity_Pa_s.unwrap_or(melt.solid_viscosity_Pa_s),
+            mushy_viscosity: self.mushy_viscosity,
+            surface_tension_N_m: s
                 .surface_tension_N_m
                 .unwrap_or_else(|| melt.surface_tension_at(p.mean_temperature_K())),
             thermal: m,
-            alpha_c_W_m2K: self.alpha_c_W_m2K,
-            substrate_temperature_K: self.substrate_temperature_K,
-            gas_temperature_K: self.gas_temperature_K,
-            substrate: substrate_material(&self.substrate).expect("validated"),
+            alpha_c_W_m2K: s.alpha_c_W_m2K,
+            substrate_temperature_K: s.substrate_temperature_K,
+            gas_temperature_K: s.gas_temperature_K,
+            substrate: self.substrate,
             ..Physics::default()
         }
     }
@@ -354,7 +353,7 @@ impl Settings {
 /// frames before it).
 pub fn simulate(
     p: &Particle,
-    settings: &Settings,
+    settings: &Prepared,
     command: &[String],
 ) -> (ImpactLine, Option<String>) {
     simulate_with_progress(p, settings, command, &|_| {})
@@ -364,39 +363,59 @@ pub fn simulate(
 /// model choice, then the chosen model's run, then its line.
 pub fn simulate_with_progress(
     p: &Particle,
-    settings: &Settings,
+    prepared: &Prepared,
     command: &[String],
     progress: &dyn Fn(&crate::run::outcome::Progress),
 ) -> (ImpactLine, Option<String>) {
-    let phys = settings.physics(p);
+    let (line, failed, _) = run(p, prepared, command, progress);
+    (line, failed)
+}
+
+/// One particle's compact row ([`Prediction`]): the model choice, the run, and the numbers a
+/// table of many particles keeps, from the same path as `simulate` (no I/O).
+pub fn predict(p: &Particle, prepared: &Prepared) -> Prediction {
+    let (line, failed, lines) = run(p, prepared, &[], &|_| {});
+    Prediction::of(&line, failed, &lines.model, &p.freezing(&lines.phys))
+}
+
+/// The model choice and the chosen model's run: the line, the diagnostic of a failure, and
+/// what the line was built from.
+fn run<'a>(
+    p: &'a Particle,
+    prepared: &'a Prepared,
+    command: &'a [String],
+    progress: &dyn Fn(&crate::run::outcome::Progress),
+) -> (ImpactLine, Option<String>, Lines<'a>) {
+    let phys = prepared.physics(p);
     let regime = p.regime(&phys);
     let lines = Lines {
         p,
-        settings,
+        settings: &prepared.settings,
         command,
         phys,
-        model: model_choice(&regime, settings),
+        model: model_choice(&regime, prepared),
         start: std::time::Instant::now(),
     };
-    match lines.model.name {
+    let (line, failed) = match lines.model.name {
         Model::FemIsothermal | Model::FemThermal => {
-            lines.finite_element(&settings.numerics(), progress)
+            lines.finite_element(&prepared.numerics, progress)
         }
         Model::Madejski | Model::EnergyBalance | Model::Fit | Model::Decoupled => {
             (lines.closed_form(), None)
         }
-    }
+    };
+    (line, failed, lines)
 }
 
 /// The model of a run: forced by `--isothermal` or `--model`, else the cheapest within the
 /// tolerance (`reduced::choose`); with whether its stated range covers the particle.
-fn model_choice(regime: &Regime, settings: &Settings) -> ModelReason {
-    let (chosen, reason) = if settings.isothermal {
+fn model_choice(regime: &Regime, prepared: &Prepared) -> ModelReason {
+    let (chosen, reason) = if prepared.settings.isothermal {
         (Model::FemIsothermal, "--isothermal".to_string())
     } else {
-        match Model::parse(&settings.model).expect("validated") {
+        match prepared.model {
             Some(m) => (m, format!("--model {}", m.name())),
-            None => crate::physics::reduced::choose(regime, settings.tolerance),
+            None => crate::physics::reduced::choose(regime, prepared.settings.tolerance),
         }
     };
     let (valid, range) = regime.covers(chosen);

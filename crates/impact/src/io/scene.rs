@@ -389,6 +389,38 @@ impl Settings {
     pub fn numerics(&self) -> Numerics {
         self.numerics_given().expect("validated")
     }
+
+    /// These settings checked and parsed once ([`Prepared`]): the material read, the model,
+    /// the mushy law and the substrate parsed, the numerics resolved. Every run of a particle
+    /// takes a `Prepared`, so a population of particles reads nothing twice.
+    pub fn prepare(&self) -> Result<Prepared, String> {
+        self.validate()?;
+        Ok(Prepared {
+            material: self.material()?,
+            model: crate::physics::reduced::Model::parse(&self.model)
+                .map_err(|e| format!("field `model` (--model) = {e}"))?,
+            mushy_viscosity: crate::physics::model::MushyViscosity::parse(&self.mushy_viscosity)
+                .map_err(|e| format!("field `mushy_viscosity` (--mushy-viscosity) = {e}"))?,
+            substrate: substrate_material(&self.substrate)?,
+            numerics: self.numerics_given()?,
+            settings: self.clone(),
+        })
+    }
+}
+
+/// Settings checked and parsed ([`Settings::prepare`]): what a run reads of them, typed. The
+/// strings of `settings` are not parsed again; `settings` is kept for the provenance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prepared {
+    pub settings: Settings,
+    /// The `material` key's material, or the paper's zirconia.
+    pub material: flight::Material,
+    /// The forced model, or None for `auto`.
+    pub model: Option<crate::physics::reduced::Model>,
+    pub mushy_viscosity: crate::physics::model::MushyViscosity,
+    /// A conducting substrate, or None for the heat sink.
+    pub substrate: Option<crate::physics::substrate::SubstrateMaterial>,
+    pub numerics: Numerics,
 }
 
 #[cfg(test)]

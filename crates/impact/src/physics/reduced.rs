@@ -396,9 +396,67 @@ pub fn energy_balance_xi(regime: &Regime, f: &Freezing) -> EnergyBalance {
     }
 }
 
+/// Time (s) for the quasi-steady front of [`energy_balance_xi`] to freeze a layer of
+/// `thickness_m`: the front law ρ q_eff ds/dt = (T_L − T_∞)/(1/α_c + s/k) integrated from s = 0,
+///
+/// ```text
+/// t_es = ρ q_eff / (T_L − T_∞) · (h/α_c + h²/(2k))
+/// ```
+///
+/// the reduced models' solidification time of a splat of mean thickness h (the superheat and
+/// the latent heat leave through the contact resistance and the frozen layer; the sensible heat
+/// of the frozen layer is left out, small at the Stefan numbers c (T_L − T_∞)/q_L ≲ 1.5 of
+/// ceramics on hot substrates). Infinite when the substrate is not below the liquidus.
+pub fn freeze_through_s(thickness_m: f64, f: &Freezing) -> f64 {
+    let m = &f.material;
+    let q_eff =
+        m.latent_heat_J_kg + m.specific_heat_J_kgK * (f.melt_temperature_K - m.liquidus_K).max(0.0);
+    let drive = m.liquidus_K - f.substrate_temperature_K;
+    if drive <= 0.0 {
+        return f64::INFINITY;
+    }
+    let h = thickness_m;
+    m.density_kg_m3 * q_eff / drive * (h / f.alpha_c_W_m2K + h * h / (2.0 * m.conductivity_W_mK))
+}
+
 #[cfg(test)]
 mod energy_balance_tests {
     use super::*;
+
+    /// The front law's time to freeze h has the limits of its two resistances: the contact
+    /// alone (α_c h/k ≪ 1), ρ q_eff h/(α_c ΔT), Newton's cooling of a lumped layer; the layer
+    /// alone (α_c → ∞), ρ q_eff h²/(2kΔT), the quasi-steady Stefan front; and it inverts the
+    /// balance's frozen layer: the time to freeze s(t_c) is t_c.
+    #[test]
+    fn freeze_through_is_the_lumped_and_the_stefan_limit_and_inverts_the_frozen_layer() {
+        let f = freezing(1e6);
+        let m = f.material;
+        let q_eff = m.latent_heat_J_kg + m.specific_heat_J_kgK * (3400.0 - m.liquidus_K);
+        let drive = m.liquidus_K - 1200.0;
+        let thin = 1e-9;
+        let lumped = m.density_kg_m3 * q_eff * thin / (1e6 * drive);
+        assert!((freeze_through_s(thin, &f) / lumped - 1.0).abs() < 1e-3);
+        let stiff = freezing(1e15);
+        let h = 2e-6;
+        let stefan = m.density_kg_m3 * q_eff * h * h / (2.0 * m.conductivity_W_mK * drive);
+        assert!((freeze_through_s(h, &stiff) / stefan - 1.0).abs() < 1e-6);
+        let regime = Regime {
+            reynolds: 529.0,
+            viscosity_Pa_s: f64::NAN,
+            viscosity_temperature_K: f64::NAN,
+            weber: 7193.0,
+            melted_fraction: 1.0,
+            liquid_fraction: 1.0,
+        };
+        let eb = energy_balance_xi(&regime, &f);
+        let s = eb.frozen_layer_over_d * f.diameter_m;
+        assert!((freeze_through_s(s, &f) / eb.spreading_time_s - 1.0).abs() < 1e-9);
+        let hot = Freezing {
+            substrate_temperature_K: 3000.0,
+            ..f
+        };
+        assert!(freeze_through_s(h, &hot).is_infinite());
+    }
 
     fn freezing(alpha_c: f64) -> Freezing {
         Freezing {

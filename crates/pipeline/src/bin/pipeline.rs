@@ -75,12 +75,33 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
     },
+    /// Runs a population (schema splat.population/1): N particles drawn from a powder's size
+    /// and path distributions through flight and impact on all cores, one row per particle in
+    /// OUT/particles.csv as it finishes; once all are in, the subsample check, OUT/summary.json
+    /// and the charts. Rerunning the same command goes on where it stopped; `--shard i/N` runs
+    /// the particles k with k mod N = i into their own table.
+    Population {
+        /// Population file (schema splat.population/1; `pipeline example population` prints a
+        /// documented one).
+        file: PathBuf,
+        /// Output directory (created if missing; refused before any work if it is a file or
+        /// cannot be written).
+        #[arg(long)]
+        out: PathBuf,
+        /// This machine's share: particles k with k mod N = i.
+        #[arg(long, value_parser = pipeline::sweep::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Particles run at once [the number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Prints a runnable example file on stdout and what each of its keys means on stderr:
     /// `pipeline example scene > my-scene.json`.
     Example {
-        /// Which file: `scene` (schema splat.scene/1, for `pipeline run`) or `sweep` (schema
-        /// splat.sweep/1, for `pipeline sweep`).
-        #[arg(value_parser = ["scene", "sweep"])]
+        /// Which file: `scene` (schema splat.scene/1, for `pipeline run`), `sweep` (schema
+        /// splat.sweep/1, for `pipeline sweep`) or `population` (schema splat.population/1, for
+        /// `pipeline population`).
+        #[arg(value_parser = ["scene", "sweep", "population"])]
         what: String,
     },
     /// Converts `impact --frames N` result lines on stdin into VTK time series in DIR: per line,
@@ -447,6 +468,84 @@ fn sweep(
     }
 }
 
+/// `pipeline population FILE --out OUT [--shard i/N] [--jobs J]`: the shard's rows into the
+/// table, and once the population is complete one line on stdout, the summary's headline
+/// (the whole summary is OUT/summary.json); exit 3 when the check finds a bound violated or
+/// particles failed.
+fn population(
+    file: &std::path::Path,
+    out: &std::path::Path,
+    shard: Option<(usize, usize)>,
+    jobs: Option<usize>,
+    quiet: bool,
+) {
+    let pop =
+        pipeline::population::Population::load(file).unwrap_or_else(|e| fail(&e.message, e.code));
+    pipeline::run::prepare_out_dir(out).unwrap_or_else(|e| fail(&e.message, e.code));
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if !(1..=1024).contains(&jobs) {
+        fail(&format!("--jobs {jobs}: accepted 1 to 1024"), EXIT_INPUT);
+    }
+    let bar = {
+        use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+        use std::io::IsTerminal;
+        let target = if !quiet && std::io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        };
+        let b = ProgressBar::with_draw_target(Some(0), target);
+        b.set_style(
+            ProgressStyle::with_template(
+                "[{elapsed_precise}] {bar:40} {pos}/{len} particles, {eta} left",
+            )
+            .expect("valid template"),
+        );
+        b
+    };
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let report = pipeline::population::run(&pop, out, shard.unwrap_or((0, 1)), jobs, &progress)
+        .unwrap_or_else(|e| fail(&e.message, e.code));
+    bar.finish_and_clear();
+    let line = match &report.summary {
+        Some(s) => serde_json::json!({
+            "schema": "splat.population-line/1",
+            "name": pop.name,
+            "particles": s.particles,
+            "ran": report.ran,
+            "already_done": report.already_done,
+            "deposited": s.deposited,
+            "states": s.states.iter().map(|(k, v)| (k.clone(), v.number_fraction)).collect::<std::collections::BTreeMap<_, _>>(),
+            "xi_p50": s.xi.values.get("p50"),
+            "models": s.models.impact,
+            "check": s.check.as_ref().map(|c| c.message.clone()),
+            "failed": s.failures.count,
+            "wall_s": report.wall_s,
+            "summary": out.join("summary.json"),
+        }),
+        None => serde_json::json!({
+            "schema": "splat.population-line/1",
+            "name": pop.name,
+            "particles": pop.particles,
+            "ran": report.ran,
+            "already_done": report.already_done,
+            "rows_in_out": report.rows_in_out,
+            "wall_s": report.wall_s,
+            "summary": null,
+            "note": "the summary is written once every particle's row is in the output directory (run the other shards into it)",
+        }),
+    };
+    println!("{line}");
+    if let Some(s) = &report.summary {
+        if s.check.as_ref().is_some_and(|c| c.violated) || s.failures.count > 0 {
+            std::process::exit(EXIT_NUMERICS);
+        }
+    }
+}
+
 /// `pipeline vtk --out DIR [--name NAME] [--segments N]`: result lines on stdin to VTK series.
 fn vtk(out: &std::path::Path, name: &str, segments: usize) -> ! {
     if !(3..=720).contains(&segments) {
@@ -521,11 +620,20 @@ fn main() {
             jobs,
             csv,
         }) => sweep(file, out, *shard, *jobs, csv.as_deref(), cli.quiet),
+        Some(Command::Population {
+            file,
+            out,
+            shard,
+            jobs,
+        }) => population(file, out, *shard, *jobs, cli.quiet),
         Some(Command::Example { what }) => {
-            let (file, keys) = if what.as_str() == "scene" {
-                (pipeline::example::SCENE, pipeline::example::SCENE_KEYS)
-            } else {
-                (pipeline::example::SWEEP, pipeline::example::SWEEP_KEYS)
+            let (file, keys) = match what.as_str() {
+                "scene" => (pipeline::example::SCENE, pipeline::example::SCENE_KEYS),
+                "sweep" => (pipeline::example::SWEEP, pipeline::example::SWEEP_KEYS),
+                _ => (
+                    pipeline::example::POPULATION,
+                    pipeline::example::POPULATION_KEYS,
+                ),
             };
             eprintln!("{keys}");
             println!("{file}");

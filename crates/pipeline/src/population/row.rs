@@ -1,0 +1,203 @@
+//! One particle of a population through both stages: its draw, flight (`flight::run::run_case`
+//! at the population's flight tolerance) and, unless it arrives solid, impact
+//! (`impact::io::particle::predict` at the impact tolerance), kept as one typed [`Row`] of the
+//! table. A row holds no wall time, so the same particle gives the same row on any run, shard
+//! or machine.
+
+use super::file::Population;
+use flight::run::{run_case, Case, Gas};
+use impact::io::particle::{predict, Particle};
+use impact::io::prediction::{Ending, SolidificationSource};
+use impact::io::scene::Prepared;
+use impact::physics::reduced::Model;
+use serde::{Deserialize, Serialize};
+
+/// Largest melted fraction (volume above the solidus) of a particle counted as solid: within
+/// 1 % of its volume of none melted. A solid particle is taken to rebound (nothing spreads,
+/// the impact stage does not run for it).
+pub const SOLID_BELOW_MELTED_FRACTION: f64 = 0.01;
+/// Least melted fraction of a particle counted as melted: within 1 % of its volume of all.
+pub const MELTED_FROM_MELTED_FRACTION: f64 = 0.99;
+
+/// The state a particle arrives in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum State {
+    Solid,
+    PartlyMelted,
+    Melted,
+    /// Flight failed (the row says why).
+    Failed,
+}
+
+impl State {
+    pub fn of(melted_fraction: f64) -> State {
+        if melted_fraction < SOLID_BELOW_MELTED_FRACTION {
+            State::Solid
+        } else if melted_fraction >= MELTED_FROM_MELTED_FRACTION {
+            State::Melted
+        } else {
+            State::PartlyMelted
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Solid => "solid",
+            State::PartlyMelted => "partly-melted",
+            State::Melted => "melted",
+            State::Failed => "failed",
+        }
+    }
+
+    pub const ALL: [State; 4] = [
+        State::Melted,
+        State::PartlyMelted,
+        State::Solid,
+        State::Failed,
+    ];
+}
+
+/// One particle of the table (`particles.csv`); empty fields are quantities the particle does
+/// not have (a solid particle's splat, a failed stage's results).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    pub index: u64,
+    /// The draw.
+    pub diameter_m: f64,
+    pub offset_m: f64,
+    pub injection_velocity_m_s: f64,
+    /// Flight: the model that ran, the state at impact.
+    pub flight_model: Option<String>,
+    pub impact_velocity_m_s: Option<f64>,
+    pub melted_fraction: Option<f64>,
+    pub liquid_fraction: Option<f64>,
+    pub surface_temperature_K: Option<f64>,
+    pub state: State,
+    /// Impact: the model, its stated bound and whether its range covers the particle.
+    pub impact_model: Option<Model>,
+    pub error_bound: Option<f64>,
+    pub model_valid: Option<bool>,
+    pub reynolds: Option<f64>,
+    pub weber: Option<f64>,
+    pub ending: Option<Ending>,
+    pub xi: Option<f64>,
+    pub mean_thickness_m: Option<f64>,
+    pub t_es_s: Option<f64>,
+    pub t_es_source: Option<SolidificationSource>,
+    /// Why a stage failed.
+    pub failed: Option<String>,
+}
+
+impl Row {
+    /// The particle's volume (m³).
+    pub fn volume_m3(&self) -> f64 {
+        std::f64::consts::PI / 6.0 * self.diameter_m.powi(3)
+    }
+
+    /// Whether it leaves a splat (spread or a lamella sheet; a solid particle rebounds).
+    pub fn deposited(&self) -> bool {
+        matches!(self.ending, Some(Ending::Spread | Ending::LamellaSheet))
+    }
+}
+
+impl Population {
+    /// Particle k's flight case: the base case with the drawn diameter, path and injection
+    /// speed.
+    pub fn case(&self, k: u64) -> (Case, f64) {
+        let draw = self.sampler.draw(k);
+        let mut jet = self.jet;
+        if let Some(v) = draw.injection_velocity_m_s {
+            jet.injection_velocity_m_s = v;
+        }
+        let v0 = jet.injection_velocity_m_s;
+        let case = Case {
+            diameter_m: draw.diameter_m,
+            gas: Gas::Jet {
+                jet,
+                offset_m: draw.offset_m,
+            },
+            ..self.flight.clone()
+        };
+        (case, v0)
+    }
+
+    /// Particle k through both stages, under the population's impact settings.
+    pub fn row(&self, k: u64) -> Row {
+        self.row_with(k, &self.flight, &self.impact)
+    }
+
+    /// Particle k with the flight model of `flight` and the impact settings `impact` (the
+    /// check reruns a particle under the full solvers this way).
+    pub fn row_with(&self, k: u64, flight: &Case, impact: &Prepared) -> Row {
+        let (case, v0) = self.case(k);
+        let case = Case {
+            model: flight.model,
+            ..case
+        };
+        let (offset_m, diameter_m) = match case.gas {
+            Gas::Jet { offset_m, .. } => (offset_m, case.diameter_m),
+            Gas::History(_) => unreachable!("a population flies on its jet"),
+        };
+        let mut row = Row {
+            index: k,
+            diameter_m,
+            offset_m,
+            injection_velocity_m_s: v0,
+            flight_model: None,
+            impact_velocity_m_s: None,
+            melted_fraction: None,
+            liquid_fraction: None,
+            surface_temperature_K: None,
+            state: State::Failed,
+            impact_model: None,
+            error_bound: None,
+            model_valid: None,
+            reynolds: None,
+            weber: None,
+            ending: None,
+            xi: None,
+            mean_thickness_m: None,
+            t_es_s: None,
+            t_es_source: None,
+            failed: None,
+        };
+        let profile = match run_case(&case, &self.plasma, &[], serde_json::Value::Null) {
+            Ok(p) => p,
+            Err(e) => {
+                row.failed = Some(format!("flight: {e}"));
+                return row;
+            }
+        };
+        row.flight_model = Some(profile.model.clone());
+        row.impact_velocity_m_s = profile.impact_velocity_m_s;
+        row.melted_fraction = Some(profile.melted_fraction);
+        row.liquid_fraction = Some(profile.volume_fraction_above_liquidus);
+        row.surface_temperature_K = Some(profile.surface_temperature_K);
+        row.state = State::of(profile.melted_fraction);
+        if row.state == State::Solid {
+            return row;
+        }
+        let particle = match Particle::from_profile(&profile, None, None, &format!("particle {k}"))
+        {
+            Ok(p) => p,
+            Err(e) => {
+                row.failed = Some(format!("impact: {e}"));
+                return row;
+            }
+        };
+        let p = predict(&particle, impact);
+        row.impact_model = Some(p.model);
+        row.error_bound = Some(p.error_bound);
+        row.model_valid = Some(p.model_valid);
+        row.reynolds = Some(p.reynolds);
+        row.weber = Some(p.weber);
+        row.ending = Some(p.ending);
+        row.xi = p.xi;
+        row.mean_thickness_m = p.mean_thickness_m;
+        row.t_es_s = p.t_es_s;
+        row.t_es_source = p.t_es_source;
+        row.failed = p.failed.map(|f| format!("impact: {f}"));
+        row
+    }
+}
