@@ -174,5 +174,17 @@ mod tests {
                 "{key} undocumented"
             );
         }
+        let population = dir.join("population.json");
+        std::fs::write(&population, POPULATION).unwrap();
+        let pop = crate::population::Population::load(&population)
+            .unwrap_or_else(|e| panic!("{}", e.message));
+        assert_eq!(pop.particles, 10_000);
+        let value: serde_json::Value = serde_json::from_str(POPULATION).unwrap();
+        for key in value.as_object().unwrap().keys() {
+            assert!(
+                POPULATION_KEYS.contains(&format!("  {key} ")),
+                "{key} undocumented"
+            );
+        }
     }
 }

@@ -160,14 +160,14 @@ fn cases() -> usize {
         .unwrap_or(3000)
 }
 
-/// A scratch copy of `data/scenes` and `data/jets`, so that mutated scenes written into
+/// A scratch copy of `data/scenes`, `data/jets` and `data/populations`, so that mutated files written into
 /// `scenes/` resolve the relative paths their seeds use.
 fn workspace(name: &str) -> PathBuf {
     let w = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("fuzz")
         .join(name);
     let _ = std::fs::remove_dir_all(&w);
-    for sub in ["scenes", "jets"] {
+    for sub in ["scenes", "jets", "populations"] {
         std::fs::create_dir_all(w.join(sub)).unwrap();
         for (f, bytes) in read_dir(&repo().join("data").join(sub), "") {
             std::fs::write(w.join(sub).join(f), bytes).unwrap();
@@ -307,6 +307,29 @@ fn scene_parsers_never_panic() {
         f > 0 && i > 0 && p > 0,
         "accepted: flight {f}, impact {i}, pipeline {p}"
     );
+}
+
+/// The population parser on mutations of the shipped populations: an error or a population
+/// whose draws are all inside their distributions' cuts, never a panic.
+#[test]
+fn population_parser_never_panics() {
+    let seeds = seeds("data/populations", ".json");
+    let w = workspace("populations");
+    let file = w.join("populations").join("fuzz-case.json");
+    let n = fuzz("population", &seeds, 6, &|b| {
+        std::fs::write(&file, b).unwrap();
+        match pipeline::population::Population::load(&file) {
+            Ok(pop) => {
+                for k in 0..pop.particles.min(3) {
+                    let d = pop.sampler.draw(k);
+                    assert!(d.diameter_m > 0.0 && d.offset_m >= 0.0, "{d:?}");
+                }
+                true
+            }
+            Err(_) => false,
+        }
+    });
+    assert!(n > 0, "the shipped populations must parse");
 }
 
 fn contains(b: &[u8], what: &str) -> bool {

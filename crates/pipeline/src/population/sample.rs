@@ -73,6 +73,7 @@ pub enum Offset {
     },
     /// Paths spread as an isotropic 2D normal of `std_m` per direction about a point
     /// `centre_m` off the axis.
+    #[serde(rename = "gaussian_2d")]
     Gaussian2d {
         centre_m: f64,
         std_m: f64,
