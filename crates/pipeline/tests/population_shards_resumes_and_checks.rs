@@ -19,6 +19,13 @@
 //!   thermal solver at d/16: `fit` misses the solver's ξ on a partly melted particle by far more
 //!   than 7 % (its solid core does not spread), so the check must say BOUND VIOLATED on stderr
 //!   and in summary.json, and exit 3.
+//! - 50 particles of 19-21 µm on paths 3-4 mm off the axis (melted, a mushy melt: the thermal
+//!   solver's domain, and its cheapest runs there), the emulator on a 2 × 2 grid at d/16 (4 nodes, 1 centre), two reruns per
+//!   model: the emulator answers the particles inside its trusted cell, each emulated ξ lies
+//!   within the range of the node values (a bilinear interpolant's maximum principle), and the
+//!   check reruns emulated particles with the solver and finds them within their stated bound.
+//!   That last assertion is the emulator's claim, not a tautology: a cell whose curvature the
+//!   centre run misjudged would fail it.
 //! - A table of another population in the output directory is refused (exit 2) and left as it
 //!   was.
 //!   Needs the flight and impact binaries beside the pipeline's (`cargo test --workspace`).
@@ -286,4 +293,68 @@ fn the_check_fires_when_a_forced_model_misses_its_bound() {
     ] {
         assert!(out.join(format!("{chart}.png")).exists(), "{chart}");
     }
+}
+
+#[test]
+fn the_emulator_answers_inside_its_trusted_cell_within_its_bound() {
+    let dir = scratch("population-emulator");
+    let file = population(
+        &dir,
+        50,
+        serde_json::json!({"uniform": {"min_m": 0.003, "max_m": 0.004}}),
+        serde_json::json!({"mesh_size_over_d": 0.0625}),
+        2,
+        Some(
+            serde_json::json!({"sieve": [{"min_m": 19e-6, "max_m": 21e-6, "mass_fraction": 1.0}]}),
+        ),
+    );
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    v["emulator"] = serde_json::json!({"nodes_diameter": 2, "nodes_offset": 2});
+    std::fs::write(&file, v.to_string()).unwrap();
+    let out = dir.join("out");
+    let o = run(&file, &out, &[]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let s = summary(&out);
+    assert!(o.status.success(), "{stderr}\n{s}");
+    assert_eq!(s["emulator"]["solver_runs"], 5, "{s}");
+    assert_eq!(s["emulator"]["cells_trusted"], 1, "{s}");
+    let emulated = s["models"]["impact"]["emulator"].as_u64().unwrap_or(0);
+    assert!(emulated >= 45, "{s}");
+    let stored: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("emulator.json")).unwrap()).unwrap();
+    let node_xi: Vec<f64> = stored["emulator"]["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["xi"].as_f64().unwrap())
+        .collect();
+    let (lo, hi) = node_xi
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(out.join("particles.csv"))
+        .unwrap();
+    let head = r.headers().unwrap().clone();
+    let col = |k: &str| head.iter().position(|h| h == k).unwrap();
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        if &rec[col("impact_model")] == "emulator" {
+            let xi: f64 = rec[col("xi")].parse().unwrap();
+            assert!(
+                (lo - 1e-12..=hi + 1e-12).contains(&xi),
+                "{xi} outside [{lo}, {hi}]"
+            );
+        }
+    }
+    let em = s["check"]["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["model"] == "emulator")
+        .expect("the emulator is checked");
+    assert_eq!(em["checked"], 2, "{em}");
+    assert_eq!(em["violations"], 0, "{em}");
+    assert_eq!(s["check"]["violated"], false, "{s}");
 }

@@ -71,9 +71,9 @@ pub struct CheckReport {
 /// the full solver.
 fn strata(row: &Row, flight_tolerance: f64) -> Vec<(&'static str, String, f64)> {
     let mut s = vec![];
-    if let (Some(m), Some(b), Some(_)) = (row.impact_model, row.error_bound, row.xi) {
-        if m != Model::FemThermal {
-            s.push(("impact", m.name().to_string(), b));
+    if let (Some(m), Some(b), Some(_)) = (&row.impact_model, row.error_bound, row.xi) {
+        if m != Model::FemThermal.name() {
+            s.push(("impact", m.clone(), b));
         }
     }
     if let Some(m) = &row.flight_model {
@@ -97,6 +97,8 @@ pub fn select(
             let e = by
                 .entry((stage.to_string(), model))
                 .or_insert((bound, 0, vec![]));
+            // the stratum's bound: its largest (the emulator states one per cell)
+            e.0 = e.0.max(bound);
             e.1 += 1;
             e.2.push(r.index);
         }
@@ -132,7 +134,11 @@ pub fn verdict(
             worst_error: errors.iter().map(|e| e.abs()).reduce(f64::max),
             mean_error: (!errors.is_empty())
                 .then(|| errors.iter().sum::<f64>() / errors.len() as f64),
-            violations: errors.iter().filter(|e| e.abs() > *bound).count(),
+            // each rerun against its own row's bound (the emulator's differs by cell)
+            violations: mine
+                .iter()
+                .filter(|c| c.error.is_some_and(|e| e.abs() > c.error_bound))
+                .count(),
             failed: mine.iter().filter(|c| c.error.is_none()).count(),
         });
     }
@@ -184,12 +190,16 @@ pub fn verdict(
 }
 
 /// Reruns one particle of a stratum with the full solver of its stage.
-fn rerun(pop: &Population, row: &Row, stage: &str, model: &str, bound: f64) -> CheckRow {
+fn rerun(pop: &Population, row: &Row, stage: &str, model: &str) -> CheckRow {
     let mut c = CheckRow {
         index: row.index,
         stage: stage.into(),
         model: model.into(),
-        error_bound: bound,
+        error_bound: if stage == "impact" {
+            row.error_bound.unwrap_or(0.0)
+        } else {
+            pop.tolerance.flight
+        },
         value: None,
         value_full: None,
         error: None,
@@ -252,21 +262,20 @@ pub fn run(pop: &Population, rows: &[Row], out: &Path) -> Result<CheckReport, Fa
     let path = out.join("check.csv");
     let cached = read_cache(&path, pop);
     let by_index: BTreeMap<u64, &Row> = rows.iter().map(|r| (r.index, r)).collect();
-    let wanted: Vec<(String, String, f64, u64)> = chosen
+    let wanted: Vec<(String, String, u64)> = chosen
         .iter()
-        .flat_map(|((stage, model), (bound, _, ids))| {
-            ids.iter()
-                .map(move |k| (stage.clone(), model.clone(), *bound, *k))
+        .flat_map(|((stage, model), (_, _, ids))| {
+            ids.iter().map(move |k| (stage.clone(), model.clone(), *k))
         })
         .collect();
     let reruns: Vec<CheckRow> = wanted
         .par_iter()
-        .map(|(stage, model, bound, k)| {
+        .map(|(stage, model, k)| {
             cached
                 .iter()
                 .find(|c| c.index == *k && &c.stage == stage && &c.model == model)
                 .cloned()
-                .unwrap_or_else(|| rerun(pop, by_index[k], stage, model, *bound))
+                .unwrap_or_else(|| rerun(pop, by_index[k], stage, model))
         })
         .collect();
     let tmp = path.with_extension("csv.tmp");

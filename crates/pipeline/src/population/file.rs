@@ -13,7 +13,8 @@
 //!                "velocity_m_s": "jet"},
 //!  "impact": {"substrate_temperature_K": 300},          // impact settings (inline or a path)
 //!  "tolerance": {"flight": 0.01, "impact": 0.1},
-//!  "check": {"subsample": 3}}
+//!  "check": {"subsample": 3},
+//!  "emulator": {"nodes_diameter": 5, "nodes_offset": 7}}   // 0: off (`emulator`)
 //! ```
 //! `size` is `{"log_normal": {...}}` or `{"sieve": [{"min_m", "max_m", "mass_fraction"}, ...]}`;
 //! `injection.offset_m` is `{"fixed": {"offset_m"}}`, `{"uniform": {"min_m", "max_m"}}` or
@@ -22,6 +23,7 @@
 //! draws (flight `diameter_m`, `offset_m`; impact `diameter_m`, `velocity_m_s`, the uniform
 //! particle's temperatures) and the stages' own tolerances (set by `tolerance`) are refused.
 
+use super::emulator::EmulatorSettings;
 use super::sample::{Offset, Sampler, Size, Velocity};
 use crate::run::{Failure, Scene};
 use flight::error::EXIT_INPUT;
@@ -44,6 +46,9 @@ pub const DEFAULT_IMPACT_TOLERANCE: f64 = 0.25;
 /// `check.subsample`: three per model bound a violation of the stated bound seen on a third of
 /// a model's particles at 70 % confidence, at a cost of seconds per particle.
 pub const DEFAULT_CHECK_SUBSAMPLE: usize = 3;
+/// Particles per solver run of the emulator's grid below which it is not offered: the grid
+/// then costs more than a tenth of what running every particle with the solver would.
+pub const EMULATOR_MIN_PARTICLES_PER_RUN: u64 = 10;
 /// Most particles a population may hold (a table of ~200 bytes a row: 200 MB).
 pub const MAX_PARTICLES: u64 = 1_000_000;
 
@@ -63,6 +68,8 @@ struct PopulationFile {
     tolerance: Tolerance,
     #[serde(default)]
     check: Check,
+    #[serde(default)]
+    emulator: EmulatorSettings,
 }
 
 /// Where the particles enter the jet.
@@ -141,6 +148,8 @@ pub struct Population {
     pub impact: Prepared,
     pub tolerance: Tolerance,
     pub check: Check,
+    /// The thermal solver's emulator, where it is offered (`emulator`), or why not.
+    pub emulator: Result<EmulatorSettings, String>,
     /// 16 hex digits: a hash of everything a row depends on (the file as read, the resolved
     /// flight inputs and impact settings, the program version). A table carries it; resuming
     /// into a table of another identity is refused.
@@ -330,6 +339,27 @@ impl Population {
         sampler
             .validate()
             .map_err(|e| bad(format!("{where_}: {e}")))?;
+        f.emulator
+            .validate()
+            .map_err(|e| bad(format!("{where_}: {e}")))?;
+        let emulator = if !f.emulator.is_on() {
+            Err("switched off in the file (`emulator`)".to_string())
+        } else if !matches!(f.injection.velocity_m_s, Velocity::Jet) {
+            Err(
+                "not offered: the injection speed is drawn (the grid spans size and path only)"
+                    .to_string(),
+            )
+        } else if f.particles < EMULATOR_MIN_PARTICLES_PER_RUN * f.emulator.solver_runs() as u64 {
+            Err(format!(
+                "not offered: {} particles, fewer than {EMULATOR_MIN_PARTICLES_PER_RUN} per solver run of its grid ({})",
+                f.particles,
+                f.emulator.solver_runs()
+            ))
+        } else if prepared.model.is_some() || prepared.settings.isothermal {
+            Err("not offered: the impact model is forced (`model`, `isothermal`)".to_string())
+        } else {
+            Ok(f.emulator)
+        };
         let identity = format!(
             "{:016x}",
             fnv1a(
@@ -355,6 +385,7 @@ impl Population {
             impact: prepared,
             tolerance: f.tolerance,
             check: f.check,
+            emulator,
             identity,
         })
     }

@@ -17,6 +17,7 @@
 
 pub mod charts;
 pub mod check;
+pub mod emulator;
 pub mod file;
 pub mod row;
 pub mod sample;
@@ -70,9 +71,16 @@ pub fn run(
         .num_threads(jobs)
         .build()
         .map_err(|e| io_failure(format!("cannot start {jobs} threads: {e}")))?;
+    let emulator = match (&pop.emulator, todo.is_empty()) {
+        (Ok(settings), false) => {
+            Some(pool.install(|| emulator::Emulator::load_or_build(pop, *settings, out))?)
+        }
+        _ => None,
+    };
+    let emulator_wall_s = started.elapsed().as_secs_f64();
     pool.install(|| {
         todo.par_iter().try_for_each(|&k| {
-            let row = pop.row(k);
+            let row = pop.row(k, emulator.as_ref());
             let _writing = crate::interrupt::writing();
             table.lock().unwrap().append(&row)?;
             crate::interrupt::particle_finished();
@@ -91,7 +99,13 @@ pub fn run(
         wall_s: run_wall_s,
     };
     if rows.len() as u64 == pop.particles {
-        report.summary = Some(finish(pop, out, &rows, run_wall_s, &pool)?);
+        report.summary = Some(finish(
+            pop,
+            out,
+            &rows,
+            (emulator_wall_s, run_wall_s),
+            &pool,
+        )?);
     }
     report.wall_s = started.elapsed().as_secs_f64();
     Ok(report)
@@ -102,7 +116,7 @@ fn finish(
     pop: &Population,
     out: &Path,
     rows: &[Row],
-    run_wall_s: f64,
+    (emulator_wall_s, run_wall_s): (f64, f64),
     pool: &rayon::ThreadPool,
 ) -> Result<PopulationSummary, Failure> {
     let started = Instant::now();
@@ -117,12 +131,17 @@ fn finish(
     };
     let check_wall_s = started.elapsed().as_secs_f64();
     let wall_s = [
-        ("particles_this_run".to_string(), run_wall_s),
+        ("emulator_this_run".to_string(), emulator_wall_s),
+        (
+            "particles_this_run".to_string(),
+            run_wall_s - emulator_wall_s,
+        ),
         ("check".to_string(), check_wall_s),
     ]
     .into_iter()
     .collect();
-    let summary = PopulationSummary::of(&pop.name, &pop.identity, rows, check, wall_s);
+    let emulator = summary::EmulatorReport::of(pop, out);
+    let summary = PopulationSummary::of(&pop.name, &pop.identity, rows, check, emulator, wall_s);
     let path = out.join("summary.json");
     let tmp = path.with_extension("json.tmp");
     let _writing = crate::interrupt::writing();

@@ -4,12 +4,15 @@
 //! table. A row holds no wall time, so the same particle gives the same row on any run, shard
 //! or machine.
 
+use super::emulator::{Answer, Emulator};
 use super::file::Population;
 use flight::run::{run_case, Case, Gas};
 use impact::io::particle::{predict, Particle};
 use impact::io::prediction::{Ending, SolidificationSource};
 use impact::io::scene::Prepared;
-use impact::physics::reduced::Model;
+
+/// The impact model name of a row the emulator answered.
+pub const EMULATOR: &str = "emulator";
 use serde::{Deserialize, Serialize};
 
 /// Largest melted fraction (volume above the solidus) of a particle counted as solid: within
@@ -74,8 +77,9 @@ pub struct Row {
     pub liquid_fraction: Option<f64>,
     pub surface_temperature_K: Option<f64>,
     pub state: State,
-    /// Impact: the model, its stated bound and whether its range covers the particle.
-    pub impact_model: Option<Model>,
+    /// Impact: the model (`emulator`: the thermal solver interpolated over the population,
+    /// `emulator`), its stated bound and whether its range covers the particle.
+    pub impact_model: Option<String>,
     pub error_bound: Option<f64>,
     pub model_valid: Option<bool>,
     pub reynolds: Option<f64>,
@@ -122,22 +126,60 @@ impl Population {
         (case, v0)
     }
 
-    /// Particle k through both stages, under the population's impact settings.
-    pub fn row(&self, k: u64) -> Row {
-        self.row_with(k, &self.flight, &self.impact)
+    /// Particle k through both stages, under the population's impact settings (the emulator
+    /// where it is trusted).
+    pub fn row(&self, k: u64, emulator: Option<&Emulator>) -> Row {
+        let d = self.sampler.draw(k);
+        let (flight, impact) = (&self.flight, &self.impact);
+        self.row_at(
+            k,
+            d.diameter_m,
+            d.offset_m,
+            d.injection_velocity_m_s,
+            flight,
+            impact,
+            emulator,
+        )
     }
 
-    /// Particle k with the flight model of `flight` and the impact settings `impact` (the
-    /// check reruns a particle under the full solvers this way).
+    /// Particle k with the flight model of `flight` and the impact settings `impact`, no
+    /// emulator (the check reruns a particle under the full solvers this way).
     pub fn row_with(&self, k: u64, flight: &Case, impact: &Prepared) -> Row {
-        let (case, v0) = self.case(k);
+        let d = self.sampler.draw(k);
+        self.row_at(
+            k,
+            d.diameter_m,
+            d.offset_m,
+            d.injection_velocity_m_s,
+            flight,
+            impact,
+            None,
+        )
+    }
+
+    /// A particle of diameter d on path x (injection speed v0, else the jet's) through both
+    /// stages.
+    #[allow(clippy::too_many_arguments)]
+    pub fn row_at(
+        &self,
+        k: u64,
+        diameter_m: f64,
+        offset_m: f64,
+        injection_velocity_m_s: Option<f64>,
+        flight: &Case,
+        impact: &Prepared,
+        emulator: Option<&Emulator>,
+    ) -> Row {
+        let mut jet = self.jet;
+        if let Some(v) = injection_velocity_m_s {
+            jet.injection_velocity_m_s = v;
+        }
+        let v0 = jet.injection_velocity_m_s;
         let case = Case {
+            diameter_m,
+            gas: Gas::Jet { jet, offset_m },
             model: flight.model,
-            ..case
-        };
-        let (offset_m, diameter_m) = match case.gas {
-            Gas::Jet { offset_m, .. } => (offset_m, case.diameter_m),
-            Gas::History(_) => unreachable!("a population flies on its jet"),
+            ..self.flight.clone()
         };
         let mut row = Row {
             index: k,
@@ -186,8 +228,29 @@ impl Population {
                 return row;
             }
         };
+        let answer = emulator.map_or(Answer::NotCovered, |e| e.at(diameter_m, offset_m));
+        if let Answer::SolverFailedInCell(why) = answer {
+            row.failed = Some(format!(
+                "impact not run: the thermal solver failed at a grid point of this particle's emulator cell ({why}); no closed form covers it, and a run here would cost a failing solver run"
+            ));
+            return row;
+        }
+        if let Answer::Emulated { xi, t_es_s, bound } = answer {
+            let regime = particle.regime(&impact.physics(&particle));
+            row.impact_model = Some(EMULATOR.into());
+            row.reynolds = Some(regime.reynolds);
+            row.weber = Some(regime.weber);
+            row.error_bound = Some(bound);
+            row.model_valid = Some(true);
+            row.ending = Some(Ending::Spread);
+            row.xi = Some(xi);
+            row.mean_thickness_m = Some(2.0 * diameter_m / (3.0 * xi * xi));
+            row.t_es_s = t_es_s;
+            row.t_es_source = t_es_s.map(|_| SolidificationSource::FemThermal);
+            return row;
+        }
         let p = predict(&particle, impact);
-        row.impact_model = Some(p.model);
+        row.impact_model = Some(p.model.name().into());
         row.error_bound = Some(p.error_bound);
         row.model_valid = Some(p.model_valid);
         row.reynolds = Some(p.reynolds);

@@ -63,6 +63,9 @@ pub struct PopulationSummary {
     pub particles: usize,
     /// Particles that leave a splat.
     pub deposited: usize,
+    /// Share of the arriving volume in particles that are not solid but have no ξ (a stage
+    /// failed, or was not run where the solver fails): the statistics below leave it out.
+    pub unpredicted_volume_fraction: f64,
     pub states: BTreeMap<String, StateShare>,
     /// Over the deposited particles.
     pub xi: Percentiles,
@@ -71,9 +74,66 @@ pub struct PopulationSummary {
     pub models: ModelCounts,
     pub failures: Failures,
     pub check: Option<CheckReport>,
+    pub emulator: EmulatorReport,
     /// Wall time of this invocation's particle runs and of its check (s); a resumed or sharded
     /// population's earlier runs are not in it.
     pub wall_s: BTreeMap<String, f64>,
+}
+
+/// The emulator of the thermal solver (`emulator`): whether it ran, its grid and what it
+/// trusted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EmulatorReport {
+    /// Why it was not used (None: it was).
+    pub not_used: Option<String>,
+    pub nodes: Option<(usize, usize)>,
+    /// Solver runs it took (nodes and centres), cells trusted and all cells.
+    pub solver_runs: usize,
+    pub cells_trusted: usize,
+    pub cells: usize,
+    /// The diameter (m) and path offset (m) ranges it spans.
+    pub diameter_range_m: Option<(f64, f64)>,
+    pub offset_range_m: Option<(f64, f64)>,
+}
+
+impl EmulatorReport {
+    /// From the population and the emulator stored in `out` (written by whichever run built
+    /// it).
+    pub fn of(pop: &super::Population, out: &std::path::Path) -> EmulatorReport {
+        let stored = std::fs::read_to_string(out.join("emulator.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .filter(|v| v["identity"] == pop.identity.as_str())
+            .and_then(|v| {
+                serde_json::from_value::<super::emulator::Emulator>(v["emulator"].clone()).ok()
+            });
+        match (&pop.emulator, stored) {
+            (Ok(_), Some(e)) => {
+                let (trusted, cells) = e.trusted();
+                EmulatorReport {
+                    not_used: None,
+                    nodes: Some((e.ln_d.len(), e.x.len())),
+                    solver_runs: e.nodes.len() + e.centres.len(),
+                    cells_trusted: trusted,
+                    cells,
+                    diameter_range_m: Some((e.ln_d[0].exp(), e.ln_d[e.ln_d.len() - 1].exp())),
+                    offset_range_m: Some((e.x[0], e.x[e.x.len() - 1])),
+                }
+            }
+            (why, _) => EmulatorReport {
+                not_used: Some(match why {
+                    Err(w) => w.clone(),
+                    Ok(_) => "not built (no particle ran in this directory)".into(),
+                }),
+                nodes: None,
+                solver_runs: 0,
+                cells_trusted: 0,
+                cells: 0,
+                diameter_range_m: None,
+                offset_range_m: None,
+            },
+        }
+    }
 }
 
 /// Linear interpolation between ranks of sorted values (the percentile p in %).
@@ -117,6 +177,7 @@ impl PopulationSummary {
         identity: &str,
         rows: &[Row],
         check: Option<CheckReport>,
+        emulator: EmulatorReport,
         wall_s: BTreeMap<String, f64>,
     ) -> PopulationSummary {
         let volume: f64 = rows.iter().map(Row::volume_m3).sum();
@@ -152,6 +213,13 @@ impl PopulationSummary {
             identity: identity.into(),
             particles: rows.len(),
             deposited: deposited.len(),
+            unpredicted_volume_fraction: share(
+                rows.iter()
+                    .filter(|r| r.state != State::Solid && r.xi.is_none())
+                    .map(Row::volume_m3)
+                    .sum(),
+                volume,
+            ),
             states,
             xi: percentiles(deposited.iter().filter_map(|r| r.xi)),
             mean_thickness_m: percentiles(deposited.iter().filter_map(|r| r.mean_thickness_m)),
@@ -160,7 +228,7 @@ impl PopulationSummary {
                 flight: count(rows.iter().filter_map(|r| r.flight_model.as_deref())),
                 impact: count(
                     rows.iter()
-                        .map(|r| r.impact_model.map_or("none", |m| m.name())),
+                        .map(|r| r.impact_model.as_deref().unwrap_or("none")),
                 ),
                 t_es_source: count(rows.iter().filter_map(|r| r.t_es_source.map(|s| s.name()))),
                 outside_stated_range: rows.iter().filter(|r| r.model_valid == Some(false)).count(),
@@ -174,6 +242,7 @@ impl PopulationSummary {
                     .collect(),
             },
             check,
+            emulator,
             wall_s,
         }
     }

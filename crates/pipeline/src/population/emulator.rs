@@ -1,0 +1,395 @@
+//! The thermal solver emulated over the population's own draws: ξ and t_es of `fem-thermal` on
+//! a tensor grid in (ln d, path offset), interpolated bilinearly, each cell trusted only where a
+//! solver run at its centre measured the interpolation's error.
+//!
+//! ```text
+//! nodes      u_i = ln d_lo + i (ln d_hi − ln d_lo)/(n_d − 1),  x_j likewise on [x_lo, x_hi]
+//!            [d_lo, d_hi], [x_lo, x_hi]: the smallest and largest of QUANTILE_DRAWS of the
+//!            population's own draws (all but ~1 in 20,000 particles inside)
+//! value      f(u, x) = Σ_corners w f_corner,  w the bilinear weights     (f = ξ, t_es)
+//! cell error e = f_interp(centre)/ξ_fem(centre) − 1     (one solver run per cell)
+//! bound      b = max(EMULATOR_BOUND_FACTOR |e|, EMULATOR_MIN_BOUND)
+//! trusted    no corner and not the centre failed, and b ≤ the population's impact tolerance
+//! ```
+//! A grid point where the particle arrives solid counts as ξ = 1, t_es = 0: nothing spreads
+//! and nothing is left to freeze, the limit the solver's values approach as the melted
+//! fraction goes to 0 (ξ 1.01-1.03 at melted fractions 0.2-0.6 on the jet's outer paths), so
+//! the cells along the edge of the melting region are interpolated and measured like the
+//! others. A particle that itself arrives solid never reaches the emulator (`row`). The bound
+//! is ξ's; t_es is interpolated alongside and carries none of its own.
+//! The interpolation error of a bilinear interpolant is O(h²) (h the cell size): for f with
+//! constant second derivatives it is largest at the centre, −(h_u² f_uu + h_x² f_xx)/8, hence a
+//! centre run measures it; `EMULATOR_BOUND_FACTOR` covers cells where the curvature varies, and
+//! the population's check (`check`) reruns emulated particles with the solver to show it does.
+//! Particles outside the grid or in an untrusted cell take the usual `auto` path (`row`).
+//!
+//! Offered only when every particle flies with the jet's injection speed (the grid is 2D), the
+//! impact model is `auto`, and `emulator` is not switched off in the file.
+
+use super::file::Population;
+use super::row::{Row, State};
+use crate::run::{io_failure, Failure};
+use impact::physics::reduced::Model;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Draws whose extremes the grid spans: a particle outside them (about 1 in 20,000) takes
+/// `auto`, which is a solver run for most of the jet's particles.
+const QUANTILE_DRAWS: u64 = 20_000;
+/// The stated bound over the measured centre error: the centre is where a bilinear
+/// interpolant's error is largest when the curvature is constant; twice covers a curvature
+/// that varies by a factor two across the cell.
+pub const EMULATOR_BOUND_FACTOR: f64 = 2.0;
+/// Least stated bound: the thermal solver's own spread under a round-off change of its input
+/// (≤ 2 %, `impact::physics::reduced::FEM_MAX_REYNOLDS`), which a centre run cannot resolve.
+pub const EMULATOR_MIN_BOUND: f64 = 0.02;
+
+/// The grid's size (`emulator` in the population file).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmulatorSettings {
+    /// Nodes in ln d and in the path offset (each 2 to 40; 0 in either switches it off).
+    pub nodes_diameter: usize,
+    pub nodes_offset: usize,
+}
+
+impl Default for EmulatorSettings {
+    /// 5 × 7 nodes and 24 centres: 59 solver runs (fewer where particles arrive solid).
+    fn default() -> Self {
+        EmulatorSettings {
+            nodes_diameter: 5,
+            nodes_offset: 7,
+        }
+    }
+}
+
+impl EmulatorSettings {
+    pub fn is_on(&self) -> bool {
+        self.nodes_diameter > 0 && self.nodes_offset > 0
+    }
+
+    /// Solver runs of the grid: its nodes and its cells' centres.
+    pub fn solver_runs(&self) -> usize {
+        self.nodes_diameter * self.nodes_offset
+            + self.nodes_diameter.saturating_sub(1) * self.nodes_offset.saturating_sub(1)
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        for (k, v) in [
+            ("emulator.nodes_diameter", self.nodes_diameter),
+            ("emulator.nodes_offset", self.nodes_offset),
+        ] {
+            if v == 1 || v > 40 {
+                return Err(format!(
+                    "field `{k}` = {v}: accepted 2 to 40 (0 switches the emulator off)"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A solver run at one point of the grid: ξ and t_es (1 and 0 where the particle arrives
+/// solid; none where a stage failed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub diameter_m: f64,
+    pub offset_m: f64,
+    pub solid: bool,
+    pub xi: Option<f64>,
+    pub t_es_s: Option<f64>,
+    /// The diagnostic of a failed run.
+    pub failed: Option<String>,
+}
+
+/// What the emulator says of a particle.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Answer {
+    /// ξ, t_es and the cell's stated bound.
+    Emulated {
+        xi: f64,
+        t_es_s: Option<f64>,
+        bound: f64,
+    },
+    /// The solver failed at a grid point of the particle's cell (that point's diagnostic).
+    SolverFailedInCell(String),
+    /// Outside the grid, or in a cell whose measured error is beyond the tolerance.
+    NotCovered,
+}
+
+/// The grid, its solver runs and each cell's measured error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Emulator {
+    pub ln_d: Vec<f64>,
+    pub x: Vec<f64>,
+    /// Node samples, index i_d · n_x + i_x.
+    pub nodes: Vec<Sample>,
+    /// Centre samples, index i_d · (n_x − 1) + i_x, and each cell's stated bound (None:
+    /// not trusted).
+    pub centres: Vec<Sample>,
+    pub bounds: Vec<Option<f64>>,
+}
+
+/// Bilinear interpolation on the unit square of the four corner values (f00 at (0, 0), f10 at
+/// (1, 0), ...).
+pub fn bilinear(f00: f64, f10: f64, f01: f64, f11: f64, s: f64, t: f64) -> f64 {
+    (1.0 - s) * ((1.0 - t) * f00 + t * f01) + s * ((1.0 - t) * f10 + t * f11)
+}
+
+/// The cell of `v` on the nodes `n` and its local coordinate in [0, 1], if inside.
+fn locate(n: &[f64], v: f64) -> Option<(usize, f64)> {
+    let (lo, hi) = (n[0], n[n.len() - 1]);
+    if !(lo..=hi).contains(&v) {
+        return None;
+    }
+    let h = (hi - lo) / (n.len() - 1) as f64;
+    let i = (((v - lo) / h).floor() as usize).min(n.len() - 2);
+    Some((i, ((v - n[i]) / h).clamp(0.0, 1.0)))
+}
+
+fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The solver's run at (d, x): a row of the population at that point under `fem-thermal`.
+fn sample(pop: &Population, full: &impact::io::scene::Prepared, d: f64, x: f64) -> Sample {
+    let row: Row = pop.row_at(u64::MAX, d, x, None, &pop.flight, full, None);
+    let solid = row.state == State::Solid;
+    let spread = row.deposited() && row.failed.is_none();
+    Sample {
+        diameter_m: d,
+        offset_m: x,
+        solid,
+        xi: if solid {
+            Some(1.0)
+        } else {
+            row.xi.filter(|_| spread)
+        },
+        t_es_s: if solid {
+            Some(0.0)
+        } else {
+            row.t_es_s.filter(|_| spread)
+        },
+        failed: row.failed,
+    }
+}
+
+impl Emulator {
+    /// Builds the grid over the population's draws and runs the solver at its nodes and
+    /// centres (on the current rayon pool).
+    pub fn build(pop: &Population, s: EmulatorSettings) -> Emulator {
+        let n = QUANTILE_DRAWS;
+        let mut d: Vec<f64> = (0..n)
+            .map(|k| pop.sampler.draw(k).diameter_m.ln())
+            .collect();
+        let mut x: Vec<f64> = (0..n).map(|k| pop.sampler.draw(k).offset_m).collect();
+        d.sort_by(f64::total_cmp);
+        x.sort_by(f64::total_cmp);
+        let q = |v: &[f64], p: f64| super::summary::percentile(v, 100.0 * p);
+        let (d_lo, d_hi) = (q(&d, 0.0), q(&d, 1.0));
+        let (x_lo, x_hi) = (q(&x, 0.0), q(&x, 1.0));
+        // a degenerate axis (one size, one path) gets a sliver around its value
+        let widen = |lo: f64, hi: f64, by: f64| {
+            if hi - lo > by {
+                (lo, hi)
+            } else {
+                ((lo - by).max(0.0), hi + by)
+            }
+        };
+        let (d_lo, d_hi) = widen(d_lo, d_hi, 1e-3);
+        let (x_lo, x_hi) = widen(x_lo, x_hi, 1e-5);
+        let ln_d = linspace(d_lo, d_hi, s.nodes_diameter);
+        let xs = linspace(x_lo, x_hi, s.nodes_offset);
+        let mut settings = pop.impact.settings.clone();
+        settings.model = Model::FemThermal.name().into();
+        let full = settings
+            .prepare()
+            .expect("the population's settings prepared");
+        let points: Vec<(f64, f64)> = ln_d
+            .iter()
+            .flat_map(|u| xs.iter().map(move |x| (u.exp(), *x)))
+            .collect();
+        let centres: Vec<(f64, f64)> = ln_d
+            .windows(2)
+            .flat_map(|u| {
+                xs.windows(2)
+                    .map(move |x| ((0.5 * (u[0] + u[1])).exp(), 0.5 * (x[0] + x[1])))
+            })
+            .collect();
+        let all: Vec<Sample> = points
+            .iter()
+            .chain(&centres)
+            .collect::<Vec<_>>()
+            .par_iter()
+            .map(|(d, x)| sample(pop, &full, *d, *x))
+            .collect();
+        let (nodes, centres) = all.split_at(points.len());
+        let mut e = Emulator {
+            ln_d,
+            x: xs,
+            nodes: nodes.to_vec(),
+            centres: centres.to_vec(),
+            bounds: vec![],
+        };
+        e.bounds = e.cell_bounds(pop.tolerance.impact);
+        e
+    }
+
+    fn node(&self, i: usize, j: usize) -> &Sample {
+        &self.nodes[i * self.x.len() + j]
+    }
+
+    /// The four corners of cell (i, j) interpolated at (s, t), for `f`.
+    fn interpolate(
+        &self,
+        i: usize,
+        j: usize,
+        s: f64,
+        t: f64,
+        f: impl Fn(&Sample) -> Option<f64>,
+    ) -> Option<f64> {
+        Some(bilinear(
+            f(self.node(i, j))?,
+            f(self.node(i + 1, j))?,
+            f(self.node(i, j + 1))?,
+            f(self.node(i + 1, j + 1))?,
+            s,
+            t,
+        ))
+    }
+
+    /// Each cell's stated bound, if it is trusted at `tolerance`.
+    fn cell_bounds(&self, tolerance: f64) -> Vec<Option<f64>> {
+        let nx = self.x.len() - 1;
+        (0..self.ln_d.len() - 1)
+            .flat_map(|i| (0..nx).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let c = &self.centres[i * nx + j];
+                let xi = self.interpolate(i, j, 0.5, 0.5, |s| s.xi)?;
+                let e = xi / c.xi? - 1.0;
+                let b = (EMULATOR_BOUND_FACTOR * e.abs()).max(EMULATOR_MIN_BOUND);
+                (b <= tolerance).then_some(b)
+            })
+            .collect()
+    }
+
+    /// What the emulator gives at (d, x).
+    pub fn at(&self, d: f64, x: f64) -> Answer {
+        let (Some((i, s)), Some((j, t))) = (locate(&self.ln_d, d.ln()), locate(&self.x, x)) else {
+            return Answer::NotCovered;
+        };
+        let nx = self.x.len() - 1;
+        let points = [
+            self.node(i, j),
+            self.node(i + 1, j),
+            self.node(i, j + 1),
+            self.node(i + 1, j + 1),
+            &self.centres[i * nx + j],
+        ];
+        if let Some(why) = points.iter().find_map(|p| p.failed.clone()) {
+            return Answer::SolverFailedInCell(why);
+        }
+        let (Some(bound), Some(xi)) = (
+            self.bounds[i * nx + j],
+            self.interpolate(i, j, s, t, |n| n.xi),
+        ) else {
+            return Answer::NotCovered;
+        };
+        Answer::Emulated {
+            xi,
+            t_es_s: self.interpolate(i, j, s, t, |n| n.t_es_s),
+            bound,
+        }
+    }
+
+    /// Cells trusted, of all.
+    pub fn trusted(&self) -> (usize, usize) {
+        (
+            self.bounds.iter().filter(|b| b.is_some()).count(),
+            self.bounds.len(),
+        )
+    }
+
+    /// The emulator of `OUT/emulator.json` if it is this population's, else built and written
+    /// there.
+    pub fn load_or_build(
+        pop: &Population,
+        s: EmulatorSettings,
+        out: &Path,
+    ) -> Result<Emulator, Failure> {
+        let path = out.join("emulator.json");
+        #[derive(Serialize, Deserialize)]
+        struct Stored {
+            schema: String,
+            identity: String,
+            emulator: Emulator,
+        }
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            if let Ok(st) = serde_json::from_str::<Stored>(&text) {
+                if st.identity == pop.identity {
+                    return Ok(st.emulator);
+                }
+            }
+        }
+        let emulator = Emulator::build(pop, s);
+        let stored = Stored {
+            schema: "splat.population-emulator/1".into(),
+            identity: pop.identity.clone(),
+            emulator,
+        };
+        let tmp = path.with_extension("json.tmp");
+        let _writing = crate::interrupt::writing();
+        std::fs::write(&tmp, serde_json::to_string(&stored).expect("JSON"))
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .map_err(|e| io_failure(format!("{}: {e}", path.display())))?;
+        Ok(stored.emulator)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bilinear interpolation reproduces f = a + b s + c t + d s t exactly, and on
+    /// f = sin(u) cos(x) over a grid of n × n cells its largest error at the cell centres
+    /// falls as h²: the observed order between n = 8, 16, 32 is 2 within 0.1.
+    #[test]
+    fn bilinear_interpolation_is_exact_on_bilinear_functions_and_second_order() {
+        let f = |s: f64, t: f64| 1.0 + 2.0 * s - 3.0 * t + 0.5 * s * t;
+        for (s, t) in [(0.3, 0.7), (0.0, 1.0), (0.5, 0.5)] {
+            let v = bilinear(f(0.0, 0.0), f(1.0, 0.0), f(0.0, 1.0), f(1.0, 1.0), s, t);
+            assert!((v - f(s, t)).abs() < 1e-14);
+        }
+        let g = |u: f64, x: f64| u.sin() * x.cos();
+        let err = |n: usize| {
+            let nodes = linspace(0.0, 1.0, n + 1);
+            let h = 1.0 / n as f64;
+            let mut worst: f64 = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    let (u, x) = (nodes[i], nodes[j]);
+                    let v = bilinear(g(u, x), g(u + h, x), g(u, x + h), g(u + h, x + h), 0.5, 0.5);
+                    worst = worst.max((v - g(u + 0.5 * h, x + 0.5 * h)).abs());
+                }
+            }
+            worst
+        };
+        let (e8, e16, e32) = (err(8), err(16), err(32));
+        for (a, b) in [(e8, e16), (e16, e32)] {
+            let order = (a / b).log2();
+            assert!((order - 2.0).abs() < 0.1, "order {order}");
+        }
+    }
+
+    /// A point is found in its cell with its local coordinate; outside the nodes it is not.
+    #[test]
+    fn a_point_is_located_in_its_cell() {
+        let n = linspace(1.0, 3.0, 5);
+        assert_eq!(locate(&n, 1.75), Some((1, 0.5)));
+        assert_eq!(locate(&n, 3.0), Some((3, 1.0)));
+        assert_eq!(locate(&n, 0.99), None);
+    }
+}
