@@ -95,6 +95,9 @@ splat.population/1 keys (pipeline population FILE --out OUT):
                stage [these defaults]
   check        {\"subsample\": 3}: particles of each reduced model rerun with the full solvers
                [default 3; 0: no check]
+  emulator     {\"nodes_diameter\": 6, \"nodes_offset\": 9}: the thermal solver run on this grid over
+               the draws (ln d x path offset) and interpolated where its measured error is within
+               the impact tolerance [these defaults; 0: off; offered from 10 particles per grid run]
 Paths are relative to the file; unknown keys are refused (exit code 2). Rows go to
 OUT/particles.csv as particles finish; rerunning the same command goes on where it stopped;
 --shard i/N runs the particles k with k mod N = i.";

@@ -4,8 +4,9 @@
 //!
 //! ```text
 //! nodes      u_i = ln d_lo + i (ln d_hi − ln d_lo)/(n_d − 1),  x_j likewise on [x_lo, x_hi]
-//!            [d_lo, d_hi], [x_lo, x_hi]: the smallest and largest of QUANTILE_DRAWS of the
-//!            population's own draws (all but ~1 in 20,000 particles inside)
+//!            [d_lo, d_hi]: the smallest and largest of QUANTILE_DRAWS of the population's
+//!            own draws; [x_lo, x_hi]: the smallest and the OFFSET_QUANTILE quantile (the
+//!            outermost paths, whose particles arrive solid and skip the impact, left out)
 //! value      f(u, x) = Σ_corners w f_corner,  w the bilinear weights     (f = ξ, t_es)
 //! cell error e = f_interp(centre)/ξ_fem(centre) − 1     (one solver run per cell)
 //! bound      b = max(EMULATOR_BOUND_FACTOR |e|, EMULATOR_MIN_BOUND)
@@ -37,6 +38,11 @@ use std::path::Path;
 /// Draws whose extremes the grid spans: a particle outside them (about 1 in 20,000) takes
 /// `auto`, which is a solver run for most of the jet's particles.
 const QUANTILE_DRAWS: u64 = 20_000;
+/// The outermost path the grid spans, as a quantile of the drawn offsets: beyond it lies the
+/// last 0.5 % of the paths, the coldest, whose particles mostly arrive solid (no impact run);
+/// spanning them would spend a fifth of the grid on solid points (the shipped powder: 8.2 mm
+/// against 10.5 mm for the largest draw).
+pub const OFFSET_QUANTILE: f64 = 0.995;
 /// The stated bound over the measured centre error: the centre is where a bilinear
 /// interpolant's error is largest when the curvature is constant; twice covers a curvature
 /// that varies by a factor two across the cell.
@@ -55,11 +61,14 @@ pub struct EmulatorSettings {
 }
 
 impl Default for EmulatorSettings {
-    /// 5 × 7 nodes and 24 centres: 59 solver runs (fewer where particles arrive solid).
+    /// 6 × 9 nodes and 40 centres: 94 solver runs (4-6 min on two cores for the shipped
+    /// powder). On 5 × 7 over the same powder, 5 of its 24 cells measured errors beyond the
+    /// default tolerance or a failed run (`pipeline population`, emulator.json), and their
+    /// particles, a fifth of the powder, fell back to a solver run each.
     fn default() -> Self {
         EmulatorSettings {
-            nodes_diameter: 5,
-            nodes_offset: 7,
+            nodes_diameter: 6,
+            nodes_offset: 9,
         }
     }
 }
@@ -190,7 +199,7 @@ impl Emulator {
         x.sort_by(f64::total_cmp);
         let q = |v: &[f64], p: f64| super::summary::percentile(v, 100.0 * p);
         let (d_lo, d_hi) = (q(&d, 0.0), q(&d, 1.0));
-        let (x_lo, x_hi) = (q(&x, 0.0), q(&x, 1.0));
+        let (x_lo, x_hi) = (q(&x, 0.0), q(&x, OFFSET_QUANTILE));
         // a degenerate axis (one size, one path) gets a sliver around its value
         let widen = |lo: f64, hi: f64, by: f64| {
             if hi - lo > by {

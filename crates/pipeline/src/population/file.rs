@@ -14,7 +14,7 @@
 //!  "impact": {"substrate_temperature_K": 300},          // impact settings (inline or a path)
 //!  "tolerance": {"flight": 0.01, "impact": 0.1},
 //!  "check": {"subsample": 3},
-//!  "emulator": {"nodes_diameter": 5, "nodes_offset": 7}}   // 0: off (`emulator`)
+//!  "emulator": {"nodes_diameter": 6, "nodes_offset": 9}}   // 0: off (`emulator`)
 //! ```
 //! `size` is `{"log_normal": {...}}` or `{"sieve": [{"min_m", "max_m", "mass_fraction"}, ...]}`;
 //! `injection.offset_m` is `{"fixed": {"offset_m"}}`, `{"uniform": {"min_m", "max_m"}}` or
