@@ -210,11 +210,17 @@ impl Particle {
     }
 
     /// The numbers the model choice, the result line and the charts look at
-    /// (`crate::physics::reduced::Regime`), once per run: Re with the viscosity at the surface
-    /// temperature, the melt's.
+    /// (`crate::physics::reduced::Regime`), once per run: Re with the viscosity at the
+    /// volume-mean temperature of the material at or above the solidus, the melt's bulk (the
+    /// surface temperature when nothing is melted).
     pub fn regime(&self, phys: &crate::physics::model::Physics) -> crate::physics::reduced::Regime {
-        let t_surface = self.temperature_at(0.5 * self.diameter);
-        let mu = phys.viscosity_Pa_s(t_surface);
+        let melted = self.volume_fraction_at_or_above(phys.solidus_K);
+        let t_melt = if melted > 0.0 {
+            self.volume_average(|t| if t >= phys.solidus_K { t } else { 0.0 }) / melted
+        } else {
+            self.temperature_at(0.5 * self.diameter)
+        };
+        let mu = phys.viscosity_Pa_s(t_melt);
         crate::physics::reduced::Regime {
             reynolds: crate::physics::model::reynolds(
                 phys.density_kg_m3,
@@ -223,14 +229,14 @@ impl Particle {
                 mu,
             ),
             viscosity_Pa_s: mu,
-            viscosity_temperature_K: t_surface,
+            viscosity_temperature_K: t_melt,
             weber: crate::physics::model::weber(
                 phys.density_kg_m3,
                 self.velocity,
                 self.diameter,
                 phys.surface_tension_N_m,
             ),
-            melted_fraction: self.volume_fraction_at_or_above(phys.solidus_K),
+            melted_fraction: melted,
             liquid_fraction: self.volume_fraction_at_or_above(phys.liquidus_K),
         }
     }

@@ -98,15 +98,24 @@ impl Model {
     }
 }
 
-/// What decides the choice: the particle's dimensionless numbers and state.
+/// What decides the choice: the particle's dimensionless numbers and state. The volume fractions
+/// split the sphere three ways: liquid (T ≥ T_L), mushy (T_S ≤ T < T_L, `mushy_fraction`) and
+/// solid (T < T_S); melted = liquid + mushy. The result line carries all three
+/// (`RegimeRecord`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(into = "RegimeRecord", from = "RegimeRecord")]
 pub struct Regime {
-    /// ρ V d / μ at the surface temperature: the melt's, also for a partly melted particle,
-    /// whose solid core does not spread.
+    /// ρ V d / μ with μ at the volume-mean temperature of the material at or above the solidus:
+    /// the melt's bulk, also for a partly melted particle, whose solid does not spread (the
+    /// surface temperature when nothing is melted). The same as at the surface for a uniform or
+    /// two-layer particle; for one flown through the jet with a mushy skin it is not: Table IV's
+    /// 3.5 mm particle (`impact-table4.csv`, `default-study.csv`) has Re 6.3 at its surface and
+    /// 213 in its melt under `paper`, and eq. (40) gives 1.33 with the first, 2.70 with the
+    /// second, against the solver's 2.70.
     pub reynolds: f64,
     /// The μ of `reynolds` (Pa s) …
     pub viscosity_Pa_s: f64,
-    /// … at this temperature (K): the particle's surface.
+    /// … at this temperature (K): the melt's volume mean (the surface's when nothing is melted).
     pub viscosity_temperature_K: f64,
     /// ρ V² d / σ.
     pub weber: f64,
@@ -116,7 +125,53 @@ pub struct Regime {
     pub liquid_fraction: f64,
 }
 
+/// `Regime` as the result line writes it: its fields and the mushy fraction (read back, the
+/// mushy fraction is melted − liquid again; lines without it are accepted).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RegimeRecord {
+    pub reynolds: f64,
+    pub viscosity_Pa_s: f64,
+    pub viscosity_temperature_K: f64,
+    pub weber: f64,
+    pub melted_fraction: f64,
+    pub liquid_fraction: f64,
+    #[serde(default)]
+    pub mushy_fraction: Option<f64>,
+}
+
+impl From<Regime> for RegimeRecord {
+    fn from(r: Regime) -> Self {
+        RegimeRecord {
+            reynolds: r.reynolds,
+            viscosity_Pa_s: r.viscosity_Pa_s,
+            viscosity_temperature_K: r.viscosity_temperature_K,
+            weber: r.weber,
+            melted_fraction: r.melted_fraction,
+            liquid_fraction: r.liquid_fraction,
+            mushy_fraction: Some(r.mushy_fraction()),
+        }
+    }
+}
+
+impl From<RegimeRecord> for Regime {
+    fn from(r: RegimeRecord) -> Self {
+        Regime {
+            reynolds: r.reynolds,
+            viscosity_Pa_s: r.viscosity_Pa_s,
+            viscosity_temperature_K: r.viscosity_temperature_K,
+            weber: r.weber,
+            melted_fraction: r.melted_fraction,
+            liquid_fraction: r.liquid_fraction,
+        }
+    }
+}
+
 impl Regime {
+    /// Volume fraction in the mushy band, T_S ≤ T < T_L: melted − liquid (≥ 0).
+    pub fn mushy_fraction(&self) -> f64 {
+        (self.melted_fraction - self.liquid_fraction).max(0.0)
+    }
+
     /// Whether `model`'s stated range covers this particle, and the range.
     pub fn covers(&self, model: Model) -> (bool, &'static str) {
         let fully_liquid = self.liquid_fraction >= 1.0 - 1e-9;
