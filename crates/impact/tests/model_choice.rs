@@ -55,7 +55,8 @@ fn auto_picks_six_models_for_six_scenes_and_says_why() {
             ],
             "fem-isothermal",
         ),
-        // a mushy shell (2930 K, between solidus and liquidus): no closed form covers it
+        // a mushy shell (2930 K, between solidus and liquidus) at Re 5.9 of the melt: beyond the
+        // decoupled model's mushy-melt range (Re <= 1), so no closed form covers it
         (
             &[
                 "--scene",

@@ -83,7 +83,12 @@ impl Model {
     /// - decoupled: +0.1 / −2.2 / +9.7 % for the two-layer a = 1 / 0.83 / 0.36, −3.8 … +15.9 %
     ///   over their core, shell and μ_S variants (`impact-table4.csv`); over the Re grid
     ///   (`impact-model-grid.csv`) −2.0 … +20.9 %, +21.3 % in an earlier run (the solver's own
-    ///   spread at a = 0.36 is ±2.6 %) → 0.22;
+    ///   spread at a = 0.36 is ±2.6 %); over the particles flown through the jet
+    ///   (`impact-flight-fed.csv`, 20-60 µm, both mushy laws) −18.0 … +19.6 % on the fully
+    ///   melted ones with a mushy skin (50 µm at 3 mm, paper, d/24: +19.6 %; 40 µm at 2 mm,
+    ///   paper, whose rim fragments: −18.0 % at d/24, +11.9 % at d/20) and −16.7 … +15.7 % on
+    ///   the partly melted ones with a mushy melt in their range (20 µm at 7 mm, paper: −16.7 %)
+    ///   → 0.22;
     /// - fem-isothermal: +0.5 … +1.1 % for n = 1-6, −2.8 % for n = 10
     ///   (`impact-table3-isothermal.csv`) → 0.03.
     pub fn error_bound(self) -> f64 {
@@ -111,7 +116,10 @@ pub struct Regime {
     /// two-layer particle; for one flown through the jet with a mushy skin it is not: Table IV's
     /// 3.5 mm particle (`impact-table4.csv`, `default-study.csv`) has Re 6.3 at its surface and
     /// 213 in its melt under `paper`, and eq. (40) gives 1.33 with the first, 2.70 with the
-    /// second, against the solver's 2.70.
+    /// second, against the solver's 2.70. Over the jet's fully melted particles with a mushy
+    /// skin (`impact-flight-fed.csv`) eq. (40) with this Re is within −18.0 … +19.6 %; with μ at
+    /// the surface temperature −78 … −3.5 %, with μ at the mean temperature of the liquid alone
+    /// −18 … +54 %.
     pub reynolds: f64,
     /// The μ of `reynolds` (Pa s) …
     pub viscosity_Pa_s: f64,
@@ -188,12 +196,24 @@ impl Regime {
                 fully_liquid && (300.0..=5500.0).contains(&self.reynolds),
                 "fully liquid, 300 <= Re <= 5500 (Table III, n = 1-10)",
             ),
-            Model::Decoupled => (
-                self.melted_fraction >= 0.3
-                    && self.melted_fraction < 1.0 - 1e-9
-                    && self.reynolds > 100.0,
-                "partly melted, 0.3 <= a < 1, Re of the melt > 100 (Table IV)",
-            ),
+            Model::Decoupled => {
+                let partly = self.melted_fraction < 1.0 - 1e-9;
+                let liquid_shell = partly
+                    && self.melted_fraction >= 0.3
+                    && self.mushy_fraction() <= DECOUPLED_MAX_SHELL_MUSHY_FRACTION;
+                let mushy_skin = !partly
+                    && !fully_liquid
+                    && self.liquid_fraction >= DECOUPLED_MIN_LIQUID_FRACTION;
+                let mushy_melt = partly
+                    && self.liquid_fraction < DECOUPLED_MIN_LIQUID_FRACTION
+                    && self.reynolds <= DECOUPLED_MUSHY_MAX_REYNOLDS
+                    && (DECOUPLED_MUSHY_MIN_MELTED_FRACTION..=DECOUPLED_MUSHY_MAX_MELTED_FRACTION)
+                        .contains(&self.melted_fraction);
+                (
+                    (self.reynolds > 100.0 && (liquid_shell || mushy_skin)) || mushy_melt,
+                    "Re of the melt > 100 and a liquid shell over a solid core (0.3 <= a < 1, mushy fraction <= 0.01) or a fully melted particle with a mushy skin (liquid fraction 0.01 to 1); or a melt all mushy that does not spread (no liquid, Re <= 1, 0.2 <= a <= 0.7) (Table IV, the model grid, the flight-fed particles)",
+                )
+            }
             Model::FemIsothermal => (
                 fully_liquid && self.reynolds <= FEM_MAX_REYNOLDS,
                 "fully liquid (no solidification during spreading), Re <= 1500",
@@ -205,6 +225,45 @@ impl Regime {
         }
     }
 }
+
+/// Least liquid fraction (at or above the liquidus) of a fully melted particle the decoupled
+/// model covers (eq. (40) at a = 1, the fit with Re of the melt): with no liquid at all the melt
+/// is mushy throughout, spreads by the mushy law alone and eq. (40) misses it by −49.7 …
+/// +99.1 % on the rows with Re > 100, all under `krieger-dougherty` (40 µm at 5 mm: the
+/// solver's ξ 5.61, Re 264; 50 µm at 5 mm: ξ 1.18, Re 107); with a liquid skin every row is within −18.0 … +19.6 %, the thinnest measured 0.011
+/// of the volume (50 µm at 4 mm: −1.6 % under `paper`, +12.9 % under `krieger-dougherty`)
+/// (`impact-flight-fed.csv`). Below it a partly melted particle's melt counts as all mushy
+/// (`DECOUPLED_MUSHY_MAX_REYNOLDS`).
+pub const DECOUPLED_MIN_LIQUID_FRACTION: f64 = 0.01;
+
+/// Largest mushy fraction of a partly melted particle the decoupled model covers as a liquid
+/// shell over a solid core: the two-layer particles it was measured on (Table IV, the model
+/// grid) have a sharp front, mushy fraction 0. None of the partly melted particles flown through
+/// the jet has a liquid shell (`impact-flight-fed.csv`: liquid fraction 0 on every one), so a
+/// shell with a mushy band is not measured and not covered.
+pub const DECOUPLED_MAX_SHELL_MUSHY_FRACTION: f64 = 0.01;
+
+/// Largest Re of the melt at which the decoupled model covers a partly melted particle whose
+/// melt is all mushy: the jet's partly melted particles arrive with a skin re-solidified below
+/// the solidus over a mushy interior (`impact-flight-fed.csv`: surface 2705-2876 K, below the 2880 K solidus, no liquid,
+/// Re of the melt 0.03-2.7) and do not spread (the solver's ξ 1.002-1.14); within
+/// `DECOUPLED_MUSHY_MIN_MELTED_FRACTION`-`DECOUPLED_MUSHY_MAX_MELTED_FRACTION` the largest
+/// measured Re is 0.85 (30 µm at 7.25 mm, paper). At Re ≤ 1 and a ≤ 0.7 the melt term of
+/// eq. (40) stays below the core term, so the model's ξ is (2(1 − a))^{1/3}, eq. (39), whatever
+/// the law; at Re 1-100 no such particle was measured.
+pub const DECOUPLED_MUSHY_MAX_REYNOLDS: f64 = 1.0;
+
+/// Least melted fraction at which the decoupled model covers a partly melted particle whose
+/// melt is all mushy: eq. (39)'s (2(1 − a))^{1/3} over a particle that does not spread (ξ ≈ 1)
+/// grows to +21.8 … +25.0 % at a = 0.02-0.09 and is +13.0 … +15.7 % at a = 0.22-0.27 (40 µm at
+/// 7.25 mm: +15.7 %, the largest covered) (`impact-flight-fed.csv`, both laws).
+pub const DECOUPLED_MUSHY_MIN_MELTED_FRACTION: f64 = 0.2;
+
+/// Largest melted fraction at which the decoupled model covers a partly melted particle whose
+/// melt is all mushy: eq. (39) falls below 1 with a while the particle does not spread, −14.9 …
+/// −16.7 % at a = 0.69 (20 µm at 7 mm, paper: −16.7 %, the largest covered), −17.2 … −19.3 % at
+/// 0.73, −20.8 … −25.9 % at 0.79 and to −51 % at 0.94 (`impact-flight-fed.csv`, both laws).
+pub const DECOUPLED_MUSHY_MAX_MELTED_FRACTION: f64 = 0.7;
 
 /// Largest Reynolds number the finite-element solver is trusted at: every run up to Re 1228
 /// (Table IV on axis) finished, and up to 1059 repeated to ≤ 2 % under a 1e-5 change of A; at
@@ -296,15 +355,22 @@ mod tests {
     /// Every edge of every stated range, with one particle either side of it (a relative step
     /// of 1e-6 in the number that crosses it): inside is covered, outside is not. The edges are
     /// the README's table: Re 100 (madejski, energy-balance, decoupled), We 100
-    /// (energy-balance), Re 300 and 5500 (fit), a 0.3 and 1 (decoupled), Re 1500 (both
-    /// solvers), and full melting for the fully-liquid models.
+    /// (energy-balance), Re 300 and 5500 (fit), for decoupled a 0.3 and 1 and the shell's mushy
+    /// fraction 0.01 (a liquid shell), the liquid fraction 0.01 (a fully melted particle with a
+    /// mushy skin), Re 1, a 0.2 and 0.7 and the liquid fraction 0.01 (a mushy melt), Re 1500
+    /// (both solvers), and full melting for the fully-liquid models.
     #[test]
     fn every_range_edge_has_a_covered_case_inside_and_an_uncovered_case_outside() {
         let (lo, hi) = (1.0 - 1e-6, 1.0 + 1e-6);
         let liquid = |re: f64, we: f64| regime(re, we, 1.0, 1.0);
-        let partly = |re: f64, a: f64| regime(re, 1e4, a, 0.0);
+        // a liquid shell over a solid core (the two-layer particles)
+        let shell = |re: f64, a: f64| regime(re, 1e4, a, a);
+        // a fully melted particle whose skin is mushy
+        let skin = |re: f64, liquid: f64| regime(re, 1e4, 1.0, liquid);
+        // a partly melted particle whose melt is all mushy (the jet's off-axis particles)
+        let mushy = |re: f64, a: f64| regime(re, 1e4, a, 0.0);
         // (model, inside, outside)
-        let edges: [(Model, Regime, Regime); 14] = [
+        let edges: [(Model, Regime, Regime); 23] = [
             (Model::Madejski, liquid(100.0 * hi, 1e4), liquid(100.0, 1e4)),
             (Model::Madejski, liquid(1e3, 1e4), regime(1e3, 1e4, 1.0, lo)),
             (
@@ -325,12 +391,24 @@ mod tests {
             (Model::Fit, liquid(300.0, 1e4), liquid(300.0 * lo, 1e4)),
             (Model::Fit, liquid(5500.0, 1e4), liquid(5500.0 * hi, 1e4)),
             (Model::Fit, liquid(1e3, 1e4), regime(1e3, 1e4, 1.0, lo)),
-            (Model::Decoupled, partly(1e3, 0.3), partly(1e3, 0.3 * lo)),
-            (Model::Decoupled, partly(1e3, lo), partly(1e3, 1.0)),
+            (Model::Decoupled, shell(1e3, 0.3), shell(1e3, 0.3 * lo)),
+            (Model::Decoupled, shell(1e3, lo), shell(1e3, 1.0)),
+            (Model::Decoupled, shell(100.0 * hi, 0.5), shell(100.0, 0.5)),
             (
                 Model::Decoupled,
-                partly(100.0 * hi, 0.5),
-                partly(100.0, 0.5),
+                regime(1e3, 1e4, 0.5, 0.5 - 0.01 * lo),
+                regime(1e3, 1e4, 0.5, 0.5 - 0.01 * hi),
+            ),
+            (Model::Decoupled, skin(1e3, 0.01), skin(1e3, 0.01 * lo)),
+            (Model::Decoupled, skin(1e3, lo), skin(1e3, 1.0)),
+            (Model::Decoupled, skin(100.0 * hi, 0.5), skin(100.0, 0.5)),
+            (Model::Decoupled, mushy(1.0, 0.5), mushy(hi, 0.5)),
+            (Model::Decoupled, mushy(0.5, 0.2), mushy(0.5, 0.2 * lo)),
+            (Model::Decoupled, mushy(0.5, 0.7), mushy(0.5, 0.7 * hi)),
+            (
+                Model::Decoupled,
+                regime(0.5, 1e4, 0.5, 0.01 * lo),
+                regime(0.5, 1e4, 0.5, 0.01),
             ),
             (
                 Model::FemIsothermal,
@@ -344,9 +422,10 @@ mod tests {
             ),
             (
                 Model::FemThermal,
-                partly(1500.0, 0.5),
-                partly(1500.0 * hi, 0.5),
+                shell(1500.0, 0.5),
+                shell(1500.0 * hi, 0.5),
             ),
+            (Model::FemThermal, skin(1500.0, 0.5), skin(1500.0 * hi, 0.5)),
         ];
         for (m, inside, outside) in edges {
             assert!(inside.covers(m).0, "{} should cover {inside:?}", m.name());
@@ -359,7 +438,11 @@ mod tests {
     }
 
     /// The choice: a loose tolerance takes the cheapest covering model, a tight one the solver;
-    /// a partly melted particle never gets a fully-liquid model.
+    /// a partly melted particle never gets a fully-liquid model. The flight-fed states
+    /// (`impact-flight-fed.csv`): a fully melted particle with a mushy skin (50 µm at 3 mm,
+    /// paper) and a partly melted one with a mushy melt in the covered band (50 µm at 6.5 mm)
+    /// get the decoupled model at 0.25 and the solver at 0.1; the 83 % particle's mushy melt is
+    /// beyond the band (a > 0.7), and one at Re 6.7 beyond Re 1, so they keep the solver.
     #[test]
     fn auto_takes_the_cheapest_covering_model_within_tolerance() {
         let liquid = regime(529.0, 7193.0, 1.0, 1.0);
@@ -370,6 +453,14 @@ mod tests {
         let partly = regime(1058.0, 14386.0, 0.36, 0.36);
         assert_eq!(choose(&partly, 0.6).0, Model::Decoupled);
         assert_eq!(choose(&partly, 0.05).0, Model::FemThermal);
+        let skin = regime(746.0, 17240.0, 1.0, 0.49);
+        assert_eq!(choose(&skin, 0.25).0, Model::Decoupled);
+        assert_eq!(choose(&skin, 0.1).0, Model::FemThermal);
+        let band = regime(0.23, 17240.0, 0.485, 0.0);
+        assert_eq!(choose(&band, 0.25).0, Model::Decoupled);
+        assert_eq!(choose(&band, 0.1).0, Model::FemThermal);
+        let eighty_three = regime(1.06, 14679.0, 0.825, 0.0);
+        assert_eq!(choose(&eighty_three, 1.0).0, Model::FemThermal);
         let mushy = regime(6.7, 14386.0, 0.36, 0.0);
         assert_eq!(choose(&mushy, 1.0).0, Model::FemThermal);
         assert!(choose(&partly, 0.6).1.contains("Re = 1058"));
