@@ -79,7 +79,8 @@ where
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17));
     if categorical {
-        mesh.x_labels(2 * c.bars.len() + 1).disable_x_mesh();
+        // the categories are written over their bars (axis labels land on round numbers)
+        mesh.x_labels(0).disable_x_mesh();
     }
     mesh.draw().map_err(e)?;
     let fill = RGBColor(31, 119, 180);
@@ -98,11 +99,12 @@ where
         chart
             .draw_series(c.bars.iter().map(|b| {
                 Text::new(
-                    format!("{:.1} %", 100.0 * b.value),
-                    (
-                        0.5 * (b.lo + b.hi) - 0.1 * (b.hi - b.lo),
-                        b.value + 0.02 * top,
+                    format!(
+                        "{}: {:.1} %",
+                        b.label.as_deref().unwrap_or(""),
+                        100.0 * b.value
                     ),
+                    (b.lo + 0.2 * (b.hi - b.lo), b.value + 0.02 * top),
                     (FONT, 15).into_font(),
                 )
             }))

@@ -183,7 +183,8 @@ impl PopulationSummary {
         let volume: f64 = rows.iter().map(Row::volume_m3).sum();
         let deposited: Vec<&Row> = rows.iter().filter(|r| r.deposited()).collect();
         let deposited_volume: f64 = deposited.iter().map(|r| r.volume_m3()).sum();
-        let share = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
+        // (+ 0.0: an empty sum of f64 is −0.0)
+        let share = |num: f64, den: f64| if den > 0.0 { num / den + 0.0 } else { 0.0 };
         let states = State::ALL
             .iter()
             .map(|&s| {
