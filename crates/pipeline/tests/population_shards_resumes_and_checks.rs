@@ -169,6 +169,15 @@ fn a_sharded_and_a_resumed_population_equal_an_uninterrupted_one_row_for_row() {
     assert_eq!(rows(&resumed), reference);
     assert_eq!(summary(&resumed), summary(&whole));
 
+    // the same file given by another path is the same population: nothing left to run
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::fs::copy(&file, elsewhere.join("copy.json")).unwrap();
+    let o = run(&elsewhere.join("copy.json"), &whole, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(line["ran"], 0, "{line}");
+
     // another population's table is refused and left alone
     let other = population(
         &dir,

@@ -271,7 +271,7 @@ impl Emulator {
     }
 
     /// Each cell's stated bound, if it is trusted at `tolerance`.
-    fn cell_bounds(&self, tolerance: f64) -> Vec<Option<f64>> {
+    pub fn cell_bounds(&self, tolerance: f64) -> Vec<Option<f64>> {
         let nx = self.x.len() - 1;
         (0..self.ln_d.len() - 1)
             .flat_map(|i| (0..nx).map(move |j| (i, j)))
@@ -322,8 +322,8 @@ impl Emulator {
         )
     }
 
-    /// The emulator of `OUT/emulator.json` if it is this population's, else built and written
-    /// there.
+    /// The emulator of `OUT/emulator.json` if it is this population's grid (`grid_identity`:
+    /// another tolerance or N reuses it), else built and written there.
     pub fn load_or_build(
         pop: &Population,
         s: EmulatorSettings,
@@ -338,15 +338,18 @@ impl Emulator {
         }
         if let Ok(text) = std::fs::read_to_string(&path) {
             if let Ok(st) = serde_json::from_str::<Stored>(&text) {
-                if st.identity == pop.identity {
-                    return Ok(st.emulator);
+                if st.identity == pop.grid_identity {
+                    // the trust is this population's tolerance's
+                    let mut e = st.emulator;
+                    e.bounds = e.cell_bounds(pop.tolerance.impact);
+                    return Ok(e);
                 }
             }
         }
         let emulator = Emulator::build(pop, s);
         let stored = Stored {
             schema: "splat.population-emulator/1".into(),
-            identity: pop.identity.clone(),
+            identity: pop.grid_identity.clone(),
             emulator,
         };
         let tmp = path.with_extension("json.tmp");

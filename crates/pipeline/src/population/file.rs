@@ -154,6 +154,10 @@ pub struct Population {
     /// flight inputs and impact settings, the program version). A table carries it; resuming
     /// into a table of another identity is refused.
     pub identity: String,
+    /// The same of what the emulator's grid depends on: the stages' inputs but the impact
+    /// tolerance, the distributions, the seed, the grid's size, the version. A population
+    /// rerun at another tolerance, N or subsample reuses the grid (`OUT/emulator.json`).
+    pub grid_identity: String,
 }
 
 fn bad(message: String) -> Failure {
@@ -360,6 +364,12 @@ impl Population {
         } else {
             Ok(f.emulator)
         };
+        // the inputs without the label naming where the file was read from, so that the same
+        // file gives the same identity whatever path it is given by
+        let mut flight_inputs = flight_inputs;
+        if let Some(o) = flight_inputs.as_object_mut() {
+            o.remove("scene");
+        }
         let identity = format!(
             "{:016x}",
             fnv1a(
@@ -367,6 +377,24 @@ impl Population {
                     "file": value,
                     "flight": flight_inputs,
                     "impact": prepared.settings,
+                    "version": env!("CARGO_PKG_VERSION"),
+                }))
+                .expect("JSON")
+                .as_bytes()
+            )
+        );
+        let mut untolerated = prepared.settings.clone();
+        untolerated.tolerance = 0.0;
+        let grid_identity = format!(
+            "{:016x}",
+            fnv1a(
+                serde_json::to_string(&serde_json::json!({
+                    "flight": flight_inputs,
+                    "impact": untolerated,
+                    "size": f.size,
+                    "injection": f.injection,
+                    "seed": f.seed,
+                    "emulator": f.emulator,
                     "version": env!("CARGO_PKG_VERSION"),
                 }))
                 .expect("JSON")
@@ -387,6 +415,7 @@ impl Population {
             check: f.check,
             emulator,
             identity,
+            grid_identity,
         })
     }
 }

@@ -103,12 +103,13 @@ impl EmulatorReport {
         let stored = std::fs::read_to_string(out.join("emulator.json"))
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .filter(|v| v["identity"] == pop.identity.as_str())
+            .filter(|v| v["identity"] == pop.grid_identity.as_str())
             .and_then(|v| {
                 serde_json::from_value::<super::emulator::Emulator>(v["emulator"].clone()).ok()
             });
         match (&pop.emulator, stored) {
-            (Ok(_), Some(e)) => {
+            (Ok(_), Some(mut e)) => {
+                e.bounds = e.cell_bounds(pop.tolerance.impact);
                 let (trusted, cells) = e.trusted();
                 EmulatorReport {
                     not_used: None,

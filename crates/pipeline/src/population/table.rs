@@ -3,7 +3,7 @@
 //! in the order they finished:
 //!
 //! ```text
-//! # splat.population-table/1 population=NAME identity=HEX particles=N shard=I/N version=V
+//! # splat.population-table/1 population=NAME identity=HEX grid=HEX particles=N shard=I/N version=V
 //! index,diameter_m,offset_m,...
 //! ```
 //! A row is appended and flushed as soon as its particle is done (while an interruption waits,
@@ -31,9 +31,10 @@ pub fn table_path(out: &Path, (i, n): (usize, usize)) -> PathBuf {
 
 fn provenance_line(pop: &Population, (i, n): (usize, usize)) -> String {
     format!(
-        "# {TABLE_SCHEMA} population={} identity={} particles={} shard={i}/{n} version={}",
+        "# {TABLE_SCHEMA} population={} identity={} grid={} particles={} shard={i}/{n} version={}",
         pop.name,
         pop.identity,
+        pop.grid_identity,
         pop.particles,
         env!("CARGO_PKG_VERSION")
     )
