@@ -25,7 +25,11 @@
 //!   axis and on the paths searched for 83 % and 36 % melted, through the shipped jet (the gas
 //!   at the substrate within Table II) and through one that stays hot up to the substrate,
 //!   beside what the paper's Fig. 14 and Table IV say of them: the melted boundary at
-//!   r/R = (1 − A)^⅓ (`flight-shell-state.csv`, `scripts/flight_shell_state.py`).
+//!   r/R = (1 − A)^⅓ (`flight-shell-state.csv`, `scripts/flight_shell_state.py`);
+//! - `population-cost`: wall time of the shipped powder's particles (N = 1000, two cores)
+//!   against the impact tolerance, on one emulator grid, beside the grid's own cost
+//!   (`population-cost.csv`, `scripts/population_cost.py`; the grid's measured once,
+//!   `POPULATION_GRID_WALL_S`).
 //!
 //! ```text
 //! cargo run --release -p pipeline --example study_charts -- docs
@@ -90,6 +94,7 @@ fn main() {
     shell_state_chart(root, &out);
     model_errors_re_chart(root, &out);
     model_errors_grid_chart(root, &out);
+    population_cost_chart(root, &out);
     println!(
         "written the study charts (PNG and SVG) to {}/",
         out.display()
@@ -638,4 +643,39 @@ fn shell_state_chart(root: &str, out: &Path) {
         &out.join("flight-profiles-at-impact"),
     )
     .unwrap();
+}
+
+/// Wall time of the shipped powder's 94 grid runs (s): `wall_s.emulator_this_run` of the first
+/// `pipeline population data/populations/zro2-20-60um.json` (two cores, shared with a build;
+/// the committed summary is a rerun on the cached grid, whose own figure is ~0).
+const POPULATION_GRID_WALL_S: f64 = 688.7;
+
+/// `population-cost`: the particles' wall time against the impact tolerance, and the grid's.
+fn population_cost_chart(root: &str, out: &Path) {
+    let cost = table(&format!("{root}population-cost.csv"));
+    let grid_s = POPULATION_GRID_WALL_S;
+    let points = column(&cost, "tolerance", &|r| num(r, "wall_s"));
+    let (lo, hi) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
+    let chart = Chart {
+        title: "The shipped powder: cost against the impact tolerance".into(),
+        x_label: "impact tolerance of auto (relative error of ξ)".into(),
+        y_label: "wall time, two cores (s)".into(),
+        log_x: false,
+        log_y: true,
+        series: vec![
+            Series {
+                name: "1000 particles on one emulator grid (solver runs where a cell is beyond the tolerance)".into(),
+                points,
+                style: Style::Points,
+            },
+            level(
+                "the grid itself: 94 solver runs (once per powder)",
+                (lo, grid_s),
+                (hi, grid_s),
+            ),
+        ],
+    };
+    write_chart(&chart, &out.join("population-cost")).unwrap();
 }
