@@ -293,7 +293,8 @@ pub struct Outcome {
     pub failed: Option<String>,
 }
 
-fn write_json(v: &impl Serialize, path: &Path) -> Result<(), String> {
+/// Writes `v` as pretty JSON to `path` through a temporary file and a rename.
+pub(crate) fn write_json(v: &impl Serialize, path: &Path) -> Result<(), String> {
     let tmp = path.with_extension("json.tmp");
     std::fs::write(&tmp, serde_json::to_string_pretty(v).expect("JSON"))
         .map_err(|e| format!("{}: {e}", tmp.display()))?;

@@ -16,7 +16,7 @@
 use super::file::{fnv1a, Population};
 use super::row::Row;
 use crate::run::{io_failure, Failure};
-use flight::run::{Case, FlightModel};
+use flight::run::FlightModel;
 use impact::physics::reduced::Model;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -205,13 +205,9 @@ fn rerun(pop: &Population, row: &Row, stage: &str, model: &str) -> CheckRow {
         error: None,
         failed: None,
     };
+    let draw = pop.sampler.draw(row.index);
     if stage == "impact" {
-        let mut settings = pop.impact.settings.clone();
-        settings.model = Model::FemThermal.name().into();
-        let full = settings
-            .prepare()
-            .expect("the population's settings prepared");
-        let r = pop.row_with(row.index, &pop.flight, &full);
+        let r = pop.row_at(row.index, &draw, pop.flight.model, &pop.full_impact(), None);
         c.value = row.xi;
         c.value_full = r.xi;
         c.failed = r.failed;
@@ -220,10 +216,7 @@ fn rerun(pop: &Population, row: &Row, stage: &str, model: &str) -> CheckRow {
             _ => None,
         };
     } else {
-        let case = Case {
-            model: FlightModel::Conduction1d,
-            ..pop.case(row.index).0
-        };
+        let case = pop.case_of(&draw, FlightModel::Conduction1d);
         c.value = row.melted_fraction;
         match flight::run::run_case(&case, &pop.plasma, &[], serde_json::Value::Null) {
             Ok(p) => {

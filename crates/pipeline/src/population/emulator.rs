@@ -29,8 +29,8 @@
 
 use super::file::Population;
 use super::row::{Row, State};
+use super::sample::Draw;
 use crate::run::{io_failure, Failure};
-use impact::physics::reduced::Model;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -165,7 +165,12 @@ fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 /// The solver's run at (d, x): a row of the population at that point under `fem-thermal`.
 fn sample(pop: &Population, full: &impact::io::scene::Prepared, d: f64, x: f64) -> Sample {
-    let row: Row = pop.row_at(u64::MAX, d, x, None, &pop.flight, full, None);
+    let draw = Draw {
+        diameter_m: d,
+        offset_m: x,
+        injection_velocity_m_s: None,
+    };
+    let row: Row = pop.row_at(u64::MAX, &draw, pop.flight.model, full, None);
     let solid = row.state == State::Solid;
     let spread = row.deposited() && row.failed.is_none();
     Sample {
@@ -190,11 +195,10 @@ impl Emulator {
     /// Builds the grid over the population's draws and runs the solver at its nodes and
     /// centres (on the current rayon pool).
     pub fn build(pop: &Population, s: EmulatorSettings) -> Emulator {
-        let n = QUANTILE_DRAWS;
-        let mut d: Vec<f64> = (0..n)
-            .map(|k| pop.sampler.draw(k).diameter_m.ln())
-            .collect();
-        let mut x: Vec<f64> = (0..n).map(|k| pop.sampler.draw(k).offset_m).collect();
+        let (mut d, mut x): (Vec<f64>, Vec<f64>) = (0..QUANTILE_DRAWS)
+            .map(|k| pop.sampler.draw(k))
+            .map(|p| (p.diameter_m.ln(), p.offset_m))
+            .unzip();
         d.sort_by(f64::total_cmp);
         x.sort_by(f64::total_cmp);
         let q = |v: &[f64], p: f64| super::summary::percentile(v, 100.0 * p);
@@ -212,11 +216,7 @@ impl Emulator {
         let (x_lo, x_hi) = widen(x_lo, x_hi, 1e-5);
         let ln_d = linspace(d_lo, d_hi, s.nodes_diameter);
         let xs = linspace(x_lo, x_hi, s.nodes_offset);
-        let mut settings = pop.impact.settings.clone();
-        settings.model = Model::FemThermal.name().into();
-        let full = settings
-            .prepare()
-            .expect("the population's settings prepared");
+        let full = pop.full_impact();
         let points: Vec<(f64, f64)> = ln_d
             .iter()
             .flat_map(|u| xs.iter().map(move |x| (u.exp(), *x)))
@@ -322,43 +322,46 @@ impl Emulator {
         )
     }
 
-    /// The emulator of `OUT/emulator.json` if it is this population's grid (`grid_identity`:
-    /// another tolerance or N reuses it), else built and written there.
+    /// The emulator in `OUT/emulator.json` if it is this population's grid (`grid_identity`:
+    /// another tolerance or N reuses it), its cells trusted at this population's tolerance.
+    pub fn load(pop: &Population, out: &Path) -> Option<Emulator> {
+        let text = std::fs::read_to_string(out.join(EMULATOR_FILE)).ok()?;
+        let stored: Stored = serde_json::from_str(&text).ok()?;
+        let mut e = (stored.identity == pop.grid_identity).then_some(stored.emulator)?;
+        e.bounds = e.cell_bounds(pop.tolerance.impact);
+        Some(e)
+    }
+
+    /// The stored emulator (`load`), else one built and written into `out`.
     pub fn load_or_build(
         pop: &Population,
         s: EmulatorSettings,
         out: &Path,
     ) -> Result<Emulator, Failure> {
-        let path = out.join("emulator.json");
-        #[derive(Serialize, Deserialize)]
-        struct Stored {
-            schema: String,
-            identity: String,
-            emulator: Emulator,
+        if let Some(e) = Emulator::load(pop, out) {
+            return Ok(e);
         }
-        if let Ok(text) = std::fs::read_to_string(&path) {
-            if let Ok(st) = serde_json::from_str::<Stored>(&text) {
-                if st.identity == pop.grid_identity {
-                    // the trust is this population's tolerance's
-                    let mut e = st.emulator;
-                    e.bounds = e.cell_bounds(pop.tolerance.impact);
-                    return Ok(e);
-                }
-            }
-        }
-        let emulator = Emulator::build(pop, s);
         let stored = Stored {
             schema: "splat.population-emulator/1".into(),
             identity: pop.grid_identity.clone(),
-            emulator,
+            emulator: Emulator::build(pop, s),
         };
-        let tmp = path.with_extension("json.tmp");
+        let path = out.join(EMULATOR_FILE);
         let _writing = crate::interrupt::writing();
-        std::fs::write(&tmp, serde_json::to_string(&stored).expect("JSON"))
-            .and_then(|_| std::fs::rename(&tmp, &path))
-            .map_err(|e| io_failure(format!("{}: {e}", path.display())))?;
+        crate::run::write_json(&stored, &path).map_err(io_failure)?;
         Ok(stored.emulator)
     }
+}
+
+/// Where a population's emulator is kept in its output directory.
+const EMULATOR_FILE: &str = "emulator.json";
+
+/// `OUT/emulator.json`: the grid and the identity of what it depends on.
+#[derive(Serialize, Deserialize)]
+struct Stored {
+    schema: String,
+    identity: String,
+    emulator: Emulator,
 }
 
 #[cfg(test)]

@@ -138,8 +138,8 @@ pub struct Population {
     pub name: String,
     pub description: Option<String>,
     pub particles: u64,
+    /// The size, path and speed distributions and the seed.
     pub sampler: Sampler,
-    pub injection: Injection,
     /// The flight particle every draw starts from (its diameter and path replaced).
     pub flight: Case,
     pub jet: Jet,
@@ -174,13 +174,13 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Keys of a stage object (inline, or the file it names) that the population sets itself.
+/// Keys of a stage object (inline, or the file it names, read once) that the population sets
+/// itself: each group of keys with why it is refused.
 fn refuse_keys(
     stage: &serde_json::Value,
     dir: &Path,
     field: &str,
-    keys: &[&str],
-    why: &str,
+    refused: &[(&[&str], &str)],
 ) -> Result<(), Failure> {
     let value = match stage {
         serde_json::Value::String(p) => {
@@ -194,7 +194,10 @@ fn refuse_keys(
         v => v.clone(),
     };
     if let Some(m) = value.as_object() {
-        for k in keys {
+        for (k, why) in refused
+            .iter()
+            .flat_map(|(keys, why)| keys.iter().map(move |k| (k, why)))
+        {
             if m.contains_key(*k) {
                 return Err(bad(format!(
                     "field `{field}.{k}`: not accepted in a population ({why})"
@@ -266,20 +269,20 @@ impl Population {
             dir,
             "flight",
             &[
-                "diameter_m",
-                "offset_m",
-                "target_melted_fraction",
-                "history",
+                (
+                    &[
+                        "diameter_m",
+                        "offset_m",
+                        "target_melted_fraction",
+                        "history",
+                    ],
+                    "drawn per particle from `size` and `injection`, on the jet",
+                ),
+                (
+                    &["model_tolerance", "tolerance"],
+                    "set by `tolerance.flight`",
+                ),
             ],
-            "drawn per particle from `size` and `injection`, on the jet",
-        )
-        .map_err(at)?;
-        refuse_keys(
-            &f.flight,
-            dir,
-            "flight",
-            &["model_tolerance", "tolerance"],
-            "set by `tolerance.flight`",
         )
         .map_err(at)?;
         let impact = f.impact.clone().unwrap_or_else(|| serde_json::json!({}));
@@ -288,21 +291,21 @@ impl Population {
             dir,
             "impact",
             &[
-                "uniform_temperature_K",
-                "melted_fraction",
-                "core_temperature_K",
-                "diameter_m",
-                "velocity_m_s",
+                (
+                    &[
+                        "uniform_temperature_K",
+                        "melted_fraction",
+                        "core_temperature_K",
+                        "diameter_m",
+                        "velocity_m_s",
+                    ],
+                    "each particle arrives from the flight stage",
+                ),
+                (
+                    &["model_tolerance", "tolerance"],
+                    "set by `tolerance.impact`",
+                ),
             ],
-            "each particle arrives from the flight stage",
-        )
-        .map_err(at)?;
-        refuse_keys(
-            &impact,
-            dir,
-            "impact",
-            &["model_tolerance", "tolerance"],
-            "set by `tolerance.impact`",
         )
         .map_err(at)?;
         let name = f.name.clone().unwrap_or_else(|| default_name.to_string());
@@ -406,7 +409,6 @@ impl Population {
             description: f.description,
             particles: f.particles,
             sampler,
-            injection: f.injection,
             flight: case,
             jet,
             plasma: PlasmaTable::ar_h2(),

@@ -142,15 +142,8 @@ fn finish(
     .collect();
     let emulator = summary::EmulatorReport::of(pop, out);
     let summary = PopulationSummary::of(&pop.name, &pop.identity, rows, check, emulator, wall_s);
-    let path = out.join("summary.json");
-    let tmp = path.with_extension("json.tmp");
     let _writing = crate::interrupt::writing();
-    std::fs::write(
-        &tmp,
-        serde_json::to_string_pretty(&summary).expect("the summary serialises"),
-    )
-    .and_then(|_| std::fs::rename(&tmp, &path))
-    .map_err(|e| io_failure(format!("{}: {e}", path.display())))?;
+    crate::run::write_json(&summary, &out.join("summary.json")).map_err(io_failure)?;
     charts::write(out, &pop.name, rows).map_err(io_failure)?;
     Ok(summary)
 }

@@ -6,7 +6,8 @@
 
 use super::emulator::{Answer, Emulator};
 use super::file::Population;
-use flight::run::{run_case, Case, Gas};
+use super::sample::Draw;
+use flight::run::{run_case, Case, FlightModel, Gas};
 use impact::io::particle::{predict, Particle};
 use impact::io::prediction::{Ending, SolidificationSource};
 use impact::io::scene::Prepared;
@@ -106,81 +107,58 @@ impl Row {
 }
 
 impl Population {
-    /// Particle k's flight case: the base case with the drawn diameter, path and injection
-    /// speed.
-    pub fn case(&self, k: u64) -> (Case, f64) {
-        let draw = self.sampler.draw(k);
+    /// The flight case of a draw: the base case with its diameter, path and injection speed,
+    /// under `model`.
+    pub fn case_of(&self, draw: &Draw, model: FlightModel) -> Case {
         let mut jet = self.jet;
         if let Some(v) = draw.injection_velocity_m_s {
             jet.injection_velocity_m_s = v;
         }
-        let v0 = jet.injection_velocity_m_s;
-        let case = Case {
+        Case {
             diameter_m: draw.diameter_m,
             gas: Gas::Jet {
                 jet,
                 offset_m: draw.offset_m,
             },
+            model,
             ..self.flight.clone()
-        };
-        (case, v0)
+        }
     }
 
-    /// Particle k through both stages, under the population's impact settings (the emulator
-    /// where it is trusted).
+    /// The impact settings with the thermal solver forced: the full solver the emulator's grid
+    /// and the check run.
+    pub fn full_impact(&self) -> Prepared {
+        let mut settings = self.impact.settings.clone();
+        settings.model = impact::physics::reduced::Model::FemThermal.name().into();
+        settings
+            .prepare()
+            .expect("the population's settings prepared, and a forced model changes no range")
+    }
+
+    /// Particle k through both stages, under the population's settings (the emulator where
+    /// it is trusted).
     pub fn row(&self, k: u64, emulator: Option<&Emulator>) -> Row {
-        let d = self.sampler.draw(k);
-        let (flight, impact) = (&self.flight, &self.impact);
-        self.row_at(
-            k,
-            d.diameter_m,
-            d.offset_m,
-            d.injection_velocity_m_s,
-            flight,
-            impact,
-            emulator,
-        )
+        let draw = self.sampler.draw(k);
+        self.row_at(k, &draw, self.flight.model, &self.impact, emulator)
     }
 
-    /// Particle k with the flight model of `flight` and the impact settings `impact`, no
-    /// emulator (the check reruns a particle under the full solvers this way).
-    pub fn row_with(&self, k: u64, flight: &Case, impact: &Prepared) -> Row {
-        let d = self.sampler.draw(k);
-        self.row_at(
-            k,
-            d.diameter_m,
-            d.offset_m,
-            d.injection_velocity_m_s,
-            flight,
-            impact,
-            None,
-        )
-    }
-
-    /// A particle of diameter d on path x (injection speed v0, else the jet's) through both
-    /// stages.
-    #[allow(clippy::too_many_arguments)]
+    /// A draw through both stages with the flight model `flight` and the impact settings
+    /// `impact` (the check reruns a particle under the full solvers this way, the emulator
+    /// runs its grid points); `k` is the row's index.
     pub fn row_at(
         &self,
         k: u64,
-        diameter_m: f64,
-        offset_m: f64,
-        injection_velocity_m_s: Option<f64>,
-        flight: &Case,
+        draw: &Draw,
+        flight: FlightModel,
         impact: &Prepared,
         emulator: Option<&Emulator>,
     ) -> Row {
-        let mut jet = self.jet;
-        if let Some(v) = injection_velocity_m_s {
-            jet.injection_velocity_m_s = v;
-        }
-        let v0 = jet.injection_velocity_m_s;
-        let case = Case {
-            diameter_m,
-            gas: Gas::Jet { jet, offset_m },
-            model: flight.model,
-            ..self.flight.clone()
+        let case = self.case_of(draw, flight);
+        let (diameter_m, offset_m) = (draw.diameter_m, draw.offset_m);
+        let Gas::Jet { jet, .. } = &case.gas else {
+            unreachable!("a population flies on its jet")
         };
+        let v0 = jet.injection_velocity_m_s;
         let mut row = Row {
             index: k,
             diameter_m,

@@ -100,16 +100,9 @@ impl EmulatorReport {
     /// From the population and the emulator stored in `out` (written by whichever run built
     /// it).
     pub fn of(pop: &super::Population, out: &std::path::Path) -> EmulatorReport {
-        let stored = std::fs::read_to_string(out.join("emulator.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .filter(|v| v["identity"] == pop.grid_identity.as_str())
-            .and_then(|v| {
-                serde_json::from_value::<super::emulator::Emulator>(v["emulator"].clone()).ok()
-            });
+        let stored = super::emulator::Emulator::load(pop, out);
         match (&pop.emulator, stored) {
-            (Ok(_), Some(mut e)) => {
-                e.bounds = e.cell_bounds(pop.tolerance.impact);
+            (Ok(_), Some(e)) => {
                 let (trusted, cells) = e.trusted();
                 EmulatorReport {
                     not_used: None,
