@@ -287,6 +287,29 @@ struct Pattern {
     argsort: Argsort<usize>,
 }
 
+/// The transpose of a square pattern (the upper triangle of a symmetric matrix stored by its
+/// lower one), rows sorted in each column.
+fn transpose(a: SymbolicSparseColMatRef<'_, usize>) -> SymbolicSparseColMat<usize> {
+    let n = a.ncols();
+    let mut counts = vec![0usize; n + 1];
+    for &i in a.row_idx() {
+        counts[i + 1] += 1;
+    }
+    for j in 0..n {
+        counts[j + 1] += counts[j];
+    }
+    let col_ptr = counts.clone();
+    let mut next = counts;
+    let mut row_idx = vec![0usize; a.row_idx().len()];
+    for j in 0..n {
+        for i in a.row_idx_of_col(j) {
+            row_idx[next[i]] = j;
+            next[i] += 1;
+        }
+    }
+    SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx)
+}
+
 /// The symbolic factorisation of one compressed pattern, the numeric factor's values and the
 /// scratch space of a factorisation and a solve, allocated once for the pattern.
 struct Factor {
@@ -310,8 +333,17 @@ impl Factor {
             supernodal_flop_ratio_threshold: threshold(kind),
             ..Default::default()
         };
-        let symbolic = factorize_symbolic_cholesky(a, Side::Lower, SymmetricOrdering::Amd, params)
-            .map_err(|e| SolveError(format!("symbolic factorisation: {e:?}")))?;
+        // the analysis of a pattern taken in its own order reads the upper triangle whatever
+        // side it is told (with the lower one it builds a wrong elimination tree and the
+        // supernodal factorisation indexes out of bounds): it is given the transpose of the
+        // stored lower triangle; the numeric factorisations then take the lower triangle as
+        // stored, with nothing permuted or copied
+        let upper = preordered.then(|| transpose(a));
+        let symbolic = match &upper {
+            Some(u) => factorize_symbolic_cholesky(u.as_ref(), Side::Upper, ordering, params),
+            None => factorize_symbolic_cholesky(a, Side::Lower, ordering, params),
+        }
+        .map_err(|e| SolveError(format!("symbolic factorisation: {e:?}")))?;
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
@@ -579,5 +611,68 @@ mod tests {
             pattern.slot(0, 11).is_none(),
             "unknowns 0 and 11 share no clique"
         );
+    }
+
+    /// A pattern of the size and shape of a mesh's (9-node cliques on a 20 × 20 grid of
+    /// cells, 1681 unknowns: large enough for dense supernodes) solves to round-off in its own
+    /// order with every Cholesky variant: the analysis of a pre-ordered pattern reads its
+    /// upper triangle, and given the lower one the supernodal factorisation indexes out of
+    /// bounds.
+    #[test]
+    fn a_preordered_mesh_sized_pattern_factorises_with_every_variant() {
+        let side = 41;
+        let n = side * side;
+        let cliques: Vec<Vec<usize>> = (0..20)
+            .flat_map(|a| (0..20).map(move |b| (a, b)))
+            .map(|(a, b)| {
+                (0..3)
+                    .flat_map(|i| (0..3).map(move |j| (2 * a + i) * side + 2 * b + j))
+                    .collect()
+            })
+            .collect();
+        let pattern = SlotPattern::from_cliques(n, cliques.iter().map(|c| c.as_slice()));
+        let mut values = vec![0.0; pattern.nnz()];
+        for i in 0..n {
+            values[pattern.diag_slot(i)] += 1.0;
+        }
+        for c in &cliques {
+            for &i in c {
+                values[pattern.diag_slot(i)] += 8.0;
+                for &j in c {
+                    if j < i {
+                        values[pattern.slot(i, j).unwrap()] -= 1.0;
+                    }
+                }
+            }
+        }
+        let b: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).sin()).collect();
+        for kind in [
+            Factorization::Simplicial,
+            Factorization::Supernodal,
+            Factorization::Auto,
+        ] {
+            let mut solver = CholeskySolver::of(kind);
+            let x = solver.solve_in_pattern(&pattern, &values, &b).unwrap();
+            // the residual in the caller's numbering: A x from the slots
+            let mut ax: Vec<f64> = (0..n)
+                .map(|i| values[pattern.diag_slot(i)] * x[i])
+                .collect();
+            for i in 0..n {
+                for j in 0..i {
+                    if let Some(s) = pattern.slot(i, j) {
+                        ax[i] += values[s] * x[j];
+                        ax[j] += values[s] * x[i];
+                    }
+                }
+            }
+            let worst = ax
+                .iter()
+                .zip(&b)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            // diagonally dominant (condition number ~ 10³): round-off is ~1e-13
+            assert!(worst < 1e-10, "{kind:?}: residual {worst:e}");
+            assert_eq!(solver.symbolic_count, 1);
+        }
     }
 }
