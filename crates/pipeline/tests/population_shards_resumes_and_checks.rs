@@ -26,6 +26,12 @@
 //!   check reruns emulated particles with the solver and finds them within their stated bound.
 //!   That last assertion is the emulator's claim, not a tautology: a cell whose curvature the
 //!   centre run misjudged would fail it.
+//! - 60 particles, half 38-42 µm and half 20-22 µm, on paths 1.5-4.5 mm, the emulator on a 2 × 2
+//!   grid whose solver runs all fail (`numerics.max_steps` = 3): no cell is trusted, and a
+//!   particle of a cell with a failed grid run is answered by the closed form `auto` picks
+//!   when one's bound covers it within the tolerance (the superheated 40 µm ones: `decoupled`,
+//!   22 %), else reported "impact not run"; no particle runs the solver. The check's rerun
+//!   fails too, and its message says no error was measured instead of a worst error of 0 %.
 //! - A table of another population in the output directory is refused (exit 2) and left as it
 //!   was.
 //!   Needs the flight and impact binaries beside the pipeline's (`cargo test --workspace`).
@@ -366,4 +372,59 @@ fn the_emulator_answers_inside_its_trusted_cell_within_its_bound() {
     assert_eq!(em["checked"], 2, "{em}");
     assert_eq!(em["violations"], 0, "{em}");
     assert_eq!(s["check"]["violated"], false, "{s}");
+}
+
+#[test]
+fn a_cell_whose_solver_failed_leaves_its_particles_to_a_covering_closed_form_or_unrun() {
+    let dir = scratch("population-failed-cell");
+    let file = population(
+        &dir,
+        60,
+        serde_json::json!({"uniform": {"min_m": 0.0015, "max_m": 0.0045}}),
+        serde_json::json!({"numerics": {"max_steps": 3}}),
+        1,
+        Some(serde_json::json!({"sieve": [
+            {"min_m": 38e-6, "max_m": 42e-6, "mass_fraction": 0.5},
+            {"min_m": 20e-6, "max_m": 22e-6, "mass_fraction": 0.5}
+        ]})),
+    );
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    v["emulator"] = serde_json::json!({"nodes_diameter": 2, "nodes_offset": 2});
+    std::fs::write(&file, v.to_string()).unwrap();
+    let out = dir.join("out");
+    let o = run(&file, &out, &[]);
+    let s = summary(&out);
+    // particles left unpredicted make the run exit 3
+    assert_eq!(o.status.code(), Some(3), "{s}");
+    assert_eq!(s["emulator"]["cells_trusted"], 0, "{s}");
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(out.join("particles.csv"))
+        .unwrap();
+    let head = r.headers().unwrap().clone();
+    let col = |k: &str| head.iter().position(|h| h == k).unwrap();
+    let (mut closed, mut unrun) = (0, 0);
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        match &rec[col("impact_model")] {
+            "" => {
+                assert!(rec[col("failed")].starts_with("impact not run"), "{rec:?}");
+                unrun += 1;
+            }
+            "decoupled" | "fit" | "madejski" | "energy-balance" => {
+                let bound: f64 = rec[col("error_bound")].parse().unwrap();
+                assert!(bound <= 0.25, "{rec:?}");
+                assert!(rec[col("failed")].is_empty(), "{rec:?}");
+                closed += 1;
+            }
+            other => panic!("a solver or emulator row in a failed cell: {other} {rec:?}"),
+        }
+    }
+    assert!(closed > 0 && unrun > 0, "{closed} closed-form rows, {unrun} not run");
+    let message = s["check"]["message"].as_str().unwrap();
+    assert!(
+        !message.starts_with("every rerun within") && message.contains("no error measured"),
+        "{message}"
+    );
 }

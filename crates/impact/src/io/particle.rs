@@ -384,6 +384,12 @@ pub fn predict(p: &Particle, prepared: &Prepared) -> Prediction {
     Prediction::of(&line, failed, &lines.model, &p.freezing(&lines.phys))
 }
 
+/// The model `predict` would run for the particle under the settings (forced, or `auto`'s
+/// choice), without running it.
+pub fn chosen_model(p: &Particle, prepared: &Prepared) -> Model {
+    model_choice(&p.regime(&prepared.physics(p)), prepared).name
+}
+
 /// The model choice and the chosen model's run: the line, the diagnostic of a failure, and
 /// what the line was built from.
 fn run<'a>(

@@ -56,6 +56,11 @@ impl Model {
         }
     }
 
+    /// Whether the model is a finite-element run (the rest are closed forms, milliseconds).
+    pub fn is_solver(self) -> bool {
+        matches!(self, Model::FemIsothermal | Model::FemThermal)
+    }
+
     /// Parses a model name or `auto` (None).
     pub fn parse(s: &str) -> Result<Option<Model>, String> {
         if s == "auto" {

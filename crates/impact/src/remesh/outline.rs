@@ -95,9 +95,18 @@ pub fn untangle(outline: &mut Outline, max_loop_area_m2: f64) -> Result<(usize, 
         };
         let cut_area = a_in.min(a_out);
         if cut_area > max_loop_area_m2 || cut_sides.contains(&Side::Axis) {
+            let loop_points = if cut_inner { &inner } else { &outer };
+            let on_substrate = substrate_test(outline);
+            let what = if cut_sides.contains(&Side::Axis) {
+                " and part of the axis"
+            } else if loop_points.iter().all(|q| !on_substrate(*q)) {
+                ", all of it off the substrate: a rim rolling over onto its own lamella, which the axisymmetric mesh cannot follow (a splash)"
+            } else {
+                ""
+            };
             return Err(MeshError(format!(
-                "the boundary intersects itself near r = {:.3e} m, z = {:.3e} m: the loop there holds {:.2e} m² of section{} (at most {:.2e} m² is cut off)",
-                x[0], x[1], cut_area, if cut_sides.contains(&Side::Axis) { " and part of the axis" } else { "" }, max_loop_area_m2
+                "the boundary intersects itself near r = {:.3e} m, z = {:.3e} m: the loop there holds {:.2e} m² of section{what} (at most {:.2e} m² is cut off)",
+                x[0], x[1], cut_area, max_loop_area_m2
             )));
         }
         let mid = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
@@ -441,6 +450,25 @@ mod tests {
             e.0
         );
         assert!(e.0.contains("at most 1.00e-2"), "{}", e.0);
+    }
+
+    #[test]
+    fn untangle_names_a_refused_loop_off_the_substrate_a_rolling_rim() {
+        // the lobe sits at the top of the square, away from the substrate z = 0
+        let mut o = square_with_twisted_lobe();
+        let e = untangle(&mut o, 1e-6).unwrap_err();
+        assert!(e.0.contains("a rim rolling over onto its own lamella"), "{}", e.0);
+        // the bow tie's loops each hold a point of the substrate: no such name
+        let mut o = outline_of(vec![
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+            [0.0, 1.0],
+            [0.0, 0.6],
+            [0.0, 0.3],
+        ]);
+        let e = untangle(&mut o, 0.01).unwrap_err();
+        assert!(!e.0.contains("rim"), "{}", e.0);
     }
 
     #[test]

@@ -165,20 +165,37 @@ pub fn verdict(
     } else if models.is_empty() {
         "no reduced model ran: nothing to check".into()
     } else {
-        format!(
-            "every rerun within its model's stated bound ({})",
-            models
-                .iter()
-                .map(|m| format!(
-                    "{} {}: worst {:.1} % of {:.1} % over {}",
+        // a model whose reruns all failed has no measured error: said so, not shown as 0 %
+        let measured = |m: &ModelCheck| {
+            let failed = if m.failed > 0 {
+                format!(", {} of them failed", m.failed)
+            } else {
+                String::new()
+            };
+            match m.worst_error {
+                Some(w) => format!(
+                    "{} {}: worst {:.1} % of {:.1} % over {}{failed}",
                     m.stage,
                     m.model,
-                    100.0 * m.worst_error.unwrap_or(0.0),
+                    100.0 * w,
                     100.0 * m.error_bound,
                     m.checked
-                ))
-                .collect::<Vec<_>>()
-                .join("; ")
+                ),
+                None => format!(
+                    "{} {}: no error measured, its {} rerun(s) failed",
+                    m.stage, m.model, m.checked
+                ),
+            }
+        };
+        let all_measured = models.iter().all(|m| m.worst_error.is_some());
+        format!(
+            "{} ({})",
+            if all_measured {
+                "every rerun within its model's stated bound"
+            } else {
+                "no rerun beyond its model's stated bound, but not every model measured"
+            },
+            models.iter().map(measured).collect::<Vec<_>>().join("; ")
         )
     };
     CheckReport {

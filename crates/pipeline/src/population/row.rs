@@ -8,7 +8,7 @@ use super::emulator::{Answer, Emulator};
 use super::file::Population;
 use super::sample::Draw;
 use flight::run::{run_case, Case, FlightModel, Gas};
-use impact::io::particle::{predict, Particle};
+use impact::io::particle::{chosen_model, predict, Particle};
 use impact::io::prediction::{Ending, SolidificationSource};
 use impact::io::scene::Prepared;
 
@@ -207,11 +207,15 @@ impl Population {
             }
         };
         let answer = emulator.map_or(Answer::NotCovered, |e| e.at(diameter_m, offset_m));
-        if let Answer::SolverFailedInCell(why) = answer {
-            row.failed = Some(format!(
-                "impact not run: the thermal solver failed at a grid point of this particle's emulator cell ({why}); no closed form covers it, and a run here would cost a failing solver run"
-            ));
-            return row;
+        // where the solver failed at a grid point of the cell, a closed form whose bound
+        // covers the particle still answers it; a solver run would cost a likely failing run
+        if let Answer::SolverFailedInCell(why) = &answer {
+            if chosen_model(&particle, impact).is_solver() {
+                row.failed = Some(format!(
+                    "impact not run: the thermal solver failed at a grid point of this particle's emulator cell ({why}); no closed form's bound covers it within the tolerance, and a run here would cost a likely failing solver run"
+                ));
+                return row;
+            }
         }
         if let Answer::Emulated { xi, t_es_s, bound } = answer {
             let regime = particle.regime(&impact.physics(&particle));
