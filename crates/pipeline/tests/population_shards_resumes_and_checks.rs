@@ -421,10 +421,13 @@ fn a_cell_whose_solver_failed_leaves_its_particles_to_a_covering_closed_form_or_
             other => panic!("a solver or emulator row in a failed cell: {other} {rec:?}"),
         }
     }
-    assert!(closed > 0 && unrun > 0, "{closed} closed-form rows, {unrun} not run");
+    assert!(
+        closed > 0 && unrun > 0,
+        "{closed} closed-form rows, {unrun} not run"
+    );
     let message = s["check"]["message"].as_str().unwrap();
     assert!(
-        !message.starts_with("every rerun within") && message.contains("no error measured"),
+        message.starts_with("no measured rerun beyond") && message.contains("no error measured"),
         "{message}"
     );
 }

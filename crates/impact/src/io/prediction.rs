@@ -71,6 +71,10 @@ pub struct Prediction {
     /// Time to complete solidification (s), and where it comes from.
     pub t_es_s: Option<f64>,
     pub t_es_source: Option<SolidificationSource>,
+    /// Whether the solver's lamella fragmented (a sheet below the rupture thickness outran
+    /// the Taylor–Culick speed, `fragmentation.flagged`): a splash, whose ξ is round-off
+    /// chaotic (docs/studies.md, "A powder"). False for a closed form.
+    pub splashed: bool,
     /// The diagnostic of a failed run.
     pub failed: Option<String>,
 }
@@ -119,6 +123,9 @@ impl Prediction {
             mean_thickness_m,
             t_es_source: t_es_s.and(t_es_source),
             t_es_s,
+            splashed: result
+                .and_then(|r| r.fem())
+                .is_some_and(|f| f.fragmentation.flagged),
             failed: failed.or_else(|| line.outcome.failure().map(|f| f.failed.clone())),
         }
     }

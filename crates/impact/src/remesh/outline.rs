@@ -457,7 +457,11 @@ mod tests {
         // the lobe sits at the top of the square, away from the substrate z = 0
         let mut o = square_with_twisted_lobe();
         let e = untangle(&mut o, 1e-6).unwrap_err();
-        assert!(e.0.contains("a rim rolling over onto its own lamella"), "{}", e.0);
+        assert!(
+            e.0.contains("a rim rolling over onto its own lamella"),
+            "{}",
+            e.0
+        );
         // the bow tie's loops each hold a point of the substrate: no such name
         let mut o = outline_of(vec![
             [0.0, 0.0],

@@ -119,6 +119,7 @@ pub fn verdict(
     per_model: usize,
 ) -> CheckReport {
     let mut models = vec![];
+    let mut bad: Vec<String> = vec![];
     for ((stage, model), (bound, n, _)) in particles {
         let mine: Vec<&CheckRow> = reruns
             .iter()
@@ -141,22 +142,25 @@ pub fn verdict(
                 .count(),
             failed: mine.iter().filter(|c| c.error.is_none()).count(),
         });
-    }
-    let bad: Vec<String> = models
-        .iter()
-        .filter(|m| m.violations > 0)
-        .map(|m| {
-            format!(
-                "{} model {}: {} of {} reruns beyond its stated bound {:.1} % (worst {:.1} %)",
+        // the rerun furthest beyond its own row's bound, named with both
+        let beyond = mine
+            .iter()
+            .filter_map(|c| c.error.map(|e| (c, e.abs())))
+            .filter(|(c, e)| *e > c.error_bound)
+            .max_by(|a, b| (a.1 / a.0.error_bound).total_cmp(&(b.1 / b.0.error_bound)));
+        if let (Some((c, e)), Some(m)) = (beyond, models.last()) {
+            bad.push(format!(
+                "{} model {}: {} of {} reruns beyond their rows' stated bounds (particle {}: {:.1} % against its {:.1} %)",
                 m.stage,
                 m.model,
                 m.violations,
                 m.checked,
-                100.0 * m.error_bound,
-                100.0 * m.worst_error.unwrap_or(f64::NAN)
-            )
-        })
-        .collect();
+                c.index,
+                100.0 * e,
+                100.0 * c.error_bound
+            ));
+        }
+    }
     let message = if !bad.is_empty() {
         format!(
             "BOUND VIOLATED on this population: {}; its results for those models are not to be trusted at the stated accuracy",
@@ -187,13 +191,13 @@ pub fn verdict(
                 ),
             }
         };
-        let all_measured = models.iter().all(|m| m.worst_error.is_some());
+        let all_measured = models.iter().all(|m| m.failed == 0);
         format!(
             "{} ({})",
             if all_measured {
                 "every rerun within its model's stated bound"
             } else {
-                "no rerun beyond its model's stated bound, but not every model measured"
+                "no measured rerun beyond its model's stated bound; some reruns' full solver failed"
             },
             models.iter().map(measured).collect::<Vec<_>>().join("; ")
         )

@@ -51,6 +51,10 @@ pub const EMULATOR_BOUND_FACTOR: f64 = 2.0;
 /// (≤ 2 %, `impact::physics::reduced::FEM_MAX_REYNOLDS`), which a centre run cannot resolve.
 pub const EMULATOR_MIN_BOUND: f64 = 0.02;
 
+/// The stored grid's format, part of its identity: 2 since its samples record a splash (a
+/// grid stored before is built again, not read with every point taken as unsplashed).
+pub const GRID_FORMAT: u32 = 2;
+
 /// The grid's size (`emulator` in the population file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -108,8 +112,29 @@ pub struct Sample {
     pub solid: bool,
     pub xi: Option<f64>,
     pub t_es_s: Option<f64>,
+    /// Whether the solver's lamella fragmented there (a splash): its ξ is round-off chaotic
+    /// (the shipped powder's 43 µm grid point 0.54 mm off the axis: ξ 4.02 and 3.56 under two
+    /// builds whose arithmetic differs in round-off), so a cell holding such a point is not
+    /// trusted whatever its centre measured.
+    #[serde(default)]
+    pub splashed: bool,
     /// The diagnostic of a failed run.
     pub failed: Option<String>,
+}
+
+impl Sample {
+    /// Why a cell holding this point cannot be emulated (a failed run, a splash), if so.
+    fn unusable(&self) -> Option<String> {
+        self.failed.clone().or_else(|| {
+            self.splashed.then(|| {
+                format!(
+                    "the thermal solver's lamella fragments at the grid point d = {:.1} µm, {:.2} mm off the axis: a splash, whose ξ is round-off chaotic",
+                    1e6 * self.diameter_m,
+                    1e3 * self.offset_m
+                )
+            })
+        })
+    }
 }
 
 /// What the emulator says of a particle.
@@ -121,8 +146,8 @@ pub enum Answer {
         t_es_s: Option<f64>,
         bound: f64,
     },
-    /// The solver failed at a grid point of the particle's cell (that point's diagnostic).
-    SolverFailedInCell(String),
+    /// The solver failed, or splashed, at a grid point of the particle's cell (why).
+    SolverUnusableInCell(String),
     /// Outside the grid, or in a cell whose measured error is beyond the tolerance.
     NotCovered,
 }
@@ -187,6 +212,7 @@ fn sample(pop: &Population, full: &impact::io::scene::Prepared, d: f64, x: f64) 
         } else {
             row.t_es_s.filter(|_| spread)
         },
+        splashed: row.splashed == Some(true),
         failed: row.failed,
     }
 }
@@ -277,6 +303,10 @@ impl Emulator {
             .flat_map(|i| (0..nx).map(move |j| (i, j)))
             .map(|(i, j)| {
                 let c = &self.centres[i * nx + j];
+                let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)];
+                if c.splashed || corners.iter().any(|&(a, b)| self.node(a, b).splashed) {
+                    return None;
+                }
                 let xi = self.interpolate(i, j, 0.5, 0.5, |s| s.xi)?;
                 let e = xi / c.xi? - 1.0;
                 let b = (EMULATOR_BOUND_FACTOR * e.abs()).max(EMULATOR_MIN_BOUND);
@@ -298,8 +328,8 @@ impl Emulator {
             self.node(i + 1, j + 1),
             &self.centres[i * nx + j],
         ];
-        if let Some(why) = points.iter().find_map(|p| p.failed.clone()) {
-            return Answer::SolverFailedInCell(why);
+        if let Some(why) = points.iter().find_map(|p| p.unusable()) {
+            return Answer::SolverUnusableInCell(why);
         }
         let (Some(bound), Some(xi)) = (
             self.bounds[i * nx + j],
@@ -406,5 +436,47 @@ mod tests {
         assert_eq!(locate(&n, 1.75), Some((1, 0.5)));
         assert_eq!(locate(&n, 3.0), Some((3, 1.0)));
         assert_eq!(locate(&n, 0.99), None);
+    }
+
+    /// A 2 × 3 grid of two cells, ξ = 2 everywhere (the centres agree exactly): both cells
+    /// are trusted at the least bound, until one corner of the second cell splashed; then that
+    /// cell is untrusted and its particles are told why, the first still answers.
+    #[test]
+    fn a_cell_with_a_splashed_grid_point_is_not_trusted() {
+        let point = |d: f64, x: f64| Sample {
+            diameter_m: d,
+            offset_m: x,
+            solid: false,
+            xi: Some(2.0),
+            t_es_s: Some(1e-5),
+            splashed: false,
+            failed: None,
+        };
+        let (ln_d, x) = (
+            vec![(20e-6f64).ln(), (40e-6f64).ln()],
+            vec![0.0, 1e-3, 2e-3],
+        );
+        let nodes = ln_d
+            .iter()
+            .flat_map(|u| x.iter().map(|x| point(u.exp(), *x)))
+            .collect();
+        let centres = vec![point(28e-6, 0.5e-3), point(28e-6, 1.5e-3)];
+        let mut e = Emulator {
+            ln_d,
+            x,
+            nodes,
+            centres,
+            bounds: vec![],
+        };
+        e.bounds = e.cell_bounds(0.25);
+        assert_eq!(e.bounds, vec![Some(EMULATOR_MIN_BOUND); 2]);
+        e.nodes[5].splashed = true; // (40 µm, 2 mm): a corner of the second cell only
+        e.bounds = e.cell_bounds(0.25);
+        assert_eq!(e.bounds, vec![Some(EMULATOR_MIN_BOUND), None]);
+        assert!(matches!(e.at(30e-6, 0.5e-3), Answer::Emulated { .. }));
+        match e.at(30e-6, 1.5e-3) {
+            Answer::SolverUnusableInCell(why) => assert!(why.contains("a splash"), "{why}"),
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -381,6 +381,7 @@ impl Population {
                     "flight": flight_inputs,
                     "impact": prepared.settings,
                     "version": env!("CARGO_PKG_VERSION"),
+                    "format": super::table::TABLE_FORMAT,
                 }))
                 .expect("JSON")
                 .as_bytes()
@@ -399,6 +400,7 @@ impl Population {
                     "seed": f.seed,
                     "emulator": f.emulator,
                     "version": env!("CARGO_PKG_VERSION"),
+                    "format": super::emulator::GRID_FORMAT,
                 }))
                 .expect("JSON")
                 .as_bytes()

@@ -90,6 +90,9 @@ pub struct Row {
     pub mean_thickness_m: Option<f64>,
     pub t_es_s: Option<f64>,
     pub t_es_source: Option<SolidificationSource>,
+    /// Whether the thermal solver's lamella fragmented (a splash: its ξ is round-off chaotic);
+    /// empty for other models.
+    pub splashed: Option<bool>,
     /// Why a stage failed.
     pub failed: Option<String>,
 }
@@ -180,6 +183,7 @@ impl Population {
             mean_thickness_m: None,
             t_es_s: None,
             t_es_source: None,
+            splashed: None,
             failed: None,
         };
         let profile = match run_case(&case, &self.plasma, &[], serde_json::Value::Null) {
@@ -207,12 +211,13 @@ impl Population {
             }
         };
         let answer = emulator.map_or(Answer::NotCovered, |e| e.at(diameter_m, offset_m));
-        // where the solver failed at a grid point of the cell, a closed form whose bound
-        // covers the particle still answers it; a solver run would cost a likely failing run
-        if let Answer::SolverFailedInCell(why) = &answer {
+        // where the solver failed or splashed at a grid point of the cell, a closed form whose
+        // bound covers the particle still answers it; a solver run would cost a likely failing
+        // or chaotic run
+        if let Answer::SolverUnusableInCell(why) = &answer {
             if chosen_model(&particle, impact).is_solver() {
                 row.failed = Some(format!(
-                    "impact not run: the thermal solver failed at a grid point of this particle's emulator cell ({why}); no closed form's bound covers it within the tolerance, and a run here would cost a likely failing solver run"
+                    "impact not run: at a grid point of this particle's emulator cell {why}; no closed form's bound covers it within the tolerance, and a run here would cost a likely failing or chaotic solver run"
                 ));
                 return row;
             }
@@ -242,6 +247,7 @@ impl Population {
         row.mean_thickness_m = p.mean_thickness_m;
         row.t_es_s = p.t_es_s;
         row.t_es_source = p.t_es_source;
+        row.splashed = p.model.is_solver().then_some(p.splashed);
         row.failed = p.failed.map(|f| format!("impact: {f}"));
         row
     }

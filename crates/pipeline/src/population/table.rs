@@ -18,6 +18,10 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The table's columns' version, part of the population's identity: 2 since rows carry
+/// `splashed` (a table written before is refused, not resumed with a column missing).
+pub const TABLE_FORMAT: u32 = 2;
+
 pub const TABLE_SCHEMA: &str = "splat.population-table/1";
 
 /// The table file of a shard.
