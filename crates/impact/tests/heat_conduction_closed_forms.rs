@@ -13,7 +13,8 @@
 //!   a surface resistance of 0.2 nm), liquid initially at 3180 K: front depth 2ν√(αt) from the
 //!   solid volume (lumped), at t = 2 µs;
 //! - conservation: the lumped enthalpy changes by exactly the heat through the faces (a splat
-//!   at 3400 K freezing on a convective substrate and radiating), to the Newton tolerance.
+//!   at 3400 K freezing on a convective substrate and radiating), to round-off, also when the
+//!   Newton iteration is stopped early by a loose residual test.
 //!
 //! Material: the paper's zirconia (Table I), temperatures below the solidus for the closed forms.
 //! Tolerances and orders: backward Euler with τ ∝ h² makes the error O(h²) (max over the nodes,
@@ -245,6 +246,23 @@ fn semi_infinite_body_cooled_through_a_convective_face_matches_erfc() {
 
 #[test]
 fn freezing_splat_conserves_energy_through_its_faces() {
+    freezing_splat_worst_imbalance(&HeatNumerics::default());
+}
+
+/// The same splat with the residual test loosened to 0.5 K (the iteration stops after its
+/// first update on most steps, its residual far from zero): the residual left is put back
+/// into the enthalpies, so each step still conserves energy to round-off. Without that
+/// correction the imbalance is the unconverged residual: 5.5e-5 of the heat exchanged.
+#[test]
+fn a_step_stopped_by_a_loose_residual_test_still_conserves_energy() {
+    let loose = HeatNumerics {
+        residual_tolerance_K: 0.5,
+        ..HeatNumerics::default()
+    };
+    freezing_splat_worst_imbalance(&loose);
+}
+
+fn freezing_splat_worst_imbalance(num: &HeatNumerics) {
     let m = zirconia();
     // a thick disc of melt at 3400 K on a convective substrate (α_c = 1e6, 1200 K), radiating
     // elsewhere to gas at 1800 K; 2 µs, through the solidification of its bottom layer
@@ -279,7 +297,7 @@ fn freezing_splat_conserves_energy_through_its_faces() {
             &m,
             &faces,
             &[],
-            &HeatNumerics::default(),
+            num,
             &mut solver,
         )
         .unwrap();

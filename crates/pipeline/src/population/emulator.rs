@@ -9,7 +9,7 @@
 //!            outermost paths, whose particles arrive solid and skip the impact, left out)
 //! value      f(u, x) = Σ_corners w f_corner,  w the bilinear weights     (f = ξ, t_es)
 //! cell error e = f_interp(centre)/ξ_fem(centre) − 1     (one solver run per cell)
-//! bound      b = max(EMULATOR_BOUND_FACTOR |e|, EMULATOR_MIN_BOUND)
+//! bound      b = max(EMULATOR_BOUND_FACTOR |e|, EMULATOR_MIN_BOUND)   (2 and 4 %)
 //! trusted    no corner and not the centre failed, and b ≤ the population's impact tolerance
 //! ```
 //! A grid point where the particle arrives solid counts as ξ = 1, t_es = 0: nothing spreads
@@ -47,9 +47,15 @@ pub const OFFSET_QUANTILE: f64 = 0.995;
 /// interpolant's error is largest when the curvature is constant; twice covers a curvature
 /// that varies by a factor two across the cell.
 pub const EMULATOR_BOUND_FACTOR: f64 = 2.0;
-/// Least stated bound: the thermal solver's own spread under a round-off change of its input
-/// (≤ 2 %, `impact::physics::reduced::FEM_MAX_REYNOLDS`), which a centre run cannot resolve.
-pub const EMULATOR_MIN_BOUND: f64 = 0.02;
+/// Least stated bound: what a cell whose centre run agreed with its interpolant to within
+/// 1 % may still miss elsewhere. The held-out study (`data/populations/zro2-20-60um-check40.json`:
+/// 40 emulated particles of the shipped powder rerun with the solver,
+/// `data/studies/population-check40.csv`) found errors of 2.6-3.9 % in three cells whose centre
+/// had put the bound at the earlier least 2 % (the solver's own spread under a round-off change
+/// of its input, `impact::physics::reduced::FEM_MAX_REYNOLDS`), and none beyond its bound
+/// elsewhere (the largest 8.4 % against 18.5 %; error over bound: median 0.30, 90 % 0.83): 4 %
+/// holds all 40.
+pub const EMULATOR_MIN_BOUND: f64 = 0.04;
 
 /// The stored grid's format, part of its identity: 2 since its samples record a splash (a
 /// grid stored before is built again, not read with every point taken as unsplashed).
