@@ -645,10 +645,10 @@ fn shell_state_chart(root: &str, out: &Path) {
     .unwrap();
 }
 
-/// Wall time of the shipped powder's 94 grid runs (s): `wall_s.emulator_this_run` of the first
-/// `pipeline population data/populations/zro2-20-60um.json` (two cores, shared with a build;
-/// the committed summary is a rerun on the cached grid, whose own figure is ~0).
-const POPULATION_GRID_WALL_S: f64 = 688.7;
+/// Wall time of the shipped powder's 94 grid runs (s): `wall_s.emulator_this_run` of a first
+/// `pipeline population data/populations/zro2-20-60um.json` (two cores, the machine idle; the
+/// committed summary is a rerun on the cached grid, whose own figure is ~0).
+const POPULATION_GRID_WALL_S: f64 = 319.4;
 
 /// `population-cost`: the particles' wall time against the impact tolerance, and the grid's.
 fn population_cost_chart(root: &str, out: &Path) {
