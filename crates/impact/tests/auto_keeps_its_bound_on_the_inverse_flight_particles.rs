@@ -23,11 +23,10 @@
 //! The reduced model's ξ comes from the `impact` binary on the same profile line (the closed
 //! forms cost microseconds), so the test checks the path a user runs.
 
+mod common;
 use impact::io::particle::Particle;
 use impact::physics::model::{MushyViscosity, Physics};
 use impact::physics::reduced::{choose, Model};
-use std::io::Write;
-use std::process::{Command, Stdio};
 
 /// The 83 % particle's profile line (inverse flight in the shipped jet, as the scene does).
 fn inverse_flight_line(target: f64) -> String {
@@ -37,32 +36,16 @@ fn inverse_flight_line(target: f64) -> String {
         target_melted_fraction: Some(target),
         ..flight::run::Case::reference(flight::run::Gas::Jet { jet, offset_m: 0.0 })
     };
-    flight::run::run_case(
-        &case,
-        &flight::plasma::PlasmaTable::ar_h2(),
-        &[],
-        serde_json::Value::Null,
-    )
-    .unwrap()
-    .to_json_line()
+    common::flight_line(&case)
 }
 
 fn impact_xi(line: &str, model: Model, law: &str) -> f64 {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_impact"))
-        .args(["--model", model.name(), "--mushy-viscosity", law])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(format!("{line}\n").as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (_, stdout, _) = common::impact_piped(
+        None,
+        &["--model", model.name(), "--mushy-viscosity", law],
+        &format!("{line}\n"),
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     v["xi"].as_f64().unwrap()
 }
 

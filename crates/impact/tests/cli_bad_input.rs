@@ -84,14 +84,7 @@ fn malformed_profile_lines_are_refused() {
     let case = flight::run::Case::reference(flight::run::Gas::History(
         flight::history::GasHistory::constant(6000.0, Some(1e4), 1e-5),
     ));
-    let line = flight::run::run_case(
-        &case,
-        &flight::plasma::PlasmaTable::ar_h2(),
-        &[],
-        serde_json::Value::Null,
-    )
-    .unwrap()
-    .to_json_line();
+    let line = common::flight_line(&case);
     let good: serde_json::Value = serde_json::from_str(&line).unwrap();
     let broken = |edit: &dyn Fn(&mut serde_json::Value)| {
         let mut v = good.clone();

@@ -4,6 +4,7 @@
 //! as its profile is read, not after stdin closes: the first line's answer is read back while
 //! stdin is still open, then a second profile gets the second answer, then stdin closes.
 
+mod common;
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Command, Stdio};
 
@@ -14,14 +15,7 @@ fn profile_line(diameter_m: f64) -> String {
             flight::history::GasHistory::constant(12000.0, Some(4e4), 4e-4),
         ))
     };
-    flight::run::run_case(
-        &case,
-        &flight::plasma::PlasmaTable::ar_h2(),
-        &[],
-        serde_json::Value::Null,
-    )
-    .unwrap()
-    .to_json_line()
+    common::flight_line(&case)
 }
 
 #[test]

@@ -119,6 +119,32 @@ fn rows(out: &Path) -> std::collections::BTreeMap<u64, Vec<String>> {
     all
 }
 
+/// The rows of `OUT/particles.csv`, each as its fields by column name.
+fn named_rows(out: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(out.join("particles.csv"))
+        .unwrap();
+    let head = r.headers().unwrap().clone();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            head.iter()
+                .zip(rec.iter())
+                .map(|(h, v)| (h.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+/// The population file with its emulator on a 2 × 2 grid (4 nodes, 1 centre).
+fn on_a_two_by_two_grid(file: &Path) {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+    v["emulator"] = serde_json::json!({"nodes_diameter": 2, "nodes_offset": 2});
+    std::fs::write(file, v.to_string()).unwrap();
+}
+
 fn summary(out: &Path) -> serde_json::Value {
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -217,17 +243,8 @@ fn a_population_of_one_is_flight_piped_into_impact() {
     let out = dir.join("out");
     let o = run(&file, &out, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut r = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(out.join("particles.csv"))
-        .unwrap();
-    let head = r.headers().unwrap().clone();
-    let rec = r.records().next().unwrap().unwrap();
-    let field = |k: &str| {
-        rec.get(head.iter().position(|h| h == k).unwrap())
-            .unwrap()
-            .to_string()
-    };
+    let rec = named_rows(&out).remove(0);
+    let field = |k: &str| rec[k].clone();
     let d = field("diameter_m");
     let flight = Command::new(sibling_binary("flight"))
         .args(["--diameter-m", &d, "--offset-m", "0.001"])
@@ -323,10 +340,7 @@ fn the_emulator_answers_inside_its_trusted_cell_within_its_bound() {
             serde_json::json!({"sieve": [{"min_m": 19e-6, "max_m": 21e-6, "mass_fraction": 1.0}]}),
         ),
     );
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
-    v["emulator"] = serde_json::json!({"nodes_diameter": 2, "nodes_offset": 2});
-    std::fs::write(&file, v.to_string()).unwrap();
+    on_a_two_by_two_grid(&file);
     let out = dir.join("out");
     let o = run(&file, &out, &[]);
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -347,16 +361,9 @@ fn the_emulator_answers_inside_its_trusted_cell_within_its_bound() {
     let (lo, hi) = node_xi
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
-    let mut r = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(out.join("particles.csv"))
-        .unwrap();
-    let head = r.headers().unwrap().clone();
-    let col = |k: &str| head.iter().position(|h| h == k).unwrap();
-    for rec in r.records() {
-        let rec = rec.unwrap();
-        if &rec[col("impact_model")] == "emulator" {
-            let xi: f64 = rec[col("xi")].parse().unwrap();
+    for rec in named_rows(&out) {
+        if rec["impact_model"] == "emulator" {
+            let xi: f64 = rec["xi"].parse().unwrap();
             assert!(
                 (lo - 1e-12..=hi + 1e-12).contains(&xi),
                 "{xi} outside [{lo}, {hi}]"
@@ -388,34 +395,24 @@ fn a_cell_whose_solver_failed_leaves_its_particles_to_a_covering_closed_form_or_
             {"min_m": 20e-6, "max_m": 22e-6, "mass_fraction": 0.5}
         ]})),
     );
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
-    v["emulator"] = serde_json::json!({"nodes_diameter": 2, "nodes_offset": 2});
-    std::fs::write(&file, v.to_string()).unwrap();
+    on_a_two_by_two_grid(&file);
     let out = dir.join("out");
     let o = run(&file, &out, &[]);
     let s = summary(&out);
     // particles left unpredicted make the run exit 3
     assert_eq!(o.status.code(), Some(3), "{s}");
     assert_eq!(s["emulator"]["cells_trusted"], 0, "{s}");
-    let mut r = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .from_path(out.join("particles.csv"))
-        .unwrap();
-    let head = r.headers().unwrap().clone();
-    let col = |k: &str| head.iter().position(|h| h == k).unwrap();
     let (mut closed, mut unrun) = (0, 0);
-    for rec in r.records() {
-        let rec = rec.unwrap();
-        match &rec[col("impact_model")] {
+    for rec in named_rows(&out) {
+        match rec["impact_model"].as_str() {
             "" => {
-                assert!(rec[col("failed")].starts_with("impact not run"), "{rec:?}");
+                assert!(rec["failed"].starts_with("impact not run"), "{rec:?}");
                 unrun += 1;
             }
             "decoupled" | "fit" | "madejski" | "energy-balance" => {
-                let bound: f64 = rec[col("error_bound")].parse().unwrap();
+                let bound: f64 = rec["error_bound"].parse().unwrap();
                 assert!(bound <= 0.25, "{rec:?}");
-                assert!(rec[col("failed")].is_empty(), "{rec:?}");
+                assert!(rec["failed"].is_empty(), "{rec:?}");
                 closed += 1;
             }
             other => panic!("a solver or emulator row in a failed cell: {other} {rec:?}"),

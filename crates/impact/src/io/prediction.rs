@@ -52,6 +52,11 @@ impl SolidificationSource {
     }
 }
 
+/// The splat's mean thickness (m): its volume (π/6) d³ over its footprint π (ξ d/2)², (2/3) d/ξ².
+pub fn mean_thickness_m(diameter_m: f64, xi: f64) -> f64 {
+    2.0 * diameter_m / (3.0 * xi * xi)
+}
+
 /// One particle's impact in a few numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Prediction {
@@ -99,7 +104,7 @@ impl Prediction {
             None => Ending::Failed,
         };
         let xi = result.and_then(|r| r.xi);
-        let mean_thickness_m = xi.map(|x| 2.0 * freezing.diameter_m / (3.0 * x * x));
+        let mean_thickness_m = xi.map(|x| mean_thickness_m(freezing.diameter_m, x));
         let fem_t_es = result.and_then(|r| r.fem()).and_then(|f| f.t_solid_end_s);
         let (t_es_s, t_es_source) = match (fem_t_es, mean_thickness_m) {
             (Some(t), _) => (Some(t), Some(SolidificationSource::FemThermal)),

@@ -182,8 +182,9 @@ impl Default for HeatNumerics {
 /// The residual test's default (K): the update test's. After one Newton update the residual
 /// of half the steps of Table III n = 1 is 1e-8-1e-7 K (radiation's curvature), a quarter's
 /// 1-100 K (a kink of T(H) crossed): with the residual test the run's `heat_factorizations`
-/// fall from 3124 to 1884 (one solve fewer for 40 % of the steps). The residual left is put back into the enthalpies (`step`), so that the heat budget
-/// closes to round-off whatever this tolerance.
+/// fall from 3124 to 1884 (one solve fewer for 40 % of the steps). The residual left is put
+/// back into the enthalpies (`step`), so that the heat budget closes to round-off whatever
+/// this tolerance.
 pub const RESIDUAL_TOLERANCE_K: f64 = 1e-6;
 
 /// The conduction system's pattern on one mesh (the P2 nodes each element couples) and each
@@ -334,28 +335,24 @@ pub fn step(
         elements: k_elements,
         ..
     } = hp.conduction.as_ref().unwrap();
-    let edges: Vec<[[f64; 2]; 3]> = mesh
-        .boundary
-        .iter()
-        .map(|(e, _)| [mesh.x[e[0]], mesh.x[e[1]], mesh.x[e[2]]])
-        .collect();
     // dT/dH inside a pure material's band (0) is floored at that of a PURE_BAND_K-wide band
     let dtdh_floor = 1.0 / (material.latent_heat_J_kg / PURE_BAND_K + material.specific_heat_J_kgK);
     let mut h = state.enthalpy_J_kg.clone();
     let mut report = StepHeat::default();
-    // the edges' quadrature and each (a, b) pair's slot, once per step
-    let edge_terms: Vec<(usize, Face, [EdgePoint; 4], [usize; 9])> = mesh
+    // each heated or cooled edge's nodes, condition, quadrature and (a, b) slots, once per step
+    let edge_terms: Vec<([usize; 3], Face, [EdgePoint; 4], [usize; 9])> = mesh
         .boundary
         .iter()
-        .zip(edges.iter().zip(faces))
-        .enumerate()
-        .filter(|(_, (_, (_, face)))| **face != Face::Insulated)
-        .map(|(k, ((e, _), (x, face)))| {
+        .zip(faces)
+        .filter(|(_, face)| **face != Face::Insulated)
+        .map(|((e, _), face)| {
             let slots = std::array::from_fn(|ab| {
-                let (a, b) = (e[ab / 3], e[ab % 3]);
-                pattern.slot(a, b).expect("an edge lies in an element")
+                pattern
+                    .slot(e[ab / 3], e[ab % 3])
+                    .expect("an edge lies in an element")
             });
-            (k, *face, edge_quadrature(x), slots)
+            let x = [mesh.x[e[0]], mesh.x[e[1]], mesh.x[e[2]]];
+            (*e, *face, edge_quadrature(&x), slots)
         })
         .collect();
     let sensible_K_per_W: Vec<f64> = mass_kg
@@ -383,8 +380,7 @@ pub fn step(
         }
         let (mut convected, mut radiated) = (0.0, 0.0);
         let mut face_slopes = Vec::with_capacity(edge_terms.len());
-        for (k, face, quadrature, _) in &edge_terms {
-            let e = &mesh.boundary[*k].0;
+        for (e, face, quadrature, _) in &edge_terms {
             let mut slope = [0.0; 9];
             for q in quadrature {
                 let tq: f64 = (0..3).map(|a| q.n[a] * temp[e[a]].0).sum();
@@ -426,8 +422,7 @@ pub fn step(
             let dtdh = temp[i].1.max(dtdh_floor);
             values[pattern.diag_slot(i)] += mass_kg[i] / (tau_s * dtdh);
         }
-        for ((k, _, _, slots), slope) in edge_terms.iter().zip(&face_slopes) {
-            let e = &mesh.boundary[*k].0;
+        for ((e, _, _, slots), slope) in edge_terms.iter().zip(&face_slopes) {
             for a in 0..3 {
                 for b in 0..3 {
                     if e[b] <= e[a] {

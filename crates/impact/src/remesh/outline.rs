@@ -404,6 +404,19 @@ mod tests {
         ])
     }
 
+    /// A bow tie, (0,0) → (1,1) → (1,0) → (0,1) and down the left side: either half is half
+    /// the figure, and each holds a point of the substrate z = 0.
+    fn bow_tie() -> Outline {
+        outline_of(vec![
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+            [0.0, 1.0],
+            [0.0, 0.6],
+            [0.0, 0.3],
+        ])
+    }
+
     #[test]
     fn untangle_cuts_a_small_lobe_and_leaves_a_meshable_outline() {
         let mut o = square_with_twisted_lobe();
@@ -434,15 +447,8 @@ mod tests {
 
     #[test]
     fn untangle_refuses_a_large_loop_and_names_where() {
-        // a bow tie: either half is half the figure, far above the limit
-        let mut o = outline_of(vec![
-            [0.0, 0.0],
-            [1.0, 1.0],
-            [1.0, 0.0],
-            [0.0, 1.0],
-            [0.0, 0.6],
-            [0.0, 0.3],
-        ]);
+        // either half of the bow tie is half the figure, far above the limit
+        let mut o = bow_tie();
         let e = untangle(&mut o, 0.01).unwrap_err();
         assert!(
             e.0.contains("intersects itself near r = 5.000e-1"),
@@ -462,15 +468,8 @@ mod tests {
             "{}",
             e.0
         );
-        // the bow tie's loops each hold a point of the substrate: no such name
-        let mut o = outline_of(vec![
-            [0.0, 0.0],
-            [1.0, 1.0],
-            [1.0, 0.0],
-            [0.0, 1.0],
-            [0.0, 0.6],
-            [0.0, 0.3],
-        ]);
+        // the bow tie's halves each hold a point of the substrate: no such name
+        let mut o = bow_tie();
         let e = untangle(&mut o, 0.01).unwrap_err();
         assert!(!e.0.contains("rim"), "{}", e.0);
     }

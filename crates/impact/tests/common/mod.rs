@@ -51,3 +51,15 @@ pub fn impact_piped(
         String::from_utf8_lossy(&out.stderr).into(),
     )
 }
+
+/// The profile line flight writes for `case` in the shipped Ar–H2 plasma (in-process).
+pub fn flight_line(case: &flight::run::Case) -> String {
+    flight::run::run_case(
+        case,
+        &flight::plasma::PlasmaTable::ar_h2(),
+        &[],
+        serde_json::Value::Null,
+    )
+    .unwrap()
+    .to_json_line()
+}

@@ -126,6 +126,12 @@ pub fn verdict(
             .filter(|c| &c.stage == stage && &c.model == model)
             .collect();
         let errors: Vec<f64> = mine.iter().filter_map(|c| c.error).collect();
+        // each rerun against its own row's bound (the emulator's differs by cell)
+        let beyond: Vec<(&CheckRow, f64)> = mine
+            .iter()
+            .filter_map(|c| c.error.map(|e| (*c, e.abs())))
+            .filter(|(c, e)| *e > c.error_bound)
+            .collect();
         models.push(ModelCheck {
             stage: stage.clone(),
             model: model.clone(),
@@ -135,20 +141,14 @@ pub fn verdict(
             worst_error: errors.iter().map(|e| e.abs()).reduce(f64::max),
             mean_error: (!errors.is_empty())
                 .then(|| errors.iter().sum::<f64>() / errors.len() as f64),
-            // each rerun against its own row's bound (the emulator's differs by cell)
-            violations: mine
-                .iter()
-                .filter(|c| c.error.is_some_and(|e| e.abs() > c.error_bound))
-                .count(),
+            violations: beyond.len(),
             failed: mine.iter().filter(|c| c.error.is_none()).count(),
         });
         // the rerun furthest beyond its own row's bound, named with both
-        let beyond = mine
+        let worst = beyond
             .iter()
-            .filter_map(|c| c.error.map(|e| (c, e.abs())))
-            .filter(|(c, e)| *e > c.error_bound)
             .max_by(|a, b| (a.1 / a.0.error_bound).total_cmp(&(b.1 / b.0.error_bound)));
-        if let (Some((c, e)), Some(m)) = (beyond, models.last()) {
+        if let (Some((c, e)), Some(m)) = (worst, models.last()) {
             bad.push(format!(
                 "{} model {}: {} of {} reruns beyond their rows' stated bounds (particle {}: {:.1} % against its {:.1} %)",
                 m.stage,

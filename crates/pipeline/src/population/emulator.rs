@@ -302,6 +302,17 @@ impl Emulator {
         ))
     }
 
+    /// The solver runs of cell (i, j): its four corners and its centre.
+    fn cell_points(&self, i: usize, j: usize) -> [&Sample; 5] {
+        [
+            self.node(i, j),
+            self.node(i + 1, j),
+            self.node(i, j + 1),
+            self.node(i + 1, j + 1),
+            &self.centres[i * (self.x.len() - 1) + j],
+        ]
+    }
+
     /// Each cell's stated bound, if it is trusted at `tolerance`.
     pub fn cell_bounds(&self, tolerance: f64) -> Vec<Option<f64>> {
         let nx = self.x.len() - 1;
@@ -309,8 +320,11 @@ impl Emulator {
             .flat_map(|i| (0..nx).map(move |j| (i, j)))
             .map(|(i, j)| {
                 let c = &self.centres[i * nx + j];
-                let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)];
-                if c.splashed || corners.iter().any(|&(a, b)| self.node(a, b).splashed) {
+                if self
+                    .cell_points(i, j)
+                    .iter()
+                    .any(|p| p.unusable().is_some())
+                {
                     return None;
                 }
                 let xi = self.interpolate(i, j, 0.5, 0.5, |s| s.xi)?;
@@ -327,14 +341,7 @@ impl Emulator {
             return Answer::NotCovered;
         };
         let nx = self.x.len() - 1;
-        let points = [
-            self.node(i, j),
-            self.node(i + 1, j),
-            self.node(i, j + 1),
-            self.node(i + 1, j + 1),
-            &self.centres[i * nx + j],
-        ];
-        if let Some(why) = points.iter().find_map(|p| p.unusable()) {
+        if let Some(why) = self.cell_points(i, j).iter().find_map(|p| p.unusable()) {
             return Answer::SolverUnusableInCell(why);
         }
         let (Some(bound), Some(xi)) = (

@@ -9,7 +9,7 @@ use super::file::Population;
 use super::sample::Draw;
 use flight::run::{run_case, Case, FlightModel, Gas};
 use impact::io::particle::{chosen_model, predict, Particle};
-use impact::io::prediction::{Ending, SolidificationSource};
+use impact::io::prediction::{mean_thickness_m, Ending, SolidificationSource};
 use impact::io::scene::Prepared;
 
 /// The impact model name of a row the emulator answered.
@@ -78,8 +78,8 @@ pub struct Row {
     pub liquid_fraction: Option<f64>,
     pub surface_temperature_K: Option<f64>,
     pub state: State,
-    /// Impact: the model (`emulator`: the thermal solver interpolated over the population,
-    /// `emulator`), its stated bound and whether its range covers the particle.
+    /// Impact: the model (`emulator`: the thermal solver interpolated over the population),
+    /// its stated bound and whether its range covers the particle.
     pub impact_model: Option<String>,
     pub error_bound: Option<f64>,
     pub model_valid: Option<bool>,
@@ -231,7 +231,7 @@ impl Population {
             row.model_valid = Some(true);
             row.ending = Some(Ending::Spread);
             row.xi = Some(xi);
-            row.mean_thickness_m = Some(2.0 * diameter_m / (3.0 * xi * xi));
+            row.mean_thickness_m = Some(mean_thickness_m(diameter_m, xi));
             row.t_es_s = t_es_s;
             row.t_es_source = t_es_s.map(|_| SolidificationSource::FemThermal);
             return row;
