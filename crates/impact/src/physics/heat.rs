@@ -284,6 +284,15 @@ impl Default for HeatSolver {
     }
 }
 
+/// A boundary edge that exchanges heat (not insulated), as one step uses it: its nodes, its
+/// condition, its quadrature on the step's geometry and the slot of each node pair (a, b).
+struct ExchangingEdge {
+    nodes: [usize; 3],
+    face: Face,
+    quadrature: [EdgePoint; 4],
+    slots: [usize; 9],
+}
+
 /// One backward-Euler step of size `tau_s` on the mesh (its current geometry). `faces[k]` is
 /// the condition of `mesh.boundary[k]`; `source_W[i]` = Φ_i (W, already integrated against
 /// N_i), or empty.
@@ -340,7 +349,7 @@ pub fn step(
     let mut h = state.enthalpy_J_kg.clone();
     let mut report = StepHeat::default();
     // each heated or cooled edge's nodes, condition, quadrature and (a, b) slots, once per step
-    let edge_terms: Vec<([usize; 3], Face, [EdgePoint; 4], [usize; 9])> = mesh
+    let edge_terms: Vec<ExchangingEdge> = mesh
         .boundary
         .iter()
         .zip(faces)
@@ -352,7 +361,12 @@ pub fn step(
                     .expect("an edge lies in an element")
             });
             let x = [mesh.x[e[0]], mesh.x[e[1]], mesh.x[e[2]]];
-            (*e, *face, edge_quadrature(&x), slots)
+            ExchangingEdge {
+                nodes: *e,
+                face: *face,
+                quadrature: edge_quadrature(&x),
+                slots,
+            }
         })
         .collect();
     let sensible_K_per_W: Vec<f64> = mass_kg
@@ -380,7 +394,13 @@ pub fn step(
         }
         let (mut convected, mut radiated) = (0.0, 0.0);
         let mut face_slopes = Vec::with_capacity(edge_terms.len());
-        for (e, face, quadrature, _) in &edge_terms {
+        for ExchangingEdge {
+            nodes: e,
+            face,
+            quadrature,
+            ..
+        } in &edge_terms
+        {
             let mut slope = [0.0; 9];
             for q in quadrature {
                 let tq: f64 = (0..3).map(|a| q.n[a] * temp[e[a]].0).sum();
@@ -422,7 +442,13 @@ pub fn step(
             let dtdh = temp[i].1.max(dtdh_floor);
             values[pattern.diag_slot(i)] += mass_kg[i] / (tau_s * dtdh);
         }
-        for ((e, _, _, slots), slope) in edge_terms.iter().zip(&face_slopes) {
+        for (
+            ExchangingEdge {
+                nodes: e, slots, ..
+            },
+            slope,
+        ) in edge_terms.iter().zip(&face_slopes)
+        {
             for a in 0..3 {
                 for b in 0..3 {
                     if e[b] <= e[a] {
