@@ -118,6 +118,20 @@ pub struct Droplet {
     /// The conducting substrate under the splat (None: the heat sink α_c (T − T_∞)); shared
     /// between the copies of a step and copied when a step changes it.
     pub substrate: Option<std::sync::Arc<crate::physics::substrate::Substrate>>,
+    /// The accepted flow step that led to this state, on the same nodes (None on a new mesh):
+    /// the history a multistep scheme needs (`crate::run::flow_scheme`).
+    pub previous: Option<std::sync::Arc<PreviousStep>>,
+}
+
+/// The state before the last accepted flow step and that step's size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviousStep {
+    /// Nodal positions Xⁿ⁻¹ (m).
+    pub x: Vec<[f64; 2]>,
+    /// Nodal velocities Vⁿ⁻¹ (m/s).
+    pub v: Vec<[f64; 2]>,
+    /// τ_{n−1} (s).
+    pub tau_s: f64,
 }
 
 /// Element mass matrices Σ_q ρ_q N_a N_b dV_q at the mesh's current positions, with the
@@ -194,6 +208,7 @@ pub fn initial_droplet(
         density_q,
         ref_dv,
         substrate: None,
+        previous: None,
     })
 }
 

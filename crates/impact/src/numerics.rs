@@ -83,6 +83,8 @@ pub struct Numerics {
     /// digit; the whole run 1.01-1.06× faster (`cargo bench -p impact --bench reference_impact`,
     /// `reference_case_by_factorization`).
     pub factorization: Factorization,
+    /// The flow step's time scheme (`crate::run::flow_scheme`).
+    pub flow_scheme: FlowScheme,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -121,6 +123,7 @@ impl Default for Numerics {
             heat_dT_K: 10.0,
             t_solid_max_s: 1e-3,
             factorization: Factorization::Supernodal,
+            flow_scheme: FlowScheme::BackwardEuler,
             trace: false,
         }
     }
@@ -137,6 +140,17 @@ pub enum Factorization {
     /// Dense blocks of columns with a shared pattern (supernodal).
     #[default]
     Supernodal,
+}
+
+/// The time scheme of the flow step (`crate::run::flow_scheme`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FlowScheme {
+    /// First order, L-stable: the paper's step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1).
+    #[default]
+    BackwardEuler,
+    /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh.
+    Bdf2,
 }
 
 /// What the run does when a lamella sheet forms.
@@ -352,6 +366,7 @@ impl Numerics {
             heat_dT_K,
             t_solid_max_s,
             factorization,
+            flow_scheme,
             trace,
         } = *self;
         let real = |value, lo, hi| Setting::Real { value, lo, hi };
@@ -365,6 +380,10 @@ impl Numerics {
             Factorization::Auto => "auto",
             Factorization::Simplicial => "simplicial",
             Factorization::Supernodal => "supernodal",
+        };
+        let flow_scheme = match flow_scheme {
+            FlowScheme::BackwardEuler => "backward-euler",
+            FlowScheme::Bdf2 => "bdf2",
         };
         vec![
             // the studies: d/8 … d/48; coarser than d/4 is not a sphere
@@ -441,6 +460,13 @@ impl Numerics {
                 Setting::Word {
                     value: factorization,
                     accepted: &["auto", "simplicial", "supernodal"],
+                },
+            ),
+            (
+                "flow_scheme",
+                Setting::Word {
+                    value: flow_scheme,
+                    accepted: &["backward-euler", "bdf2"],
                 },
             ),
             ("trace", Setting::Flag(trace)),

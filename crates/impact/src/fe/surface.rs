@@ -76,6 +76,28 @@ pub fn surface_tension_load(x: &[[f64; 2]; 3], sigma: f64) -> [[f64; 2]; 3] {
     f
 }
 
+/// The explicit load of a multistep step: the semi-implicit form with the positions `p`
+/// (the step's history position X̂) on the surface of the geometry `x` (its extrapolation X*),
+/// −σ ∫_Γ(x) (∂p/∂s·∂N_a/∂s e_c + δ_cr p_r N_a / r²) dS (N). With p = x it is
+/// `surface_tension_load` (∂x/∂s = t, x_r = r); evaluated on X* rather than on X̂ the surface
+/// is O(τ²) from the step's end, which keeps the surface tension second order.
+pub fn surface_tension_load_of(x: &[[f64; 2]; 3], p: &[[f64; 2]; 3], sigma: f64) -> [[f64; 2]; 3] {
+    let mut f = [[0.0; 2]; 3];
+    for q in edge_quadrature(x) {
+        let (mut dp_ds, mut p_r) = ([0.0; 2], 0.0);
+        for k in 0..3 {
+            dp_ds[0] += q.dn_ds[k] * p[k][0];
+            dp_ds[1] += q.dn_ds[k] * p[k][1];
+            p_r += q.n[k] * p[k][0];
+        }
+        for a in 0..3 {
+            f[a][0] -= sigma * (dp_ds[0] * q.dn_ds[a] + p_r * q.n[a] / (q.r * q.r)) * q.ds;
+            f[a][1] -= sigma * (dp_ds[1] * q.dn_ds[a]) * q.ds;
+        }
+    }
+    f
+}
+
 /// Semi-implicit surface-tension matrix τσ ∫ (∂N_a/∂s ∂N_b/∂s δ_cd + δ_cr δ_dr N_a N_b / r²) dS,
 /// local dof 2a + c on the edge's nodes (kg/s).
 pub fn surface_tension_matrix(x: &[[f64; 2]; 3], sigma: f64, tau: f64) -> [[f64; 6]; 6] {
@@ -100,6 +122,21 @@ pub fn edge_area(x: &[[f64; 2]; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The multistep load with the positions of the geometry itself is the load.
+    #[test]
+    fn the_multistep_load_of_the_geometry_itself_is_the_load() {
+        let x = [[0.3, 1.0], [0.5, 0.9], [0.7, 0.6]];
+        let (a, b) = (
+            surface_tension_load(&x, 0.5),
+            surface_tension_load_of(&x, &x, 0.5),
+        );
+        for k in 0..3 {
+            for c in 0..2 {
+                assert!((a[k][c] - b[k][c]).abs() < 1e-14 * a[k][c].abs().max(1.0));
+            }
+        }
+    }
 
     /// On a sphere of radius R the load on each node equals the Laplace pressure 2σ/R times
     /// the node's share of n dS: Σ_a f_a·e_c = ∮ (2σ/R)(−n_c) N_a dS. Checked through the

@@ -167,6 +167,7 @@ pub fn remesh_droplet(
         ref_dv,
         volume_m3: d.volume_m3 - done.detached_m3,
         substrate: d.substrate.clone(),
+        previous: None,
     };
     let mut new = new;
     new.unmelted = marked_by_mass(&marker_new, &nodal_masses(&new), unmelted_mass(d));

@@ -26,17 +26,18 @@
 //!   growth of the contact set and this fixed point. The default wall is no-slip (`Wall`:
 //!   k_t = k_max, no iteration needed).
 
-use crate::droplet::edge_on_substrate;
+use crate::droplet::{edge_on_substrate, PreviousStep};
 use crate::droplet::{element_viscosity, local, quad_form, Droplet};
 use crate::fe::flow::{element_nodes, element_pressure, viscous_matrix, volumetric_matrix};
 use crate::fe::linsys::{CholeskySolver, DofMap, SlotPattern};
 use crate::fe::mesh::Side;
-use crate::fe::surface::{surface_tension_load, surface_tension_matrix};
+use crate::fe::surface::{surface_tension_load, surface_tension_load_of, surface_tension_matrix};
 use crate::numerics::{
-    Factorization, Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL,
+    Factorization, FlowScheme, Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL,
     FRICTION_SPEED_FLOOR_M_S,
 };
 use crate::physics::model::{Physics, Wall};
+use crate::run::flow_scheme::StepFormula;
 use crate::run::outcome::{seconds_since, PhaseTimes};
 use crate::run::problem::Problem;
 use std::time::Instant;
@@ -156,21 +157,31 @@ pub(crate) fn step(
         *mesh = Some(FlowPattern::of(d));
     }
     let flow = mesh.as_ref().unwrap();
-    let system = assemble(d, tau, phys, num, mu, flow)?;
+    let formula = StepFormula::of(num.flow_scheme, d, tau);
+    let system = assemble(d, tau, &formula, phys, num, mu, flow)?;
     times.assembly_s += seconds_since(clock);
     cholesky.refine = true;
     cholesky.forward_error_estimate = 0.0;
     let clock = Instant::now();
     let (factor_s, solve_s) = (cholesky.factorization_s, cholesky.solve_s);
-    let contact = solve_with_contact(d, diameter, tau, phys, num, &system, cholesky)?;
+    let contact = solve_with_contact(d, diameter, &formula, phys, num, &system, cholesky)?;
     let factor_s = cholesky.factorization_s - factor_s;
     let solve_s = cholesky.solve_s - solve_s;
     times.factorization_s += factor_s;
     times.solves_s += solve_s;
     times.contact_s += seconds_since(clock) - factor_s - solve_s;
-    let mut energy = element_energies(d, tau, &system.element_ops, &contact.v);
+    let mut energy = element_energies(d, tau, &formula, &system.element_ops, &contact.v);
     energy.solve_error = cholesky.forward_error_estimate;
-    let new = advance_nodes(d, tau, &flow.on_axis, contact, &mut energy)?;
+    let keep_history = num.flow_scheme == FlowScheme::Bdf2;
+    let new = advance_nodes(
+        d,
+        tau,
+        &formula,
+        &flow.on_axis,
+        contact,
+        &mut energy,
+        keep_history,
+    )?;
     Ok((new, energy))
 }
 
@@ -203,16 +214,19 @@ struct FlowSystem<'a> {
 type ElementOps = [[f64; 12]; 12];
 
 /// Terms (1)-(4) of the step: inertia, viscosity, penalty (+ grad-div), and the semi-implicit
-/// surface tension, added into the values of the mesh's pattern.
+/// surface tension, added into the values of the mesh's pattern; the operators on the formula's
+/// geometry X*, the inertia with its α₀ and history V̂ (`crate::run::flow_scheme`).
 fn assemble<'a>(
     d: &Droplet,
     tau: f64,
+    formula: &StepFormula<'_>,
     phys: &Physics,
     num: &Numerics,
     mu: &[f64],
     flow: &'a FlowPattern,
 ) -> Result<FlowSystem<'a>, String> {
-    let (mesh, x, map) = (&d.mesh, &d.mesh.x, &flow.map);
+    let (mesh, x, map) = (&d.mesh, &formula.geometry, &flow.map);
+    let alpha0 = formula.alpha0;
     let mut values = vec![0.0; flow.pattern.nnz()];
     let mut rhs = vec![0.0; map.n];
     let mut diag = vec![0.0; map.n];
@@ -227,7 +241,7 @@ fn assemble<'a>(
                 kvp[i][j] += kp[i][j];
             }
         }
-        let vn = local(&d.v, t);
+        let vn = local(&formula.history_v, t);
         let slots = &flow.element_slots[k];
         for a in 0..12 {
             let Some(i) = map.index[t[a / 2]][a % 2] else {
@@ -235,7 +249,7 @@ fn assemble<'a>(
             };
             rhs[i] += (0..12).map(|b| m[a][b] / tau * vn[b]).sum::<f64>(); // (3) inertia
             for b in 0..12 {
-                let ke = m[a][b] / tau + kvp[a][b];
+                let ke = alpha0 * m[a][b] / tau + kvp[a][b];
                 let (nb, cb) = (t[b / 2], b % 2);
                 if slots[12 * a + b] != NO_SLOT {
                     values[slots[12 * a + b] as usize] += ke;
@@ -256,14 +270,20 @@ fn assemble<'a>(
         diag,
         element_ops,
     };
-    add_surface_tension(d, tau, phys, &mut system);
+    add_surface_tension(d, formula, phys, &mut system);
     Ok(system)
 }
 
-/// Term (4): surface tension on the free surface, semi-implicit; edges lying on the substrate
-/// carry none.
-fn add_surface_tension(d: &Droplet, tau: f64, phys: &Physics, system: &mut FlowSystem<'_>) {
-    let (mesh, x) = (&d.mesh, &d.mesh.x);
+/// Term (4): surface tension on the free surface, semi-implicit: the new positions X̂ + τ_x V
+/// in the weak form on the surface of the formula's geometry X* (backward Euler: both Xⁿ);
+/// edges lying on the substrate carry none.
+fn add_surface_tension(
+    d: &Droplet,
+    formula: &StepFormula<'_>,
+    phys: &Physics,
+    system: &mut FlowSystem<'_>,
+) {
+    let (mesh, x, tau) = (&d.mesh, &formula.geometry, formula.tau_x);
     let (map, pattern) = (&system.flow.map, &system.flow.pattern);
     for (e, side) in &mesh.boundary {
         if *side != Side::Surface {
@@ -275,7 +295,12 @@ fn add_surface_tension(d: &Droplet, tau: f64, phys: &Physics, system: &mut FlowS
             phys.surface_tension_N_m
         };
         let xe = [x[e[0]], x[e[1]], x[e[2]]];
-        let f = surface_tension_load(&xe, sigma);
+        let f = if formula.order == 1 {
+            surface_tension_load(&xe, sigma)
+        } else {
+            let p = &formula.history_x;
+            surface_tension_load_of(&xe, &[p[e[0]], p[e[1]], p[e[2]]], sigma)
+        };
         let ks = surface_tension_matrix(&xe, sigma, tau);
         for a in 0..3 {
             for c in 0..2 {
@@ -317,14 +342,14 @@ struct ContactSolution {
 fn solve_with_contact(
     d: &Droplet,
     diameter: f64,
-    tau: f64,
+    formula: &StepFormula<'_>,
     phys: &Physics,
     num: &Numerics,
     system: &FlowSystem<'_>,
     solver: &mut CholeskySolver,
 ) -> Result<ContactSolution, String> {
-    let (x, map, diag) = (&d.mesh.x, &system.flow.map, &system.diag);
-    let pattern = &system.flow.pattern;
+    let (x, map, diag) = (&formula.history_x, &system.flow.map, &system.diag);
+    let (pattern, tau_x) = (&system.flow.pattern, formula.tau_x);
     let mut contact = d.in_contact.clone();
     let mut v;
     let mut k_n = vec![0.0; x.len()];
@@ -344,7 +369,7 @@ fn solve_with_contact(
             }
             let iz = map.index[i][1].unwrap();
             k_n[i] = num.contact_factor * diag[iz];
-            let target = landing_velocity(x[i][1], d.v[i][1], tau);
+            let target = landing_velocity(x[i][1], d.v[i][1], tau_x);
             values[pattern.diag_slot(iz)] += k_n[i]; // eq. (20)
             rhs[iz] += k_n[i] * target;
             if let Some(ir) = map.index[i][0] {
@@ -374,7 +399,7 @@ fn solve_with_contact(
         constrained.clone_from(&contact);
         let mut added = false;
         for i in 0..x.len() {
-            if !contact[i] && x[i][1] + tau * v[i][1] < num.contact_gap_over_d * diameter {
+            if !contact[i] && x[i][1] + tau_x * v[i][1] < num.contact_gap_over_d * diameter {
                 contact[i] = true;
                 added = true;
             }
@@ -402,10 +427,11 @@ fn solve_with_contact(
 }
 
 /// The step's viscous dissipation (and its power shared to the nodes as the heat source) and
-/// its numerical dissipation ½ ΔVᵀ M ΔV, element by element.
+/// its numerical dissipation (`StepFormula::numerical_dissipation`), element by element.
 fn element_energies(
     d: &Droplet,
     tau: f64,
+    formula: &StepFormula<'_>,
     element_ops: &[ElementOps],
     v: &[[f64; 2]],
 ) -> StepEnergy {
@@ -416,13 +442,9 @@ fn element_energies(
     for (k, t) in d.mesh.tri.iter().enumerate() {
         let (m, kvp) = (&d.mass[k], &element_ops[k]);
         let (a, b) = (local(v, t), local(&d.v, t));
-        let mut dv = [0.0; 12];
-        for i in 0..12 {
-            dv[i] = a[i] - b[i];
-        }
         let power = quad_form(kvp, &a, &a);
         energy.dissipated += tau * power;
-        energy.numerical += 0.5 * quad_form(m, &dv, &dv);
+        energy.numerical += formula.numerical_dissipation(m, &a, &b, &local(&formula.history_v, t));
         // shared as the lumped capacity is (diagonal of the element mass)
         let diag: [f64; 6] = std::array::from_fn(|n| m[2 * n][2 * n]);
         let total: f64 = diag.iter().sum();
@@ -433,28 +455,30 @@ fn element_energies(
     energy
 }
 
-/// The new droplet: nodes moved with the new velocity (contact nodes placed on z = 0, axis
-/// nodes on r = 0), contact forces and the contact and friction work booked; refuses an
-/// inverted element.
+/// The new droplet: nodes moved with the new velocity, Xⁿ⁺¹ = X̂ + τ_x Vⁿ⁺¹ (contact nodes
+/// placed on z = 0, axis nodes on r = 0), contact forces and the contact and friction work
+/// booked, the step kept as the history when `keep_history`; refuses an inverted element.
 fn advance_nodes(
     d: &Droplet,
     tau: f64,
+    formula: &StepFormula<'_>,
     on_axis: &[bool],
     c: ContactSolution,
     energy: &mut StepEnergy,
+    keep_history: bool,
 ) -> Result<Droplet, String> {
-    let (x, v) = (&d.mesh.x, &c.v);
+    let (x, v, tau_x) = (&formula.history_x, &c.v, formula.tau_x);
     let mut new = d.clone();
     let h_min = d.mesh.min_edge();
     for i in 0..x.len() {
-        new.mesh.x[i][0] = x[i][0] + tau * v[i][0];
-        new.mesh.x[i][1] = x[i][1] + tau * v[i][1];
+        new.mesh.x[i][0] = x[i][0] + tau_x * v[i][0];
+        new.mesh.x[i][1] = x[i][1] + tau_x * v[i][1];
         if c.contact[i] {
-            let target = landing_velocity(x[i][1], d.v[i][1], tau);
+            let target = landing_velocity(x[i][1], d.v[i][1], tau_x);
             if c.constrained[i] {
                 energy.contact_violation = energy
                     .contact_violation
-                    .max(tau * (v[i][1] - target).abs() / h_min);
+                    .max(tau_x * (v[i][1] - target).abs() / h_min);
             }
             new.contact_force[i] = -c.k_n[i] * (v[i][1] - target);
             // work of the contact force over the step, −τ F_n v_z: it includes the landing of the
@@ -472,6 +496,13 @@ fn advance_nodes(
     new.v = c.v;
     new.in_contact = c.contact;
     new.t = d.t + tau;
+    new.previous = keep_history.then(|| {
+        std::sync::Arc::new(PreviousStep {
+            x: d.mesh.x.clone(),
+            v: d.v.clone(),
+            tau_s: tau,
+        })
+    });
     // the new geometry must be valid
     for t in &new.mesh.tri {
         crate::fe::fem::quadrature(&element_nodes(&new.mesh.x, t))
