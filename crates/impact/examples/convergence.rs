@@ -211,6 +211,76 @@ fn mesh_study(quick: bool, base: Numerics) -> (&'static str, Vec<Run>) {
     ("cells_per_diameter,courant", runs)
 }
 
+/// The flow step's time scheme × Courant number C, isothermal n = 1 at d/24 and d/48 and
+/// thermal n = 1 at d/24 (`data/studies/impact-flow-scheme.csv`).
+fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    use impact::numerics::FlowScheme;
+    let mut runs = vec![];
+    let sweeps: [(&str, Case, f64, FlowScheme, &[f64]); 6] = [
+        (
+            "isothermal",
+            reference(),
+            24.0,
+            FlowScheme::BackwardEuler,
+            &[0.4, 0.3, 0.2, 0.1, 0.05],
+        ),
+        (
+            "isothermal",
+            reference(),
+            24.0,
+            FlowScheme::Bdf2,
+            &[0.8, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.05],
+        ),
+        (
+            "isothermal",
+            reference(),
+            48.0,
+            FlowScheme::BackwardEuler,
+            &[0.2, 0.1, 0.05],
+        ),
+        (
+            "isothermal",
+            reference(),
+            48.0,
+            FlowScheme::Bdf2,
+            &[0.4, 0.3, 0.1, 0.05],
+        ),
+        (
+            "thermal",
+            thermal_reference(),
+            24.0,
+            FlowScheme::BackwardEuler,
+            &[0.2, 0.1],
+        ),
+        (
+            "thermal",
+            thermal_reference(),
+            24.0,
+            FlowScheme::Bdf2,
+            &[0.4, 0.3, 0.2, 0.1],
+        ),
+    ];
+    for (name, case, n, scheme, courants) in sweeps {
+        let label = match scheme {
+            FlowScheme::BackwardEuler => "backward-euler",
+            FlowScheme::Bdf2 => "bdf2",
+        };
+        for &c in courants {
+            runs.push((
+                format!("{name},{label},{n},{c}"),
+                case.clone(),
+                Numerics {
+                    mesh_size_over_d: 1.0 / n,
+                    courant: c,
+                    flow_scheme: scheme,
+                    ..base
+                },
+            ));
+        }
+    }
+    ("case,scheme,cells_per_diameter,courant", runs)
+}
+
 /// γ/μ of the grad-div term at the default mesh and step.
 fn grad_div_study(base: Numerics) -> (&'static str, Vec<Run>) {
     let runs = one_per_value(
@@ -408,6 +478,7 @@ fn sheet_thickness_study(base: Numerics) -> (&'static str, Vec<Run>) {
 fn study_runs(study: &str, quick: bool, base: Numerics) -> Option<(&'static str, Vec<Run>)> {
     Some(match study {
         "mesh" => mesh_study(quick, base),
+        "flow-scheme" => flow_scheme_study(base),
         "grad-div" => grad_div_study(base),
         "splat-resolution" => splat_resolution_study(base),
         "pocket" => pocket_study(base),
@@ -445,7 +516,7 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|flow-scheme|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");

@@ -131,33 +131,61 @@ pub struct SlotPattern {
     renumber: Vec<usize>,
 }
 
-/// The lower-triangle pattern (row ≥ column) of the cliques, in CSC form.
+/// The lower-triangle pattern (row ≥ column) of the cliques, in CSC form: each column's rows
+/// counted, placed in one array and sorted with their repeats dropped (two passes over the
+/// cliques, no array per column).
 fn lower_pattern<'a>(
     n: usize,
-    cliques: impl Iterator<Item = &'a [usize]>,
+    cliques: impl Iterator<Item = &'a [usize]> + Clone,
     renumber: &[usize],
 ) -> (Vec<usize>, Vec<usize>) {
-    let mut rows: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
-    for c in cliques {
-        for &i in c {
-            for &j in c {
+    let lower_pairs = |c: &'a [usize]| {
+        c.iter().flat_map(move |&i| {
+            c.iter().filter_map(move |&j| {
                 let (ri, rj) = (renumber[i], renumber[j]);
-                if rj < ri {
-                    rows[rj].push(ri);
-                }
-            }
-        }
+                (rj < ri).then_some((rj, ri))
+            })
+        })
+    };
+    // every column holds its diagonal
+    let mut start = vec![1usize; n + 1];
+    start[n] = 0;
+    for (col, _) in cliques.clone().flat_map(lower_pairs) {
+        start[col] += 1;
+    }
+    let mut total = 0;
+    for s in start.iter_mut() {
+        (*s, total) = (total, total + *s);
+    }
+    let mut next = start.clone();
+    let mut rows = vec![0usize; total];
+    for j in 0..n {
+        rows[next[j]] = j;
+        next[j] += 1;
+    }
+    for (col, row) in cliques.flat_map(lower_pairs) {
+        rows[next[col]] = row;
+        next[col] += 1;
     }
     let mut col_ptr = Vec::with_capacity(n + 1);
-    let mut row_idx = vec![];
     col_ptr.push(0);
-    for r in &mut rows {
-        r.sort_unstable();
-        r.dedup();
-        row_idx.extend_from_slice(r);
-        col_ptr.push(row_idx.len());
+    let mut kept = 0;
+    for j in 0..n {
+        let column = &mut rows[start[j]..start[j + 1]];
+        column.sort_unstable();
+        let mut last = usize::MAX;
+        for k in start[j]..start[j + 1] {
+            let r = rows[k];
+            if r != last {
+                rows[kept] = r;
+                kept += 1;
+                last = r;
+            }
+        }
+        col_ptr.push(kept);
     }
-    (col_ptr, row_idx)
+    rows.truncate(kept);
+    (col_ptr, rows)
 }
 
 impl SlotPattern {
