@@ -28,7 +28,10 @@ pub struct Numerics {
     pub pocket_height_over_d: f64,
     /// k_max relative to k_n.
     pub sticking_factor: f64,
-    /// C of τ = C h_min / |v|_max.
+    /// C of τ = C h_min / |v|_max. Under BDF2 0.3 does what 0.05 does under backward Euler
+    /// (the flow-scheme study, data/studies/impact-flow-scheme.csv: n = 1 at d/24 gives ξ
+    /// 3.2635 / 3.2637 / 3.2636 at C = 0.3 / 0.2 / 0.1 under BDF2, 3.2659 / 3.2652 / 3.2646 at
+    /// C = 0.2 / 0.1 / 0.05 under backward Euler).
     pub courant: f64,
     pub dt_max_s: f64,
     pub dt_min_s: f64,
@@ -147,9 +150,13 @@ pub enum Factorization {
 #[serde(rename_all = "kebab-case")]
 pub enum FlowScheme {
     /// First order, L-stable: the paper's step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1).
+    /// Still the default: the studies' tables and the tests' measured bands are this scheme's
+    /// (docs/studies.md, "Time scheme of the flow", says what a switch needs).
     #[default]
     BackwardEuler,
-    /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh.
+    /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh. At
+    /// C = 0.3 n = 1's ξ is within 1e-4 of the step-converged value, where backward Euler at
+    /// C = 0.2 is 7e-4 above it, in 0.8× the time (data/studies/impact-flow-scheme.csv).
     Bdf2,
 }
 

@@ -1,9 +1,10 @@
 //! # A whole impact conserves volume through every remesh and closes its energy budget
 //!
 //! Source: incompressibility (the revolved volume is an invariant) and the energy identity of the
-//! backward-Euler step: initial kinetic + surface energy = final kinetic + surface energy +
-//! viscous (penalty and grad-div) dissipation + friction + contact work + the scheme's own
-//! dissipation ½|ΔV|²_M + the kinetic energy changed by remeshing transfers.
+//! flow step: initial kinetic + surface energy = final kinetic + surface energy + viscous
+//! (penalty and grad-div) dissipation + friction + contact work + the scheme's own dissipation
+//! (the inertia's work less the change of kinetic energy) + the kinetic energy changed by
+//! remeshing transfers.
 //! Goal: the bounds over the reference impact (n = 1 of Table III, isothermal).
 //! Geometry and parameters: d = 20 µm, V = 180 m/s, T_0 = 3400 K, mesh d/16 (coarse, for CI),
 //! no-slip contact (the default; Coulomb slip forms a sheet, see the README).
@@ -16,9 +17,11 @@
 //! the flattened-sphere bound 1.26 (eq. (39)) and Madejski's 4.44.
 //! Not enforced exactly, so checked over 24 frames: the drift of one remesh interval < 1e-3
 //! (measured 4.7e-4 at d/16; `Numerics::max_volume_drift` stops a run only at 2e-2); no node
-//! below the substrate (z ≥ 0 exactly: captured nodes are placed on it, measured 0); no-slip
-//! contact nodes at rest tangentially, |v_r| < 5e-5 V (the tangential penalty's slip, measured
-//! 4.8e-6 V; a contact penalty 10⁻³ of the default slips at 3.5e-3 V and fails).
+//! below the substrate (z ≥ 0 exactly: captured nodes are placed on it, measured 0); no-slip contact nodes at rest tangentially over the frames a
+//! step made, |v_r| < 5e-5 V (the tangential penalty's slip, measured 4.8e-6 V; a contact penalty 10⁻³ of the default slips at 3.5e-3 V and fails). A frame taken
+//! right after a remesh holds projected velocities on its new contact nodes (up to 0.2 V at the
+//! contact line, under either scheme, with 20, 25 or 30 frames instead of 24): it is left out
+//! of the slip test.
 
 use impact::io::particle::Particle;
 use impact::numerics::Numerics;
@@ -67,12 +70,16 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         "{:?}",
         o.stats.energy_budget
     );
-    // conditions the solver imposes by penalty, not exactly, over the recorded frames
+    // conditions the solver imposes by penalty, not exactly, over the recorded frames; the
+    // slip over the frames a step made (a frame taken right after a remesh carries velocities
+    // projected onto its new contact nodes, which the next step holds: tens of m/s at the
+    // contact line, its contact forces still zero)
     let (mut lowest, mut slip) = (0.0f64, 0.0f64);
     for f in &o.frames {
+        let stepped = f.contact_force.iter().any(|&c| c != 0.0);
         for (i, p) in f.mesh.x.iter().enumerate() {
             lowest = lowest.min(p[1]);
-            if f.in_contact[i] {
+            if f.in_contact[i] && stepped {
                 slip = slip.max(f.v[i][0].abs());
             }
         }

@@ -15,7 +15,8 @@ pub struct EnergyBudget {
     pub friction_J: f64,
     /// Work of the contact penalty (normal).
     pub contact_J: f64,
-    /// Dissipation of backward Euler itself, ½|V^{n+1} − V^n|²_M per step.
+    /// Dissipation of the time scheme itself, the inertia's work less the change of kinetic
+    /// energy (backward Euler: ½|V^{n+1} − V^n|²_M per step; `crate::run::flow_scheme`).
     pub numerical_J: f64,
     /// Kinetic energy lost (positive) or gained in the field transfers of remeshing.
     pub remesh_J: f64,

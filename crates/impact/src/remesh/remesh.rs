@@ -301,12 +301,8 @@ impl Locator {
     }
 }
 
-/// A Newton update of the reference coordinates below this has converged: round-off of
-/// coordinates of order one.
-const INVERSE_MAP_CONVERGED: f64 = 1e-13;
-
 /// Reference coordinates of `p` in element `t` (Newton on the isoparametric map, from the
-/// straight-triangle guess; at most four updates).
+/// straight-triangle guess).
 fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
     let tri = &mesh.tri[t];
     let x: [[f64; 2]; 6] = std::array::from_fn(|k| mesh.x[tri[k]]);
@@ -329,16 +325,8 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
         if dj.abs() < 1e-300 {
             break;
         }
-        let step = [
-            (j[1][1] * f[0] - j[0][1] * f[1]) / dj,
-            (-j[1][0] * f[0] + j[0][0] * f[1]) / dj,
-        ];
-        xi -= step[0];
-        eta -= step[1];
-        // converged to round-off (a straight element: at the first update)
-        if step[0].abs() + step[1].abs() < INVERSE_MAP_CONVERGED {
-            break;
-        }
+        xi -= (j[1][1] * f[0] - j[0][1] * f[1]) / dj;
+        eta -= (-j[1][0] * f[0] + j[0][0] * f[1]) / dj;
     }
     (xi, eta)
 }

@@ -1,14 +1,16 @@
 //! One flow step: the momentum balance with contact and friction, and its energy terms.
 //!
-//! Implicit step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1: backward Euler on the
-//! velocity, positions updated with the new velocity), assembled on the geometry of the start
-//! of the step (the iteration of eq. (18)-(19) with the gradient (19) reduces to one linear solve
-//! per contact/friction iterate because the penalty viscous operator is linear in v):
+//! Linearly implicit step of the time scheme (`crate::run::flow_scheme`: BDF2 by default,
+//! backward Euler, eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1, on the first step of a mesh or
+//! by choice), assembled on the scheme's geometry X* (Xⁿ under backward Euler; the iteration of
+//! eq. (18)-(19) with the gradient (19) reduces to one linear solve per contact/friction iterate
+//! because the penalty viscous operator is linear in v):
 //!
 //! ```text
-//! (M/τ + D̄(μ) + τ S_σ + K) V^{n+1} = M V^n/τ + F_σ(X^n) + K V_target      X^{n+1} = X^n + τ V^{n+1}
+//! (α₀M/τ + D̄(μ) + τ_x S_σ + K) V^{n+1} = M V̂/τ + F_σ(X̂) + K V_target      X^{n+1} = X̂ + τ_x V^{n+1}
 //! ```
 //!
+//! (backward Euler: α₀ = 1, τ_x = τ, V̂ = Vⁿ, X̂ = Xⁿ),
 //! with M the consistent mass of the mesh's reference configuration (Lagrangian: mass moves with
 //! the nodes; evaluating it on the deformed geometry made the near-axis nodes unstable), D̄ the
 //! viscous + penalty + grad-div matrix (`flow`), S_σ, F_σ the semi-implicit surface tension (`surface`) and
@@ -138,7 +140,7 @@ impl FlowSolver {
     }
 }
 
-/// One backward-Euler step of size τ; returns the new droplet or why it failed. Assembly,
+/// One flow step of size τ under `num.flow_scheme`; returns the new droplet or why it failed. Assembly,
 /// the contact iterations and the update are apart (`assemble`, `solve_with_contact`,
 /// `advance_nodes`); `times` books each phase's wall time.
 pub(crate) fn step(
