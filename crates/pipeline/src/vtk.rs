@@ -15,6 +15,7 @@
 //! solver used), `min_angle_deg` (mesh quality of the element). Files are written to a
 //! temporary name and renamed, so a reader never sees a partial file.
 
+use rayon::prelude::*;
 use serde::Deserialize;
 use std::io::Write;
 use std::path::Path;
@@ -355,10 +356,18 @@ fn signed_volume(kind: CellType, c: &[u64], p: &dyn Fn(u64) -> [f64; 3]) -> f64 
     }
 }
 
+/// The ZLib level of the `.vtu` data, chosen on the 40 frames of the isothermal n = 1 run
+/// (`impact --uniform-temperature-K 3400 --isothermal --frames 40 > L; pipeline vtk --out D <
+/// L`, whose solve takes 5.2 s). Level 6 wrote 78 MB in 7.8 s on one thread, slower than the
+/// solve it records; level 1 writes 99 MB in 4.2 s, and 2.6 s with the frames on two cores.
+/// Compression was 80 % of the writing time at level 6. The readers (ParaView, pyvista, meshio)
+/// take any level.
+pub const VTK_ZLIB_LEVEL: u32 = 1;
+
 /// Writes a `.vtu` (XML, ZLib-compressed) through a temporary file and a rename.
 pub fn write_vtu(vtk: Vtk, path: &Path) -> Result<(), String> {
     let xml = vtk
-        .try_into_xml_format(Compressor::ZLib, 6)
+        .try_into_xml_format(Compressor::ZLib, VTK_ZLIB_LEVEL)
         .map_err(|e| format!("{}: VTK conversion failed ({e})", path.display()))?;
     let tmp = path.with_extension("vtu.tmp");
     let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
@@ -398,13 +407,21 @@ pub fn write_series(
         f.validate()?;
     }
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    // the frames are independent: written on all cores, listed in their order
+    let names: Vec<(String, String)> = frames
+        .par_iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let s = format!("{name}-section-{k:04}.vtu");
+            let r = format!("{name}-revolved-{k:04}.vtu");
+            write_vtu(section(f), &dir.join(&s))?;
+            write_vtu(revolved(f, segments), &dir.join(&r))?;
+            Ok((s, r))
+        })
+        .collect::<Result<_, String>>()?;
     let mut written = vec![];
     let (mut sec, mut rev) = (vec![], vec![]);
-    for (k, f) in frames.iter().enumerate() {
-        let s = format!("{name}-section-{k:04}.vtu");
-        let r = format!("{name}-revolved-{k:04}.vtu");
-        write_vtu(section(f), &dir.join(&s))?;
-        write_vtu(revolved(f, segments), &dir.join(&r))?;
+    for (f, (s, r)) in frames.iter().zip(names) {
         written.push(dir.join(&s));
         written.push(dir.join(&r));
         sec.push((f.t_s, s));
