@@ -193,7 +193,7 @@ fn mesh_study(quick: bool, base: Numerics) -> (&'static str, Vec<Run>) {
     } else {
         &[12.0, 16.0, 24.0, 32.0, 48.0]
     };
-    let courants: &[f64] = if quick { &[0.2] } else { &[0.4, 0.2, 0.1] };
+    let courants: &[f64] = if quick { &[0.3] } else { &[0.4, 0.3, 0.15] };
     let mut runs = vec![];
     for &n in sizes {
         for &c in courants {
@@ -211,12 +211,21 @@ fn mesh_study(quick: bool, base: Numerics) -> (&'static str, Vec<Run>) {
     ("cells_per_diameter,courant", runs)
 }
 
-/// The flow step's time scheme × Courant number C, isothermal n = 1 at d/24 and d/48 and
-/// thermal n = 1 at d/24 (`data/studies/impact-flow-scheme.csv`).
+/// The flow step's time scheme × Courant number C, isothermal n = 1 at d/24 and d/48, thermal
+/// n = 1 at d/24, and isothermal n = 2 (120 m/s) and n = 6 (40 µm) of Table III at d/24
+/// (`data/studies/impact-flow-scheme.csv`).
 fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
     use impact::numerics::FlowScheme;
     let mut runs = vec![];
-    let sweeps: [(&str, Case, f64, FlowScheme, &[f64]); 6] = [
+    let n2 = Case {
+        velocity_m_s: 120.0,
+        ..reference()
+    };
+    let n6 = Case {
+        diameter_m: 40e-6,
+        ..reference()
+    };
+    let sweeps: [(&str, Case, f64, FlowScheme, &[f64]); 10] = [
         (
             "isothermal",
             reference(),
@@ -258,6 +267,34 @@ fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
             24.0,
             FlowScheme::Bdf2,
             &[0.4, 0.3, 0.2, 0.1],
+        ),
+        (
+            "isothermal-n2",
+            n2.clone(),
+            24.0,
+            FlowScheme::BackwardEuler,
+            &[0.2, 0.1, 0.05],
+        ),
+        (
+            "isothermal-n2",
+            n2,
+            24.0,
+            FlowScheme::Bdf2,
+            &[0.3, 0.25, 0.2, 0.15, 0.1],
+        ),
+        (
+            "isothermal-n6",
+            n6.clone(),
+            24.0,
+            FlowScheme::BackwardEuler,
+            &[0.2, 0.1, 0.05],
+        ),
+        (
+            "isothermal-n6",
+            n6,
+            24.0,
+            FlowScheme::Bdf2,
+            &[0.3, 0.25, 0.2, 0.15, 0.1],
         ),
     ];
     for (name, case, n, scheme, courants) in sweeps {

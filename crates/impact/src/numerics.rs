@@ -28,10 +28,10 @@ pub struct Numerics {
     pub pocket_height_over_d: f64,
     /// k_max relative to k_n.
     pub sticking_factor: f64,
-    /// C of τ = C h_min / |v|_max. Under BDF2 0.3 does what 0.05 does under backward Euler
-    /// (the flow-scheme study, data/studies/impact-flow-scheme.csv: n = 1 at d/24 gives ξ
-    /// 3.2635 / 3.2637 / 3.2636 at C = 0.3 / 0.2 / 0.1 under BDF2, 3.2659 / 3.2652 / 3.2646 at
-    /// C = 0.2 / 0.1 / 0.05 under backward Euler).
+    /// C of τ = C h_min / |v|_max: 0.3 under BDF2 (the default scheme), by the flow-scheme study
+    /// (data/studies/impact-flow-scheme.csv): n = 1 at d/24 gives ξ 3.2635 / 3.2637 / 3.2636 at
+    /// C = 0.3 / 0.2 / 0.1 under BDF2, within 5e-5 of the step-converged 3.2637, and 3.2665
+    /// (+8.7e-4) at 0.4; backward Euler needs C = 0.05 for 2.7e-4 (3.2646).
     pub courant: f64,
     pub dt_max_s: f64,
     pub dt_min_s: f64,
@@ -104,7 +104,7 @@ impl Default for Numerics {
             contact_gap_over_d: 2e-4,
             pocket_height_over_d: 1.0 / 100.0,
             sticking_factor: 1.0,
-            courant: 0.2,
+            courant: 0.3,
             dt_max_s: 5e-9,
             dt_min_s: 1e-14,
             kinetic_stop: 1e-4,
@@ -126,7 +126,7 @@ impl Default for Numerics {
             heat_dT_K: 10.0,
             t_solid_max_s: 1e-3,
             factorization: Factorization::Supernodal,
-            flow_scheme: FlowScheme::BackwardEuler,
+            flow_scheme: FlowScheme::Bdf2,
             trace: false,
         }
     }
@@ -149,14 +149,13 @@ pub enum Factorization {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum FlowScheme {
-    /// First order, L-stable: the paper's step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1).
-    /// Still the default: the studies' tables and the tests' measured bands are this scheme's
-    /// (docs/studies.md, "Time scheme of the flow", says what a switch needs).
-    #[default]
+    /// First order, L-stable: the paper's step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1),
+    /// the default before BDF2 (with C = 0.2: ξ of n = 1 6.6e-4 above the step-converged value).
     BackwardEuler,
-    /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh. At
-    /// C = 0.3 n = 1's ξ is within 1e-4 of the step-converged value, where backward Euler at
-    /// C = 0.2 is 7e-4 above it, in 0.8× the time (data/studies/impact-flow-scheme.csv).
+    /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh: the
+    /// default. At C = 0.3 n = 1's ξ is within 5e-5 of the step-converged value, where backward
+    /// Euler at C = 0.2 is 6.6e-4 above it, in 0.8× the time (data/studies/impact-flow-scheme.csv).
+    #[default]
     Bdf2,
 }
 

@@ -3,7 +3,9 @@
 //! Source: the convergence study of these cases
 //! (`cargo run --release -p impact --example convergence -- pins OUT.csv`,
 //! data/studies/impact-pins.csv): each case to the end of spreading over d/16, d/20, d/24, d/32,
-//! d/48 × C = 0.2 / 0.1; the finest run (d/48, C = 0.1) is the reference. Stopping at the end of
+//! d/48 × C = 0.2 / 0.1 under backward Euler; the finest run (d/48, C = 0.1) is the reference
+//! (for n = 1 itself ~3e-4 above the step-converged ξ, docs/studies.md, "Time scheme of the
+//! flow"; well inside the bands). Stopping at the end of
 //! spreading (`t_solid_max_s = 0`) gives the ξ of a run to complete solidification: the
 //! heat-only phase after it does not move the outline (d/24, C = 0.2 of thermal n = 1: 3.24887
 //! both ways, data/studies/impact-coupling.csv).
@@ -20,8 +22,9 @@
 //! their 20 µm and 10 µm stand-ins (40 µm two-layer: −1.2 … +6.4 % about its finest 2.2258;
 //! 3.5 mm: within ±0.5 % of 3.4148) at 4-8 times the cost, too much for the test command.
 //!
-//! Asserted per case: ξ of d/16, d/20, d/24 (the default) × C = 0.2 (the default) and 0.1 within
-//! a band of the finest run (the two dearer particles on d/16 × C = 0.2, 0.1, d/20 and d/24 × C = 0.2: `LEAN_GRID`), and
+//! Asserted per case: ξ of d/16, d/20, d/24 (the default) × C = 0.3 (the default, under BDF2) and
+//! 0.15 within a band of the finest run (the two dearer particles on d/16 × C = 0.3, 0.15, d/20
+//! and d/24 × C = 0.3: `LEAN_GRID`), and
 //! halving C moving ξ by less than the band. The bands come from
 //! the study (their constants say what it measured): ±0.3 % for n = 1 and the flight particle,
 //! whose ten runs each lie within ±0.08 %; ±5 % for the two-layer particle, whose ξ the
@@ -29,7 +32,7 @@
 //!
 //! Claims of the README checked on the same runs:
 //! - the reduced models' error bounds (`Model::error_bound`) hold on n = 1 (madejski, energy
-//!   balance, fit against the pinned thermal ξ; fem-isothermal: the isothermal pin's 3.2649
+//!   balance, fit against the pinned thermal ξ; fem-isothermal: the isothermal pin's 3.2631
 //!   against it) and on the two-layer particle (decoupled);
 //! - two coupling passes per step are converged: 4 passes move ξ of the two-layer particle by
 //!   less than COUPLING_BAND (2.5 %; one pass moved the 40 µm one by 1 %, data/studies/impact-coupling.csv).
@@ -59,8 +62,8 @@ const XI_FLIGHT: f64 = 3.52276;
 /// −0.04 … +0.05 % of the finest).
 const BAND_FLIGHT: f64 = 3e-3;
 /// ξ of the isothermal n = 1 pinned by `reference_xi_is_pinned_by_self_convergence` (d/48,
-/// C = 0.1 of data/studies/impact-convergence.csv).
-const XI_N1_ISOTHERMAL: f64 = 3.2649;
+/// C = 0.15 of data/studies/impact-convergence.csv, BDF2).
+const XI_N1_ISOTHERMAL: f64 = 3.2631;
 /// 2 against 4 coupling passes per step on the two-layer particle at the defaults: the largest
 /// move of ξ that still calls 2 passes enough, i.e. below the particle's own ±3.6-3.9 % spread
 /// over meshes. This particle's ξ is round-off sensitive (the remesher's decisions under its
@@ -107,18 +110,18 @@ fn spread_xi(p: &Particle, mesh_over_d: f64, courant: f64, coupling_passes: usiz
         .xi
 }
 
-/// All six runs of d/16, d/20, d/24 × C = 0.2, 0.1.
+/// All six runs of d/16, d/20, d/24 × C = 0.3 (the default), 0.15.
 const FULL_GRID: [(f64, f64); 6] = [
-    (16.0, 0.2),
-    (16.0, 0.1),
-    (20.0, 0.2),
-    (20.0, 0.1),
-    (24.0, 0.2),
-    (24.0, 0.1),
+    (16.0, 0.3),
+    (16.0, 0.15),
+    (20.0, 0.3),
+    (20.0, 0.15),
+    (24.0, 0.3),
+    (24.0, 0.15),
 ];
 /// Three meshes at the default C and the Courant number halved on the coarsest: for the two
 /// particles whose runs cost 2-3× thermal n = 1's (the test command's time, README).
-const LEAN_GRID: [(f64, f64); 4] = [(16.0, 0.2), (16.0, 0.1), (20.0, 0.2), (24.0, 0.2)];
+const LEAN_GRID: [(f64, f64); 4] = [(16.0, 0.3), (16.0, 0.15), (20.0, 0.3), (24.0, 0.3)];
 
 /// The runs of `grid` (cells per d, C; the dearest last), two at a time, asserted against `finest` within
 /// `band`, and halving C at each mesh asserted to move ξ by less than `band`; returns them as
@@ -241,10 +244,10 @@ fn two_layer_xi_over_three_meshes_and_two_courant_numbers_two_coupling_passes_an
     );
     let default = runs
         .iter()
-        .find(|r| r.0 == 24.0 && r.1 == 0.2)
+        .find(|r| r.0 == 24.0 && r.1 == 0.3)
         .expect("the default run")
         .2;
-    let four = spread_xi(&p, 1.0 / 24.0, 0.2, 4);
+    let four = spread_xi(&p, 1.0 / 24.0, 0.3, 4);
     eprintln!("two-layer 0.36: 2 coupling passes ξ = {default:.6}, 4 passes {four:.6}");
     assert!(
         (default / four - 1.0).abs() < COUPLING_BAND,

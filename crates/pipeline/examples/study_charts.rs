@@ -363,8 +363,9 @@ fn finest_run(conv: &[Row]) -> &Row {
 }
 
 /// `impact-work-precision`: the relative error of ξ (solid) and of t_s (dashed) against the
-/// finest run versus wall time, one line per Courant number over the meshes; the thermal n = 1
-/// run's cost and shift of ξ, and the default run, marked.
+/// finest run versus wall time, one line per Courant number over the meshes, and one per flow
+/// scheme over the Courant number at d/24 (`impact-flow-scheme.csv`); the thermal n = 1 run's
+/// cost and shift of ξ, and the default run, marked.
 fn impact_work_precision_chart(root: &str, out: &Path) {
     let conv = table(&format!("{root}impact-convergence.csv"));
     let finest = finest_run(&conv);
@@ -423,11 +424,30 @@ fn impact_work_precision_chart(root: &str, out: &Path) {
             .collect(),
         style: Style::Points,
     });
+    // both flow schemes over the Courant number at d/24 (data/studies/impact-flow-scheme.csv)
+    let schemes = table(&format!("{root}impact-flow-scheme.csv"));
+    for (scheme, label) in [
+        ("backward-euler", "backward Euler, C = 0.4"),
+        ("bdf2", "BDF2, C = 0.8"),
+    ] {
+        let mut points: Vec<(f64, f64)> = schemes
+            .iter()
+            .filter(|r| r["case"] == "isothermal" && r["cells_per_diameter"] == "24")
+            .filter(|r| r["scheme"] == scheme && r["status"] == "ok")
+            .filter_map(xi_error)
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        series.push(Series {
+            name: format!("{label} … 0.05, d/24 (flow-scheme study): ξ"),
+            points,
+            style: Style::Line,
+        });
+    }
     series.push(Series {
-        name: "default: d/24, C = 0.2".into(),
+        name: "default: d/24, C = 0.3, BDF2".into(),
         points: conv
             .iter()
-            .filter(|r| r["cells_per_diameter"] == "24" && r["courant"] == "0.2")
+            .filter(|r| r["cells_per_diameter"] == "24" && r["courant"] == "0.3")
             .filter_map(xi_error)
             .collect(),
         style: Style::Points,
