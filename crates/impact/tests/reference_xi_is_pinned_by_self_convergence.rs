@@ -14,7 +14,7 @@
 //! and halving the Courant number moves ξ by less than 0.3 % on every mesh. What the band can
 //! see: a change of the viscosity of ~2 % or more (breakage tried under backward Euler: A × 1.03
 //! gives ξ −0.48 % on d/16 and fails), and any broken term of the momentum balance; the runs at
-//! C = 0.4, 5e-4 to 1.05e-3 from the finest, stay inside. Measured: MEASURED over the six runs.
+//! C = 0.4, 5e-4 to 1.05e-3 from the finest, stay inside. Measured: −0.015 … +0.056 % over the six runs.
 
 use impact::io::particle::Particle;
 use impact::numerics::Numerics;
