@@ -18,9 +18,11 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The table's columns' version, part of the population's identity: 2 since rows carry
-/// `splashed` (a table written before is refused, not resumed with a column missing).
-pub const TABLE_FORMAT: u32 = 2;
+/// The table's version, part of the population's identity: 2 since rows carry `splashed` (a
+/// table written before is refused, not resumed with a column missing); 3 since the flow step's
+/// default scheme is BDF2 (a table of the former solver is refused, not resumed with rows of
+/// two solvers).
+pub const TABLE_FORMAT: u32 = 3;
 
 pub const TABLE_SCHEMA: &str = "splat.population-table/1";
 
