@@ -34,12 +34,13 @@
 //!
 //! BDF2 needs the previous step on the same nodes (`Droplet::previous`). The first step, a step
 //! on a new mesh (remeshing carries no history) and a step more than `BDF2_MAX_STEP_RATIO` times
-//! the previous one are backward Euler: the restart. Nodes that land within a step keep their
-//! pre-landing velocity in the next step's history; a restart after every landing was measured
-//! (n = 1, d/24: ξ 3.2656 at C = 0.3 against 3.2635-3.2640 without, +9e-4 at C = 0.5: the
-//! contact set grows in most steps of spreading, so the formula is mostly backward Euler) and
-//! is not taken. A node that was in contact at tⁿ keeps
+//! the previous one are backward Euler: the restart. A node that was in contact at tⁿ keeps
 //! z = 0 in X̂ and X* (the step it landed on is not extrapolated through the substrate).
+//!
+//! Nodes that land within a step keep their pre-landing velocity in the next step's history. A
+//! restart after every landing was measured and is not taken: the contact set grows in most
+//! steps of spreading, so the formula became mostly backward Euler (n = 1, d/24: ξ 3.2656 at
+//! C = 0.3 against 3.2635-3.2640 without, +9e-4 at C = 0.5).
 
 use crate::droplet::{quad_form, Droplet};
 use crate::fe::flow::ElementMatrix;
