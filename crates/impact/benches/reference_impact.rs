@@ -56,38 +56,37 @@ fn reference_case_by_factorization(kind: impact::numerics::Factorization) -> f64
     })
 }
 
-/// The flow-scheme study at equal accuracy: the isothermal reference under backward Euler at
-/// C = 0.2 (the default), at C = 0.05 (where its ξ comes within 3e-4 of the step-converged
-/// value) and under BDF2 at C = 0.3 (within 1e-4; data/studies/impact-flow-scheme.csv).
-#[divan::bench(sample_count = 3, sample_size = 1, args = ["backward-euler 0.2", "backward-euler 0.05", "bdf2 0.3"])]
-fn reference_case_by_flow_scheme(scheme_and_courant: &str) -> f64 {
+/// The numerics of a bench argument "SCHEME C": the flow scheme by its key (`numerics.flow_scheme`)
+/// and the Courant number, the rest the defaults.
+fn numerics_of(scheme_and_courant: &str) -> Numerics {
     let (scheme, courant) = scheme_and_courant.split_once(' ').unwrap();
-    let flow_scheme = match scheme {
-        "bdf2" => impact::numerics::FlowScheme::Bdf2,
-        _ => impact::numerics::FlowScheme::BackwardEuler,
-    };
-    isothermal_reference_xi(&Numerics {
-        flow_scheme,
+    Numerics {
+        flow_scheme: serde_json::from_value(serde_json::Value::from(scheme)).unwrap(),
         courant: courant.parse().unwrap(),
         ..Numerics::default()
-    })
+    }
+}
+
+/// The flow-scheme study at equal accuracy: the isothermal reference under backward Euler at
+/// C = 0.2 (the default before BDF2), at C = 0.05 (where its ξ comes within 3e-4 of the
+/// step-converged value) and under BDF2 at C = 0.3 (the default, within 5e-5;
+/// data/studies/impact-flow-scheme.csv).
+#[divan::bench(sample_count = 3, sample_size = 1, args = ["backward-euler 0.2", "backward-euler 0.05", "bdf2 0.3"])]
+fn reference_case_by_flow_scheme(scheme_and_courant: &str) -> f64 {
+    isothermal_reference_xi(&numerics_of(scheme_and_courant))
 }
 
 /// The same with heat, to complete solidification: backward Euler at C = 0.2 against BDF2 at
 /// C = 0.3.
 #[divan::bench(sample_count = 3, sample_size = 1, args = ["backward-euler 0.2", "bdf2 0.3"])]
 fn reference_case_thermal_by_flow_scheme(scheme_and_courant: &str) -> f64 {
-    let (scheme, courant) = scheme_and_courant.split_once(' ').unwrap();
-    let num = Numerics {
-        flow_scheme: match scheme {
-            "bdf2" => impact::numerics::FlowScheme::Bdf2,
-            _ => impact::numerics::FlowScheme::BackwardEuler,
-        },
-        courant: courant.parse().unwrap(),
-        ..Numerics::default()
-    };
     Particle::uniform(20e-6, 180.0, 3400.0)
-        .solve(&Physics::default(), &num, false, 0)
+        .solve(
+            &Physics::default(),
+            &numerics_of(scheme_and_courant),
+            false,
+            0,
+        )
         .unwrap()
         .solidification
         .and_then(|s| s.t_solid_end_s)

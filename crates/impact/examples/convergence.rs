@@ -298,10 +298,9 @@ fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
         ),
     ];
     for (name, case, n, scheme, courants) in sweeps {
-        let label = match scheme {
-            FlowScheme::BackwardEuler => "backward-euler",
-            FlowScheme::Bdf2 => "bdf2",
-        };
+        // the scheme's key, as `numerics.flow_scheme` takes it
+        let label = serde_json::to_value(scheme).unwrap();
+        let label = label.as_str().unwrap();
         for &c in courants {
             runs.push((
                 format!("{name},{label},{n},{c}"),

@@ -27,7 +27,8 @@
 //! τ = 10 ns was the scheme's numerical damping on top of the same deficit. Backward Euler's
 //! damping less BDF2's within 10 % of ω²τ/2 = 3.5e3 1/s (measured −0.9 % at d/12).
 
-use impact::droplet::initial_droplet;
+mod common;
+
 use impact::numerics::{FlowScheme, Numerics};
 use impact::physics::model::Physics;
 use impact::run::momentum::advance;
@@ -46,18 +47,7 @@ fn oscillation(scheme: FlowScheme, tau: f64) -> (f64, f64, f64, f64) {
         flow_scheme: scheme,
         ..Numerics::default()
     };
-    let mut d = initial_droplet(2.0 * radius, 0.0, &|_, _| 3400.0, &phys.material(), &num).unwrap();
-    let zc = radius + 20e-6;
-    for p in d.mesh.x.iter_mut() {
-        let (r, z) = (p[0], p[1] - radius);
-        let rho = r.hypot(z);
-        let c = if rho > 0.0 { z / rho } else { 1.0 };
-        let s = 1.0 + eps * 0.5 * (3.0 * c * c - 1.0);
-        *p = [r * s, zc + z * s];
-    }
-    d.in_contact.iter_mut().for_each(|c| *c = false);
-    let (mass, ref_dv) = impact::droplet::mass_with_density(&d.mesh, &d.density_q).unwrap();
-    (d.mass, d.ref_dv) = (std::sync::Arc::new(mass), ref_dv);
+    let mut d = common::l2_deformed_drop(radius, eps, &phys, &num);
     let omega = (8.0 * phys.surface_tension_N_m / (phys.density_kg_m3 * radius.powi(3))).sqrt();
     let gamma = 5.0 * mu / phys.density_kg_m3 / radius.powi(2);
     let top = (0..d.mesh.x.len())

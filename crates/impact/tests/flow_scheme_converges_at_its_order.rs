@@ -17,28 +17,11 @@
 //! semi-implicit surface tension on the step's start surface is first order whatever the
 //! formula.
 
-use impact::droplet::{initial_droplet, Droplet};
+mod common;
+
 use impact::numerics::{FlowScheme, Numerics};
 use impact::physics::model::Physics;
 use impact::run::momentum::advance;
-
-fn oscillating_drop(phys: &Physics, num: &Numerics) -> Droplet {
-    let (radius, eps) = (10e-6, 0.04);
-    let mut d = initial_droplet(2.0 * radius, 0.0, &|_, _| 3400.0, &phys.material(), num).unwrap();
-    let zc = radius + 20e-6;
-    for p in d.mesh.x.iter_mut() {
-        let (r, z) = (p[0], p[1] - radius);
-        let rho = r.hypot(z);
-        let c = if rho > 0.0 { z / rho } else { 1.0 };
-        let s = 1.0 + eps * 0.5 * (3.0 * c * c - 1.0);
-        *p = [r * s, zc + z * s];
-    }
-    d.in_contact.iter_mut().for_each(|c| *c = false);
-    d.v.iter_mut().for_each(|v| *v = [0.0, 0.0]);
-    let (mass, ref_dv) = impact::droplet::mass_with_density(&d.mesh, &d.density_q).unwrap();
-    (d.mass, d.ref_dv) = (std::sync::Arc::new(mass), ref_dv);
-    d
-}
 
 /// Positions at t = 2 µs with fixed steps of `tau` under `scheme`.
 fn positions_at_2us(scheme: FlowScheme, tau: f64) -> Vec<[f64; 2]> {
@@ -52,7 +35,7 @@ fn positions_at_2us(scheme: FlowScheme, tau: f64) -> Vec<[f64; 2]> {
         flow_scheme: scheme,
         ..Numerics::default()
     };
-    let d = oscillating_drop(&phys, &num);
+    let d = common::l2_deformed_drop(10e-6, 0.04, &phys, &num);
     let steps = (2e-6 / tau).round() as usize;
     advance(d, 20e-6, &phys, &num, Some(3400.0), tau, steps)
         .unwrap()

@@ -21,11 +21,12 @@
 //! τ_x = τ/α₀. The step is linearly implicit: the viscous and volumetric operators D̄ are
 //! assembled on a geometry known before the solve, X* (backward Euler: Xⁿ; BDF2: the
 //! extrapolation (1 + ω)Xⁿ − ωXⁿ⁻¹, whose error O(τ²) keeps the formula second order), and the
-//! surface tension is linearised about X̂, F_σ(Xⁿ⁺¹) ≈ F_σ(X̂) − τ_x S_σ(X̂) Vⁿ⁺¹. The momentum
-//! step (`crate::run::momentum`) solves
+//! semi-implicit surface tension is the weak form of the new positions X̂ + τ_x Vⁿ⁺¹ on X*'s
+//! surface, F_σ(X*; X̂) − τ_x S_σ(X*) Vⁿ⁺¹ (`fe::surface::surface_tension_load_of`; backward
+//! Euler: on Xⁿ with the positions Xⁿ). The momentum step (`crate::run::momentum`) solves
 //!
 //! ```text
-//! (α₀ M/τ + D̄(X*) + τ_x S_σ(X̂) + K) Vⁿ⁺¹ = M V̂/τ + F_σ(X̂) + K V_target,   V̂ = −(α₁Vⁿ + α₂Vⁿ⁻¹)
+//! (α₀ M/τ + D̄(X*) + τ_x S_σ(X*) + K) Vⁿ⁺¹ = M V̂/τ + F_σ(X*; X̂) + K V_target,   V̂ = −(α₁Vⁿ + α₂Vⁿ⁻¹)
 //! ```
 //!
 //! The inertia's work over the step less the change of kinetic energy is the scheme's numerical

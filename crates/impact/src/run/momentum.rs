@@ -7,7 +7,7 @@
 //! because the penalty viscous operator is linear in v):
 //!
 //! ```text
-//! (α₀M/τ + D̄(μ) + τ_x S_σ + K) V^{n+1} = M V̂/τ + F_σ(X̂) + K V_target      X^{n+1} = X̂ + τ_x V^{n+1}
+//! (α₀M/τ + D̄(μ) + τ_x S_σ + K) V^{n+1} = M V̂/τ + F_σ(X*; X̂) + K V_target      X^{n+1} = X̂ + τ_x V^{n+1}
 //! ```
 //!
 //! (backward Euler: α₀ = 1, τ_x = τ, V̂ = Vⁿ, X̂ = Xⁿ),
