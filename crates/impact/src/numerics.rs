@@ -86,6 +86,13 @@ pub struct Numerics {
     /// digit; the whole run 1.01-1.06× faster (`cargo bench -p impact --bench reference_impact`,
     /// `reference_case_by_factorization`).
     pub factorization: Factorization,
+    /// Conjugate-gradient iterations a flow or heat solve may spend, preconditioned by the kept
+    /// factor of an earlier matrix, before it factorises (0: factorise every solve). Off by
+    /// default: measured on the n = 1 reference cases (docs/studies.md, "Reusing the factor"),
+    /// a flow matrix of the next step is not solved to `FACTOR_REUSE_TOLERANCE` within 30
+    /// iterations (the penalty's geometry changes), and a heat solve takes ~6 iterations of a
+    /// third of a factorisation's cost each.
+    pub factor_reuse_iterations: usize,
     /// The flow step's time scheme (`crate::run::flow_scheme`).
     pub flow_scheme: FlowScheme,
     /// Log steps and rejections on stderr.
@@ -126,6 +133,7 @@ impl Default for Numerics {
             heat_dT_K: 10.0,
             t_solid_max_s: 1e-3,
             factorization: Factorization::Supernodal,
+            factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
             trace: false,
         }
@@ -188,6 +196,11 @@ impl SheetAction {
 /// (degrees) is reported as too laxly remeshed (at the default 15° the Table III runs' smallest
 /// angle is 8.5-13°, n = 10 4.9° for a step; `min_angle_deg` in `impact-table3-thermal.csv`).
 pub const LAX_REMESH_ANGLE_DEG: f64 = 5.0;
+
+/// The convergence test of a solve by the kept factor's conjugate gradients
+/// (`factor_reuse_iterations`): the last update below this fraction of the solution, as the
+/// factorised solve's forward-error estimate is (≤ 1e-10 on the reference cases).
+pub const FACTOR_REUSE_TOLERANCE: f64 = 1e-10;
 
 // The step control's constants. None of them was chosen by a study of its own: they set how a
 // run recovers from a rejected step, which is rare (0-12 rejections in a default-study run,
@@ -372,6 +385,7 @@ impl Numerics {
             heat_dT_K,
             t_solid_max_s,
             factorization,
+            factor_reuse_iterations,
             flow_scheme,
             trace,
         } = *self;
@@ -467,6 +481,11 @@ impl Numerics {
                     value: factorization,
                     accepted: &["auto", "simplicial", "supernodal"],
                 },
+            ),
+            // the reuse measurement: 4 … 30
+            (
+                "factor_reuse_iterations",
+                count(factor_reuse_iterations, 0, 1000),
             ),
             (
                 "flow_scheme",

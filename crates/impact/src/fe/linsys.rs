@@ -294,6 +294,27 @@ pub struct CholeskySolver {
     pub refine: bool,
     /// Largest ‖δ‖∞/‖x‖∞ of the refinements since it was last reset (0 without refinement).
     pub forward_error_estimate: f64,
+    /// Solve a system of the kept pattern first by conjugate gradients preconditioned with the
+    /// kept factor (of an earlier matrix), factorising only when they do not converge.
+    pub reuse: Option<FactorReuse>,
+    /// Solves done by the preconditioned iteration (no factorisation), their iterations in
+    /// all, and the iterations spent on attempts that fell back to a factorisation.
+    pub reused_count: usize,
+    pub cg_iterations: usize,
+    pub cg_wasted_iterations: usize,
+}
+
+/// Conjugate gradients preconditioned by a kept Cholesky factor: a matrix that changed little
+/// since its factorisation solves in a few iterations, each a product and two triangular
+/// solves, instead of a new factorisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FactorReuse {
+    /// Iterations before the attempt is given up and the matrix factorised anew.
+    pub max_iterations: usize,
+    /// Converged when the last update ‖α p‖∞ is below this fraction of ‖x‖∞: with a
+    /// preconditioner close to the matrix the iteration contracts fast and the last update
+    /// bounds the error left (the forward-error estimate of the factorised solve's refinement).
+    pub tolerance: f64,
 }
 
 /// r = b − A x for the symmetric A given by its lower-triangle `triplets` (duplicates summed).
@@ -466,8 +487,12 @@ impl CholeskySolver {
         let values: Vec<f64> = triplets.iter().map(|t| t.val).collect();
         let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
+        let zero = vec![0.0; rhs.len()];
         self.factor_and_solve(a.as_ref(), rhs, SymmetricOrdering::Amd, |x| {
-            residual(triplets, rhs, x)
+            residual(triplets, &zero, x)
+                .into_iter()
+                .map(|v| -v)
+                .collect()
         })
     }
 
@@ -486,29 +511,45 @@ impl CholeskySolver {
         }
         let a = SparseColMatRef::new(pattern.matrix.as_ref(), values);
         let x = self.factor_and_solve(a, &b, SymmetricOrdering::Identity, |x| {
-            let ax = pattern.symmetric_product(values, x);
-            b.iter().zip(ax).map(|(b, y)| b - y).collect()
+            pattern.symmetric_product(values, x)
         })?;
         Ok(pattern.renumber.iter().map(|&r| x[r]).collect())
     }
 
     /// Factorises `a` (analysing it first when its pattern is not the kept factor's) and
     /// solves; with `refine`, estimates the forward error from one refinement with the
-    /// residual r(x) = b − A x.
+    /// residual r(x) = b − A x, A x = `product(x)`. With `reuse`, a matrix of the kept
+    /// factor's pattern is first tried by the preconditioned iteration (`reused_solve`).
     fn factor_and_solve(
         &mut self,
         a: SparseColMatRef<'_, usize, f64>,
         rhs: &[f64],
         ordering: SymmetricOrdering<'_, usize>,
-        residual_of: impl Fn(&[f64]) -> Vec<f64>,
+        product: impl Fn(&[f64]) -> Vec<f64>,
     ) -> Result<Vec<f64>, SolveError> {
+        let residual_of =
+            |x: &[f64]| -> Vec<f64> { rhs.iter().zip(product(x)).map(|(b, y)| b - y).collect() };
         let clock = std::time::Instant::now();
         let preordered = matches!(ordering, SymmetricOrdering::Identity);
-        if !self
+        let fits = self
             .factor
             .as_ref()
-            .is_some_and(|f| f.preordered == preordered && f.fits(a.symbolic()))
-        {
+            .is_some_and(|f| f.preordered == preordered && f.fits(a.symbolic()));
+        if let (true, Some(reuse)) = (fits, self.reuse) {
+            let factor = self.factor.as_mut().unwrap();
+            match reused_solve(factor, rhs, &product, reuse) {
+                Ok((x, iterations, estimate)) => {
+                    self.reused_count += 1;
+                    self.cg_iterations += iterations;
+                    self.forward_error_estimate = self.forward_error_estimate.max(estimate);
+                    self.solve_s += clock.elapsed().as_secs_f64();
+                    return Ok(x);
+                }
+                Err(iterations) => self.cg_wasted_iterations += iterations,
+            }
+        }
+        let clock = std::time::Instant::now();
+        if !fits {
             self.factor = Some(Factor::new(a.symbolic(), self.kind, ordering)?);
             self.symbolic_count += 1;
         }
@@ -544,6 +585,52 @@ impl CholeskySolver {
         self.solve_s += clock.elapsed().as_secs_f64();
         Ok(out)
     }
+}
+
+/// Conjugate gradients on A x = b (A x = `product(x)`), preconditioned by the kept factor of
+/// an earlier matrix of the same pattern, from x₀ = 0: the solution, the iterations and the
+/// last relative update, or the iterations spent when `reuse.max_iterations` did not reach
+/// `reuse.tolerance` (or the iteration broke down: a direction of non-positive curvature).
+fn reused_solve(
+    factor: &mut Factor,
+    b: &[f64],
+    product: &impl Fn(&[f64]) -> Vec<f64>,
+    reuse: FactorReuse,
+) -> Result<(Vec<f64>, usize, f64), usize> {
+    let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+    let norm = |u: &[f64]| u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut x = vec![0.0; b.len()];
+    let mut r = b.to_vec();
+    let mut z = r.clone();
+    factor.solve_in_place(&mut z);
+    let mut p = z.clone();
+    let mut rz = dot(&r, &z);
+    for k in 1..=reuse.max_iterations {
+        let q = product(&p);
+        let curvature = dot(&p, &q);
+        if !(curvature > 0.0 && rz.is_finite()) {
+            return Err(k);
+        }
+        let alpha = rz / curvature;
+        for i in 0..x.len() {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * q[i];
+        }
+        let update = alpha.abs() * norm(&p);
+        let x_norm = norm(&x);
+        if update <= reuse.tolerance * x_norm || x_norm == 0.0 {
+            return Ok((x, k, if x_norm > 0.0 { update / x_norm } else { 0.0 }));
+        }
+        z.copy_from_slice(&r);
+        factor.solve_in_place(&mut z);
+        let rz_new = dot(&r, &z);
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for i in 0..p.len() {
+            p[i] = z[i] + beta * p[i];
+        }
+    }
+    Err(reuse.max_iterations)
 }
 
 #[cfg(test)]
@@ -702,5 +789,67 @@ mod tests {
             assert!(worst < 1e-10, "{kind:?}: residual {worst:e}");
             assert_eq!(solver.symbolic_count, 1);
         }
+    }
+
+    /// A kept factor of a nearby matrix solves by its conjugate gradients to the factorised
+    /// solution, with no factorisation; a matrix far from it falls back to a factorisation,
+    /// and its solution is the factorised one too.
+    #[test]
+    fn a_kept_factor_solves_a_nearby_matrix_by_conjugate_gradients() {
+        let n = 40;
+        let chain: Vec<_> = (1..n).map(|i| (i, i - 1)).collect();
+        let b: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).cos()).collect();
+        let reuse = FactorReuse {
+            max_iterations: 10,
+            tolerance: 1e-12,
+        };
+        let mut solver = CholeskySolver {
+            reuse: Some(reuse),
+            ..CholeskySolver::default()
+        };
+        solver.solve_system(n, &lower(n, 4.0, &chain), &b).unwrap();
+        assert_eq!((solver.numeric_count, solver.reused_count), (1, 0));
+        // the diagonal changed at two unknowns (contact, a node crossing its melting band):
+        // a rank-two change, converged in three iterations in exact arithmetic
+        let mut near = lower(n, 4.0, &chain);
+        near[5].val = 40.0;
+        near[17].val = 4.5;
+        let x = solver.solve_system(n, &near, &b).unwrap();
+        assert_eq!((solver.numeric_count, solver.reused_count), (1, 1));
+        assert!(
+            solver.cg_iterations <= 4,
+            "{} iterations",
+            solver.cg_iterations
+        );
+        let direct = CholeskySolver::default()
+            .solve_system(n, &near, &b)
+            .unwrap();
+        let gap = x
+            .iter()
+            .zip(&direct)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        // the tolerance 1e-12 of |x| ≈ 0.3, and the round-off of both solves
+        assert!(gap < 1e-12, "gap {gap:e}");
+        // the diagonal scaled by 1, 31 or 61 in turn along the chain: a change of full rank
+        // with a spread spectrum, which ten iterations do not resolve to 1e-12 (as the
+        // penalty's moving geometry changes the flow matrix from one step to the next)
+        let far: Vec<_> = lower(n, 4.0, &chain)
+            .into_iter()
+            .enumerate()
+            .map(|(k, t)| {
+                let v = if t.row == t.col {
+                    t.val * (1.0 + 30.0 * (k % 3) as f64)
+                } else {
+                    t.val
+                };
+                Triplet::new(t.row, t.col, v)
+            })
+            .collect();
+        let x = solver.solve_system(n, &far, &b).unwrap();
+        assert_eq!(solver.numeric_count, 2, "the far matrix is factorised");
+        assert!(solver.cg_wasted_iterations > 0);
+        let direct = CholeskySolver::default().solve_system(n, &far, &b).unwrap();
+        assert_eq!(x, direct, "after the fallback: the factorised solve itself");
     }
 }

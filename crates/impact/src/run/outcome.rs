@@ -72,6 +72,10 @@ pub struct RunStats {
     /// systems (every Newton iterate, coupled and heat-only).
     pub factorizations: usize,
     pub heat_factorizations: usize,
+    /// What the kept factors' conjugate gradients did (`numerics.factor_reuse_iterations`;
+    /// absent when off).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub factor_reuse: Option<FactorReuseCounts>,
     /// Conditions that did not stop the run but that a user should know of (too eager or too
     /// lax remeshing, a heat budget that does not close, outlines cut).
     pub warnings: Vec<String>,
@@ -175,4 +179,34 @@ pub struct Progress {
     /// solidification when the hottest node reaches the solidus, so its fall from the phase's
     /// start over the way to the solidus.
     pub fraction: f64,
+}
+
+/// The solves of a run that the kept factors' conjugate gradients did without a factorisation
+/// (`numerics.factor_reuse_iterations`), of the flow and of the heat systems: how many, their
+/// iterations, and the iterations of the attempts that fell back to a factorisation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FactorReuseCounts {
+    pub flow_solves: usize,
+    pub flow_iterations: usize,
+    pub flow_iterations_given_up: usize,
+    pub heat_solves: usize,
+    pub heat_iterations: usize,
+    pub heat_iterations_given_up: usize,
+}
+
+impl FactorReuseCounts {
+    /// The counts of a run's two solvers; none when neither reused its factor.
+    pub(crate) fn of(
+        flow: &crate::fe::linsys::CholeskySolver,
+        heat: &crate::fe::linsys::CholeskySolver,
+    ) -> Option<FactorReuseCounts> {
+        (flow.reuse.is_some() || heat.reuse.is_some()).then_some(FactorReuseCounts {
+            flow_solves: flow.reused_count,
+            flow_iterations: flow.cg_iterations,
+            flow_iterations_given_up: flow.cg_wasted_iterations,
+            heat_solves: heat.reused_count,
+            heat_iterations: heat.cg_iterations,
+            heat_iterations_given_up: heat.cg_wasted_iterations,
+        })
+    }
 }

@@ -15,7 +15,8 @@
 
 use crate::droplet::{droplet_enthalpy, kinetic_energy, solid_fraction, surface_energy};
 use crate::droplet::{mean_surface_temperature_K, spreading, volume, Droplet};
-use crate::numerics::{Numerics, SheetAction, LAX_REMESH_ANGLE_DEG};
+use crate::fe::linsys::FactorReuse;
+use crate::numerics::{Numerics, SheetAction, FACTOR_REUSE_TOLERANCE, LAX_REMESH_ANGLE_DEG};
 use crate::numerics::{
     REJECTIONS_BEFORE_REMESH, SOLID_START_FRACTION, STEP_CUT, STEP_GROWTH, SUBSTRATE_CELL_GROWTH,
     SUBSTRATE_RADIUS_OVER_D, SUBSTRATE_RING_OVER_D, SUBSTRATE_TOP_CELL_M, WARNING_MIN_STEPS,
@@ -29,7 +30,7 @@ use crate::run::coupling::{coupled_step, first_node_solidified_s, solidify};
 use crate::run::frames::Frames;
 use crate::run::momentum::{FlowSolver, StepEnergy};
 use crate::run::outcome::{seconds_since, Failure, Outcome, OutlineLoops, PhaseTimes};
-use crate::run::outcome::{Progress, RunStats, Solidification};
+use crate::run::outcome::{FactorReuseCounts, Progress, RunStats, Solidification};
 use crate::run::problem::Problem;
 use std::time::Instant;
 
@@ -210,8 +211,16 @@ impl<'a> Spreading<'a> {
         }
         Spreading {
             p,
-            flow_solver: FlowSolver::of(num.factorization),
-            heat_solver: HeatSolver::of(num.factorization),
+            flow_solver: {
+                let mut f = FlowSolver::of(num.factorization);
+                f.cholesky.reuse = factor_reuse(num);
+                f
+            },
+            heat_solver: {
+                let mut h = HeatSolver::of(num.factorization);
+                h.cholesky.reuse = factor_reuse(num);
+                h
+            },
             v0: volume(&d.mesh),
             ke0,
             speed0: fastest_speed(d, 0.0),
@@ -599,6 +608,10 @@ impl<'a> Spreading<'a> {
             remeshes: log.count,
             factorizations: self.flow_solver.cholesky.numeric_count,
             heat_factorizations: self.heat_solver.cholesky.numeric_count,
+            factor_reuse: FactorReuseCounts::of(
+                &self.flow_solver.cholesky,
+                &self.heat_solver.cholesky,
+            ),
             warnings: self.warnings(),
             min_angle_deg: self.worst_angle,
             max_boundary_bulge: self.worst_bulge,
@@ -674,4 +687,12 @@ impl<'a> Spreading<'a> {
         }
         warnings
     }
+}
+
+/// The kept factor's conjugate gradients of `num.factor_reuse_iterations` (none at 0).
+fn factor_reuse(num: &Numerics) -> Option<FactorReuse> {
+    (num.factor_reuse_iterations > 0).then_some(FactorReuse {
+        max_iterations: num.factor_reuse_iterations,
+        tolerance: FACTOR_REUSE_TOLERANCE,
+    })
 }
