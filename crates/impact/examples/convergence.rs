@@ -4,6 +4,9 @@
 //! ```text
 //! cargo run --release -p impact --example convergence -- mesh OUT.csv [quick]
 //!     initial mesh size d/N × Courant number C of τ = C h_min/|v|_max
+//! cargo run --release -p impact --example convergence -- courant-limit OUT.csv
+//!     the Courant limit (global or per element) × C under BDF2: n = 1 isothermal and
+//!     thermal, n = 2 and n = 6 isothermal
 //! cargo run --release -p impact --example convergence -- grad-div OUT.csv
 //!     γ/μ of the grad-div term (flow::divergence_fluctuation) at the default mesh and step
 //! cargo run --release -p impact --example convergence -- splat-resolution OUT.csv
@@ -317,6 +320,64 @@ fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
     ("case,scheme,cells_per_diameter,courant", runs)
 }
 
+/// The Courant limit (global h_min/|v|_max, or each element's h_e/|v|_e) × C under BDF2 at
+/// d/24: isothermal n = 1, thermal n = 1, and isothermal n = 2 and n = 6 of Table III
+/// (`data/studies/impact-courant-limit.csv`).
+fn courant_limit_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    use impact::numerics::CourantLimit;
+    let n2 = Case {
+        velocity_m_s: 120.0,
+        ..reference()
+    };
+    let n6 = Case {
+        diameter_m: 40e-6,
+        ..reference()
+    };
+    let sweeps: [(&str, Case, CourantLimit, &[f64]); 8] = [
+        (
+            "isothermal",
+            reference(),
+            CourantLimit::Global,
+            &[0.4, 0.3, 0.2],
+        ),
+        (
+            "isothermal",
+            reference(),
+            CourantLimit::Element,
+            &[0.5, 0.4, 0.3, 0.25, 0.2],
+        ),
+        ("thermal", thermal_reference(), CourantLimit::Global, &[0.3]),
+        (
+            "thermal",
+            thermal_reference(),
+            CourantLimit::Element,
+            &[0.3, 0.2],
+        ),
+        ("isothermal-n2", n2.clone(), CourantLimit::Global, &[0.3]),
+        ("isothermal-n2", n2, CourantLimit::Element, &[0.3, 0.2]),
+        ("isothermal-n6", n6.clone(), CourantLimit::Global, &[0.3]),
+        ("isothermal-n6", n6, CourantLimit::Element, &[0.3, 0.2]),
+    ];
+    let mut runs = vec![];
+    for (name, case, limit, courants) in sweeps {
+        // the limit's key, as `numerics.courant_limit` takes it
+        let label = serde_json::to_value(limit).unwrap();
+        let label = label.as_str().unwrap().to_string();
+        for &c in courants {
+            runs.push((
+                format!("{name},{label},{c}"),
+                case.clone(),
+                Numerics {
+                    courant: c,
+                    courant_limit: limit,
+                    ..base
+                },
+            ));
+        }
+    }
+    ("case,courant_limit,courant", runs)
+}
+
 /// γ/μ of the grad-div term at the default mesh and step.
 fn grad_div_study(base: Numerics) -> (&'static str, Vec<Run>) {
     let runs = one_per_value(
@@ -515,6 +576,7 @@ fn study_runs(study: &str, quick: bool, base: Numerics) -> Option<(&'static str,
     Some(match study {
         "mesh" => mesh_study(quick, base),
         "flow-scheme" => flow_scheme_study(base),
+        "courant-limit" => courant_limit_study(base),
         "grad-div" => grad_div_study(base),
         "splat-resolution" => splat_resolution_study(base),
         "pocket" => pocket_study(base),
@@ -552,7 +614,7 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|flow-scheme|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");

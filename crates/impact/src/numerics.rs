@@ -33,6 +33,8 @@ pub struct Numerics {
     /// C = 0.3 / 0.2 / 0.1 under BDF2, within 5e-5 of the step-converged 3.2637, and 3.2665
     /// (+8.7e-4) at 0.4; backward Euler needs C = 0.05 for 2.7e-4 (3.2646).
     pub courant: f64,
+    /// Whose edge and speed the Courant step takes (`CourantLimit`).
+    pub courant_limit: CourantLimit,
     pub dt_max_s: f64,
     pub dt_min_s: f64,
     /// Stop when the kinetic energy is below this fraction of the initial one.
@@ -112,6 +114,7 @@ impl Default for Numerics {
             pocket_height_over_d: 1.0 / 100.0,
             sticking_factor: 1.0,
             courant: 0.3,
+            courant_limit: CourantLimit::Global,
             dt_max_s: 5e-9,
             dt_min_s: 1e-14,
             kinetic_stop: 1e-4,
@@ -165,6 +168,19 @@ pub enum FlowScheme {
     /// Euler at C = 0.2 is 6.6e-4 above it, in 0.8× the time (data/studies/impact-flow-scheme.csv).
     #[default]
     Bdf2,
+}
+
+/// Which Courant number the flow step follows (`courant`, C).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CourantLimit {
+    /// τ = C h_min/|v|_max, the smallest edge of the mesh over the fastest node's speed (the
+    /// two from different elements as a rule): the default.
+    #[default]
+    Global,
+    /// τ = C min_e h_e/|v|_e, each element's smallest edge over its own fastest node's speed:
+    /// never shorter than the global step (data/studies/impact-courant-limit.csv).
+    Element,
 }
 
 /// What the run does when a lamella sheet forms.
@@ -364,6 +380,7 @@ impl Numerics {
             pocket_height_over_d,
             sticking_factor,
             courant,
+            courant_limit,
             dt_max_s,
             dt_min_s,
             kinetic_stop,
@@ -401,6 +418,10 @@ impl Numerics {
             Factorization::Simplicial => "simplicial",
             Factorization::Supernodal => "supernodal",
         };
+        let courant_limit = match courant_limit {
+            CourantLimit::Global => "global",
+            CourantLimit::Element => "element",
+        };
         let flow_scheme = match flow_scheme {
             FlowScheme::BackwardEuler => "backward-euler",
             FlowScheme::Bdf2 => "bdf2",
@@ -425,6 +446,13 @@ impl Numerics {
             ("sticking_factor", real(sticking_factor, 1e-6, 1e6)),
             // the mesh study: 0.1 … 0.4; beyond 1 a node crosses its smallest edge in a step
             ("courant", real(courant, 1e-3, 1.0)),
+            (
+                "courant_limit",
+                Setting::Word {
+                    value: courant_limit,
+                    accepted: &["global", "element"],
+                },
+            ),
             ("dt_max_s", real(dt_max_s, 1e-15, 1e-3)),
             ("dt_min_s", real(dt_min_s, 1e-20, 1e-6)),
             // its logarithm divides the progress estimate: not 0 (never stops), not 1

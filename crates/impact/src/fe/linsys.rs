@@ -456,6 +456,23 @@ impl CholeskySolver {
         self.solve_system(asm.map.n, &asm.triplets, &asm.rhs)
     }
 
+    /// Solves the system of the last `solve` or `solve_system` for another right-hand side,
+    /// with its factor and no refinement.
+    pub fn solve_again(&mut self, rhs: &[f64]) -> Result<Vec<f64>, SolveError> {
+        let clock = std::time::Instant::now();
+        let factor = self
+            .factor
+            .as_mut()
+            .ok_or_else(|| SolveError("no factorisation to solve with".into()))?;
+        let mut out = rhs.to_vec();
+        factor.solve_in_place(&mut out);
+        self.solve_s += clock.elapsed().as_secs_f64();
+        if !out.iter().all(|v| v.is_finite()) {
+            return Err(SolveError("non-finite solution".into()));
+        }
+        Ok(out)
+    }
+
     /// Solves the `n` × `n` system given by lower-triangle `triplets` (duplicates summed) and
     /// right-hand side `rhs`. A new pattern is analysed again unless its compressed form is
     /// the one the kept factor was analysed for.

@@ -449,6 +449,7 @@ pub fn project(
         }
         asm.add_element(t, &ke, &[0.0; 12]);
     }
+    // one factorisation of the mass matrix, every column solved with it
     let mut solver = CholeskySolver::default();
     let mut out: Vec<Vec<f64>> = fields.iter().map(|(_, s)| vec![0.0; n * s]).collect();
     let mut col = 0;
@@ -458,7 +459,12 @@ pub fn project(
                 .iter_mut()
                 .enumerate()
                 .for_each(|(i, r)| *r = rhs[col][i]);
-            let sol = solver.solve(&asm).map_err(|e| e.0)?;
+            let sol = if col == 0 {
+                solver.solve(&asm)
+            } else {
+                solver.solve_again(&asm.rhs)
+            }
+            .map_err(|e| e.0)?;
             for i in 0..n {
                 out[f][i * stride + c] = sol[map.index[i][0].unwrap()];
             }

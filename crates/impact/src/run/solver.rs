@@ -16,7 +16,9 @@
 use crate::droplet::{droplet_enthalpy, kinetic_energy, solid_fraction, surface_energy};
 use crate::droplet::{mean_surface_temperature_K, spreading, volume, Droplet};
 use crate::fe::linsys::FactorReuse;
-use crate::numerics::{Numerics, SheetAction, FACTOR_REUSE_TOLERANCE, LAX_REMESH_ANGLE_DEG};
+use crate::numerics::{
+    CourantLimit, Numerics, SheetAction, FACTOR_REUSE_TOLERANCE, LAX_REMESH_ANGLE_DEG,
+};
 use crate::numerics::{
     REJECTIONS_BEFORE_REMESH, SOLID_START_FRACTION, STEP_CUT, STEP_GROWTH, SUBSTRATE_CELL_GROWTH,
     SUBSTRATE_RADIUS_OVER_D, SUBSTRATE_RING_OVER_D, SUBSTRATE_TOP_CELL_M, WARNING_MIN_STEPS,
@@ -183,6 +185,29 @@ fn fastest_speed(d: &Droplet, floor: f64) -> f64 {
         .sqrt()
 }
 
+/// min over the elements of h_e/|v|_e: each element's smallest edge over its fastest node's
+/// speed (s), the time of `CourantLimit::Element`'s step at C = 1.
+fn element_courant_time_s(d: &Droplet) -> f64 {
+    let x = &d.mesh.x;
+    d.mesh
+        .tri
+        .iter()
+        .map(|t| {
+            let h_sq = (0..3)
+                .map(|k| {
+                    let (a, b) = (x[t[k]], x[t[(k + 1) % 3]]);
+                    (b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let v_sq = t
+                .iter()
+                .map(|&i| d.v[i][0].powi(2) + d.v[i][1].powi(2))
+                .fold(1e-24, f64::max);
+            (h_sq / v_sq).sqrt()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 impl<'a> Spreading<'a> {
     /// The books at impact; marks the unmelted material and lays a conducting substrate under
     /// the droplet.
@@ -301,12 +326,17 @@ impl<'a> Spreading<'a> {
         Err(self.fail(format!("spreading did not end within the step budget, {} steps / {:.2e} s (t = {:.3e} s, kinetic energy {:.2e} of the initial, ξ = {:.3}); {cause}", num.max_steps, num.t_max_s, d.t, self.ke / self.ke0, spreading(d, diameter).0), d))
     }
 
-    /// τ = min(C h_min/|v|_max, τ_max) times the step factor; stops a stalled run; below τ_min
+    /// τ = min(C h_min/|v|_max, τ_max) times the step factor (h_min/|v|_max of one element
+    /// each under `CourantLimit::Element`); stops a stalled run; below τ_min
     /// regenerates the mesh once (None: go round again) and then stops.
     fn next_step_size(&mut self, d: &mut Droplet) -> Result<Option<f64>, Failure> {
         let num = self.p.num;
         let vmax = fastest_speed(d, 1e-12);
-        let tau = (num.courant * d.mesh.min_edge() / vmax).min(num.dt_max_s) * self.tau_factor;
+        let tau = match num.courant_limit {
+            CourantLimit::Global => num.courant * d.mesh.min_edge() / vmax,
+            CourantLimit::Element => num.courant * element_courant_time_s(d),
+        };
+        let tau = tau.min(num.dt_max_s) * self.tau_factor;
         // stall: a step that stays far below the first one means an unresolved thin feature
         // (an ejecta sheet at the contact line); stop instead of crawling on
         let tau_first = *self.first_tau.get_or_insert(tau);
@@ -695,4 +725,35 @@ fn factor_reuse(num: &Numerics) -> Option<FactorReuse> {
         max_iterations: num.factor_reuse_iterations,
         tolerance: FACTOR_REUSE_TOLERANCE,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::droplet::initial_droplet;
+    use flight::Material;
+
+    /// The element Courant time is the global one for a uniform translation (every element's
+    /// fastest node moves at |v|_max, the smallest edge's element among them), and never below
+    /// it when the speeds differ; here a shear v_r ∝ z makes it longer than the global one.
+    #[test]
+    fn the_element_courant_time_is_never_below_the_global_one() {
+        let num = Numerics::default();
+        let d = 20e-6;
+        let mut drop =
+            initial_droplet(d, 100.0, &|_, _| 3400.0, &Material::zirconia(), &num).unwrap();
+        let global = |drop: &Droplet| drop.mesh.min_edge() / fastest_speed(drop, 1e-12);
+        let uniform = element_courant_time_s(&drop);
+        // the same h_min and |v|_max, divided in another order: a few ulps
+        assert!((uniform / global(&drop) - 1.0).abs() < 1e-14);
+        for i in 0..drop.v.len() {
+            drop.v[i] = [200.0 * drop.mesh.x[i][1] / d, 0.0];
+        }
+        let sheared = element_courant_time_s(&drop);
+        assert!(
+            sheared > 1.05 * global(&drop),
+            "{sheared:e} against {:e}",
+            global(&drop)
+        );
+    }
 }
