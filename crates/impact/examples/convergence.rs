@@ -7,6 +7,9 @@
 //! cargo run --release -p impact --example convergence -- courant-limit OUT.csv
 //!     the Courant limit (global or per element) × C under BDF2: n = 1 isothermal and
 //!     thermal, n = 2 and n = 6 isothermal
+//! cargo run --release -p impact --example convergence -- touchdown OUT.csv
+//!     remeshing at touchdown on or off × C under BDF2: n = 1 isothermal and thermal, n = 2
+//!     and n = 6 isothermal
 //! cargo run --release -p impact --example convergence -- grad-div OUT.csv
 //!     γ/μ of the grad-div term (flow::divergence_fluctuation) at the default mesh and step
 //! cargo run --release -p impact --example convergence -- splat-resolution OUT.csv
@@ -378,6 +381,43 @@ fn courant_limit_study(base: Numerics) -> (&'static str, Vec<Run>) {
     ("case,courant_limit,courant", runs)
 }
 
+/// Remeshing at touchdown (on, the default, or off: the contact set then grows by the gap
+/// capture alone) × C under BDF2 at d/24: isothermal n = 1, thermal n = 1, and isothermal n = 2
+/// and n = 6 of Table III (`data/studies/impact-touchdown.csv`).
+fn touchdown_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let n2 = Case {
+        velocity_m_s: 120.0,
+        ..reference()
+    };
+    let n6 = Case {
+        diameter_m: 40e-6,
+        ..reference()
+    };
+    let sweeps: [(&str, Case, &[f64]); 4] = [
+        ("isothermal", reference(), &[0.3, 0.2, 0.1]),
+        ("thermal", thermal_reference(), &[0.3, 0.2]),
+        ("isothermal-n2", n2, &[0.3, 0.2]),
+        ("isothermal-n6", n6, &[0.3, 0.2]),
+    ];
+    let mut runs = vec![];
+    for (name, case, courants) in sweeps {
+        for touchdown in [true, false] {
+            for &c in courants {
+                runs.push((
+                    format!("{name},{touchdown},{c}"),
+                    case.clone(),
+                    Numerics {
+                        courant: c,
+                        remesh_on_touchdown: touchdown,
+                        ..base
+                    },
+                ));
+            }
+        }
+    }
+    ("case,remesh_on_touchdown,courant", runs)
+}
+
 /// γ/μ of the grad-div term at the default mesh and step.
 fn grad_div_study(base: Numerics) -> (&'static str, Vec<Run>) {
     let runs = one_per_value(
@@ -577,6 +617,7 @@ fn study_runs(study: &str, quick: bool, base: Numerics) -> Option<(&'static str,
         "mesh" => mesh_study(quick, base),
         "flow-scheme" => flow_scheme_study(base),
         "courant-limit" => courant_limit_study(base),
+        "touchdown" => touchdown_study(base),
         "grad-div" => grad_div_study(base),
         "splat-resolution" => splat_resolution_study(base),
         "pocket" => pocket_study(base),
@@ -614,7 +655,7 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");

@@ -167,11 +167,9 @@ pub(crate) fn coupled_step(
         times.heat_s += seconds_since(clock);
         let h = h?;
         pass += 1;
-        let probe = Droplet {
-            thermal: nd.thermal.clone(),
-            ..d.clone()
-        };
-        let mu_new = element_viscosity(&probe, phys, None);
+        // the viscosity of the new temperatures on the step's elements (the mesh's topology
+        // is the step's: only the nodes moved)
+        let mu_new = element_viscosity(&nd, phys, None);
         let moved = mu
             .iter()
             .zip(&mu_new)
