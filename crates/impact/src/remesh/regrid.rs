@@ -148,8 +148,10 @@ pub fn remesh_droplet(
         .iter()
         .map(|&u| if u { 1.0 } else { 0.0 })
         .collect();
-    let marker_new = remesh::transfer(mesh, &new_mesh, &[(&marker, 1)]).remove(0);
-    let solidified_s = remesh::transfer_nearest(mesh, &new_mesh, &d.solidified_s);
+    // the new nodes located in the old mesh once, for the marker and the solidification times
+    let located = remesh::locate_points(mesh, &new_mesh.x);
+    let marker_new = remesh::transfer_at(mesh, &located, &[(&marker, 1)]).remove(0);
+    let solidified_s = remesh::transfer_nearest_at(mesh, &located, &d.solidified_s);
     let new = Droplet {
         mesh: new_mesh,
         v,

@@ -159,13 +159,20 @@ pub fn resample_outline(
 /// Interpolates nodal fields of `old` at the nodes of `new` (eq. (35)). `fields` is a list of
 /// node-wise vectors with `stride` values per node.
 pub fn transfer(old: &Mesh, new: &Mesh, fields: &[(&[f64], usize)]) -> Vec<Vec<f64>> {
-    let locator = Locator::new(old);
+    transfer_at(old, &locate_points(old, &new.x), fields)
+}
+
+/// `transfer` at points already located in `old` (`locate_points`).
+pub fn transfer_at(
+    old: &Mesh,
+    located: &[(usize, f64, f64)],
+    fields: &[(&[f64], usize)],
+) -> Vec<Vec<f64>> {
     let mut out: Vec<Vec<f64>> = fields
         .iter()
-        .map(|(_, s)| vec![0.0; new.x.len() * s])
+        .map(|(_, s)| vec![0.0; located.len() * s])
         .collect();
-    for (i, p) in new.x.iter().enumerate() {
-        let (t, xi, eta) = locator.locate(old, *p);
+    for (i, &(t, xi, eta)) in located.iter().enumerate() {
         let (n, _) = shape(xi, eta);
         let tri = &old.tri[t];
         for (f, (values, stride)) in fields.iter().enumerate() {
@@ -478,9 +485,14 @@ pub fn project(
 /// element nearest in reference coordinates (no mixing: for markers and event times, which
 /// interpolation would blur or, where undefined (NaN), spread).
 pub fn transfer_nearest(old: &Mesh, new: &Mesh, field: &[f64]) -> Vec<f64> {
-    locate_points(old, &new.x)
-        .into_iter()
-        .map(|(t, xi, eta)| {
+    transfer_nearest_at(old, &locate_points(old, &new.x), field)
+}
+
+/// `transfer_nearest` at points already located in `old` (`locate_points`).
+pub fn transfer_nearest_at(old: &Mesh, located: &[(usize, f64, f64)], field: &[f64]) -> Vec<f64> {
+    located
+        .iter()
+        .map(|&(t, xi, eta)| {
             let (n, _) = crate::fe::fem::shape(xi, eta);
             let k = (0..6).max_by(|&a, &b| n[a].total_cmp(&n[b])).unwrap_or(0);
             field[old.tri[t][k]]
