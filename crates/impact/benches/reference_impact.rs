@@ -92,3 +92,75 @@ fn reference_case_thermal_by_flow_scheme(scheme_and_courant: &str) -> f64 {
         .and_then(|s| s.t_solid_end_s)
         .unwrap()
 }
+
+/// The heat solves' Cholesky variant (`Numerics::heat_factorization`): the thermal reference
+/// to complete solidification with each (docs/studies.md, "Speed (impact)").
+#[divan::bench(sample_count = 5, sample_size = 1, args = [
+    impact::numerics::Factorization::Simplicial,
+    impact::numerics::Factorization::Supernodal,
+])]
+fn reference_case_thermal_by_heat_factorization(kind: impact::numerics::Factorization) -> f64 {
+    Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(
+            &Physics::default(),
+            &Numerics {
+                heat_factorization: kind,
+                ..Numerics::default()
+            },
+            false,
+            0,
+        )
+        .unwrap()
+        .solidification
+        .and_then(|s| s.t_solid_end_s)
+        .unwrap()
+}
+
+/// One heat step alone on the splat of the isothermal reference at the end of spreading (the
+/// mesh the heat solves of a run see: thin and long, ~900 elements), its nodes at 3000 K above
+/// 1 µm and 2500 K below, with each Cholesky variant of the heat solves: the factorisations
+/// without the flow's chaos around them (a whole run's step sequence moves with the heat's
+/// round-off, which makes the whole-run bench above too noisy to rank the variants).
+#[divan::bench(sample_count = 40, sample_size = 5, args = [
+    impact::numerics::Factorization::Auto,
+    impact::numerics::Factorization::Simplicial,
+    impact::numerics::Factorization::Supernodal,
+])]
+fn heat_step_by_factorization(bencher: divan::Bencher, kind: impact::numerics::Factorization) {
+    use impact::physics::heat::{self, HeatNumerics, HeatSolver, Thermal};
+    let material = flight::Material::zirconia();
+    let splat = Particle::uniform(20e-6, 180.0, 3400.0)
+        .solve(&Physics::default(), &Numerics::default(), true, 0)
+        .unwrap()
+        .droplet;
+    let faces = impact::run::coupling::thermal_faces(&splat, &Physics::default());
+    let mass: Vec<f64> = heat::lumped_volumes(&splat.mesh)
+        .unwrap()
+        .iter()
+        .map(|v| v * material.density_kg_m3)
+        .collect();
+    let temperatures: Vec<f64> = splat
+        .mesh
+        .x
+        .iter()
+        .map(|p| if p[1] > 1e-6 { 3000.0 } else { 2500.0 })
+        .collect();
+    let state = Thermal::from_temperatures(&material, &temperatures);
+    let mut solver = HeatSolver::of(kind);
+    bencher.bench_local(|| {
+        heat::step(
+            &splat.mesh,
+            &mass,
+            &state,
+            1e-8,
+            &material,
+            &faces,
+            &[],
+            &HeatNumerics::default(),
+            &mut solver,
+        )
+        .unwrap()
+        .1
+        .newton_iterations
+    });
+}

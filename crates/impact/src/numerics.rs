@@ -82,12 +82,19 @@ pub struct Numerics {
     pub heat_dT_K: f64,
     /// Give up solidifying after this physical time (s).
     pub t_solid_max_s: f64,
-    /// The Cholesky variant of the flow and heat solves. Supernodal: on the n = 1 isothermal
+    /// The Cholesky variant of the flow solves. Supernodal: on the n = 1 isothermal
     /// run its factorisations took 1.3-1.5 s against 2.1-2.3 s with the sparse library's own
     /// choice (simplicial at this size; `phase_wall_s.factorization_s`), ξ moved in the 8th
     /// digit; the whole run 1.01-1.06× faster (`cargo bench -p impact --bench reference_impact`,
     /// `reference_case_by_factorization`).
     pub factorization: Factorization,
+    /// The Cholesky variant of the heat solves: the sparse library's own choice, which is
+    /// simplicial for every heat system of the reference runs (one unknown per node on a thin
+    /// splat: small supernodes). On thermal n = 1 the heat phase took 1.34-1.39 s against
+    /// 1.76-1.83 s supernodal (three runs each, `phase_wall_s.heat_s`), the run 0.9×; one heat
+    /// step on the spread splat 2.4-2.6 ms against 3.6-3.9 ms (`cargo bench -p impact --bench
+    /// reference_impact -- heat_step_by_factorization`). t_es moved 8.08454 → 8.08503 µs.
+    pub heat_factorization: Factorization,
     /// Conjugate-gradient iterations a flow or heat solve may spend, preconditioned by the kept
     /// factor of an earlier matrix, before it factorises (0: factorise every solve). Off by
     /// default: measured on the n = 1 reference cases (docs/studies.md, "Reusing the factor"),
@@ -136,6 +143,7 @@ impl Default for Numerics {
             heat_dT_K: 10.0,
             t_solid_max_s: 1e-3,
             factorization: Factorization::Supernodal,
+            heat_factorization: Factorization::Auto,
             factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
             trace: false,
@@ -402,6 +410,7 @@ impl Numerics {
             heat_dT_K,
             t_solid_max_s,
             factorization,
+            heat_factorization,
             factor_reuse_iterations,
             flow_scheme,
             trace,
@@ -413,11 +422,13 @@ impl Numerics {
             SheetAction::Detach => "detach",
             SheetAction::Continue => "continue",
         };
-        let factorization = match factorization {
+        let variant = |f: Factorization| match f {
             Factorization::Auto => "auto",
             Factorization::Simplicial => "simplicial",
             Factorization::Supernodal => "supernodal",
         };
+        let (factorization, heat_factorization) =
+            (variant(factorization), variant(heat_factorization));
         let courant_limit = match courant_limit {
             CourantLimit::Global => "global",
             CourantLimit::Element => "element",
@@ -507,6 +518,13 @@ impl Numerics {
                 "factorization",
                 Setting::Word {
                     value: factorization,
+                    accepted: &["auto", "simplicial", "supernodal"],
+                },
+            ),
+            (
+                "heat_factorization",
+                Setting::Word {
+                    value: heat_factorization,
                     accepted: &["auto", "simplicial", "supernodal"],
                 },
             ),

@@ -242,7 +242,7 @@ impl<'a> Spreading<'a> {
                 f
             },
             heat_solver: {
-                let mut h = HeatSolver::of(num.factorization);
+                let mut h = HeatSolver::of(num.heat_factorization);
                 h.cholesky.reuse = factor_reuse(num);
                 h
             },
