@@ -60,8 +60,9 @@ pub const EMULATOR_MIN_BOUND: f64 = 0.04;
 /// The stored grid's format, part of its identity: 2 since its samples record a splash (a
 /// grid stored before is built again, not read with every point taken as unsplashed); 3 since
 /// the flow step's default scheme is BDF2 (the identity holds the settings given, not the
-/// solver's defaults, so a grid of the former backward-Euler solver would be read as this one's).
-pub const GRID_FORMAT: u32 = 3;
+/// solver's defaults, so a grid of the former backward-Euler solver would be read as this one's);
+/// 4 since the heat solves factorise simplicial (`heat_factorization = auto`).
+pub const GRID_FORMAT: u32 = 4;
 
 /// The grid's size (`emulator` in the population file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -21,8 +21,8 @@ use std::path::{Path, PathBuf};
 /// The table's version, part of the population's identity: 2 since rows carry `splashed` (a
 /// table written before is refused, not resumed with a column missing); 3 since the flow step's
 /// default scheme is BDF2 (a table of the former solver is refused, not resumed with rows of
-/// two solvers).
-pub const TABLE_FORMAT: u32 = 3;
+/// two solvers); 4 since the heat solves factorise simplicial (`heat_factorization = auto`).
+pub const TABLE_FORMAT: u32 = 4;
 
 pub const TABLE_SCHEMA: &str = "splat.population-table/1";
 
