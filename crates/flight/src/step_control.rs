@@ -1,12 +1,14 @@
-//! # Step-size control: the tolerance bounds each step's local error, in kelvin
+//! # Step-size control: the tolerance bounds each step's local error
 //!
 //! ```text
-//! accept a step of size τ if   r = e_K / tol_K ≤ 1
+//! accept a step of size τ if   r = e / tol ≤ 1
 //! next (or retried) step       τ' = τ · clamp(SAFETY · r^(−1/q), MIN_FACTOR, max_factor)
 //! ```
 //!
-//! `e_K` is the scheme's local error estimate (the largest over the free nodes, kelvin of
-//! sensible heat) and `q` its order in τ (3 for TR-BDF2, 2 for the θ-scheme's estimate). Right
+//! The controller knows no units: `e` and `tol` are in whatever the caller's estimate measures.
+//! In flight `e` is the scheme's local error estimate (the largest over the free nodes, kelvin
+//! of sensible heat: `StepLimits::tolerance_K`); in impact the flow step's position error over
+//! the smallest edge. `q` is the estimate's order in τ (3 for TR-BDF2, 2 for the θ-scheme's estimate). Right
 //! after a rejection the step may not grow (`max_factor` 1), which stops reject/accept cycling;
 //! a second rejection of the same step shrinks by the order the two tries show (a node crossing
 //! a kink of T(H) makes the estimate fall like τ, not τ³). A fixed step (`fixed_step_s`) turns
@@ -48,7 +50,7 @@ pub const MIN_OBSERVED_ORDER: f64 = 1.0;
 /// Step ratio after a failed stage solve.
 pub const FAILED_SOLVE_FACTOR: f64 = 0.25;
 
-/// The controller's answer for a step of error `e_K`.
+/// The controller's answer for a step of error `e`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Verdict {
     /// Keep the step; the next one has this size.
@@ -59,30 +61,52 @@ pub enum Verdict {
     GiveUp,
 }
 
-/// One controller, shared by every operator and scheme.
+/// One controller, shared by every operator and scheme (and by impact's flow step).
 #[derive(Debug, Clone)]
 pub struct StepController {
-    pub step_tolerance_K: f64,
-    /// Order q of the estimate e_K in τ.
+    /// The local error a step may make, in the estimate's units.
+    pub tolerance: f64,
+    /// Order q of the estimate e in τ.
     pub order: f64,
     pub dt_min_s: f64,
     pub dt_max_s: f64,
     pub fixed_step_s: Option<f64>,
     pub dt_initial_s: f64,
     just_rejected: bool,
-    /// (τ, e_K) of the last try when it was rejected by its estimate.
+    /// (τ, e) of the last try when it was rejected by its estimate.
     rejected_try: Option<(f64, f64)>,
 }
 
 impl StepController {
     pub fn new(limits: &StepLimits, order: f64) -> StepController {
         StepController {
-            step_tolerance_K: limits.tolerance_K,
-            order,
-            dt_min_s: limits.dt_min_s,
-            dt_max_s: limits.dt_max_s,
             fixed_step_s: limits.fixed_step_s,
-            dt_initial_s: limits.dt_initial_s,
+            ..StepController::with_tolerance(
+                limits.tolerance_K,
+                order,
+                limits.dt_initial_s,
+                limits.dt_min_s,
+                limits.dt_max_s,
+            )
+        }
+    }
+
+    /// A controller of local error `tolerance` (in the estimate's units) for an estimate of
+    /// order `order`, steps between `dt_min_s` and `dt_max_s` starting at `dt_initial_s`.
+    pub fn with_tolerance(
+        tolerance: f64,
+        order: f64,
+        dt_initial_s: f64,
+        dt_min_s: f64,
+        dt_max_s: f64,
+    ) -> StepController {
+        StepController {
+            tolerance,
+            order,
+            dt_min_s,
+            dt_max_s,
+            fixed_step_s: None,
+            dt_initial_s,
             just_rejected: false,
             rejected_try: None,
         }
@@ -96,22 +120,18 @@ impl StepController {
     }
 
     /// Error ratio r of a step: ≤ 1 is within the tolerance.
-    pub fn ratio(&self, error_K: f64) -> f64 {
-        error_K / self.step_tolerance_K
+    pub fn ratio(&self, error: f64) -> f64 {
+        error / self.tolerance
     }
 
-    /// Judges a completed step of size `step_s` with estimate `error_K` (a non-finite estimate
+    /// Judges a completed step of size `step_s` with estimate `error` (a non-finite estimate
     /// counts as too large).
-    pub fn judge(&mut self, step_s: f64, error_K: f64) -> Verdict {
+    pub fn judge(&mut self, step_s: f64, error: f64) -> Verdict {
         if let Some(dt) = self.fixed_step_s {
             return Verdict::Accept { next_s: dt };
         }
-        let error_K = if error_K.is_nan() {
-            f64::INFINITY
-        } else {
-            error_K
-        };
-        let r = self.ratio(error_K);
+        let error = if error.is_nan() { f64::INFINITY } else { error };
+        let r = self.ratio(error);
         if r > 1.0 && step_s <= self.dt_min_s {
             return Verdict::GiveUp;
         }
@@ -119,14 +139,14 @@ impl StepController {
             // a second rejection of the same step: shrink by the order the two tries show
             // (a node crossing a kink of T(H) within the step makes the estimate ~τ, not ~τ³)
             let order = match self.rejected_try {
-                Some((tau_0, e_0)) if tau_0 > step_s && e_0 > 0.0 && error_K > 0.0 => {
-                    ((e_0 / error_K).ln() / (tau_0 / step_s).ln())
+                Some((tau_0, e_0)) if tau_0 > step_s && e_0 > 0.0 && error > 0.0 => {
+                    ((e_0 / error).ln() / (tau_0 / step_s).ln())
                         .clamp(MIN_OBSERVED_ORDER, self.order)
                 }
                 _ => self.order,
             };
             self.just_rejected = true;
-            self.rejected_try = Some((step_s, error_K));
+            self.rejected_try = Some((step_s, error));
             let f = (SAFETY * r.powf(-1.0 / order)).clamp(MIN_FACTOR, 1.0);
             return Verdict::Retry {
                 step_s: (step_s * f).max(self.dt_min_s),

@@ -347,7 +347,7 @@ pub fn integrate<O: ImplicitOperator>(
                     message: format!(
                         "{}: the local error estimate {error_K:.3e} K exceeds the step tolerance {} K at the smallest step allowed, {step:.3e} s (dt_min_s), at t = {t:.6e} s ({}); last good state is t = {t:.6e} s",
                         tableau.name,
-                        control.step_tolerance_K,
+                        control.tolerance,
                         op.describe(&x)
                     ),
                 })

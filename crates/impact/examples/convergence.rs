@@ -10,6 +10,9 @@
 //! cargo run --release -p impact --example convergence -- touchdown OUT.csv
 //!     remeshing at touchdown on or off × C under BDF2: n = 1 isothermal and thermal, n = 2
 //!     and n = 6 isothermal
+//! cargo run --release -p impact --example convergence -- step-control OUT.csv
+//!     the error-controlled flow step over its tolerance (the Courant step at C = 0.8 its
+//!     cap): n = 1 and n = 6 isothermal
 //! cargo run --release -p impact --example convergence -- grad-div OUT.csv
 //!     γ/μ of the grad-div term (flow::divergence_fluctuation) at the default mesh and step
 //! cargo run --release -p impact --example convergence -- splat-resolution OUT.csv
@@ -418,6 +421,38 @@ fn touchdown_study(base: Numerics) -> (&'static str, Vec<Run>) {
     ("case,remesh_on_touchdown,courant", runs)
 }
 
+/// The error-controlled flow step (`numerics.flow_step_tolerance`, the Courant step at C = 0.8
+/// its cap) over the tolerance, against the Courant step alone, under BDF2 at d/24: isothermal
+/// n = 1 and n = 6 (`data/studies/impact-step-control.csv`).
+fn step_control_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let n6 = Case {
+        diameter_m: 40e-6,
+        ..reference()
+    };
+    let mut runs = vec![];
+    for (name, case, tolerances) in [
+        (
+            "isothermal",
+            reference(),
+            &[1e-1, 3e-2, 1e-2, 3e-3, 1e-3][..],
+        ),
+        ("isothermal-n6", n6, &[3e-2, 1e-2][..]),
+    ] {
+        for &tol in tolerances {
+            runs.push((
+                format!("{name},{tol:e},0.8"),
+                case.clone(),
+                Numerics {
+                    courant: 0.8,
+                    flow_step_tolerance: Some(tol),
+                    ..base
+                },
+            ));
+        }
+    }
+    ("case,flow_step_tolerance,courant", runs)
+}
+
 /// γ/μ of the grad-div term at the default mesh and step.
 fn grad_div_study(base: Numerics) -> (&'static str, Vec<Run>) {
     let runs = one_per_value(
@@ -618,6 +653,7 @@ fn study_runs(study: &str, quick: bool, base: Numerics) -> Option<(&'static str,
         "flow-scheme" => flow_scheme_study(base),
         "courant-limit" => courant_limit_study(base),
         "touchdown" => touchdown_study(base),
+        "step-control" => step_control_study(base),
         "grad-div" => grad_div_study(base),
         "splat-resolution" => splat_resolution_study(base),
         "pocket" => pocket_study(base),
@@ -655,7 +691,7 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");

@@ -35,6 +35,11 @@ pub struct Numerics {
     pub courant: f64,
     /// Whose edge and speed the Courant step takes (`CourantLimit`).
     pub courant_limit: CourantLimit,
+    /// The local error a BDF2 step may make (`flow_scheme::step_error_over_edge`, a position
+    /// error over the smallest edge), the step then the smaller of the Courant step (`courant`
+    /// its cap) and the one flight's step controller gives for it; None: the Courant step
+    /// alone (the default; docs/studies.md, "An error-controlled flow step").
+    pub flow_step_tolerance: Option<f64>,
     pub dt_max_s: f64,
     pub dt_min_s: f64,
     /// Stop when the kinetic energy is below this fraction of the initial one.
@@ -122,6 +127,7 @@ impl Default for Numerics {
             sticking_factor: 1.0,
             courant: 0.3,
             courant_limit: CourantLimit::Global,
+            flow_step_tolerance: None,
             dt_max_s: 5e-9,
             dt_min_s: 1e-14,
             kinetic_stop: 1e-4,
@@ -389,6 +395,7 @@ impl Numerics {
             sticking_factor,
             courant,
             courant_limit,
+            flow_step_tolerance,
             dt_max_s,
             dt_min_s,
             kinetic_stop,
@@ -462,6 +469,15 @@ impl Numerics {
                 Setting::Word {
                     value: courant_limit,
                     accepted: &["global", "element"],
+                },
+            ),
+            // the error-control study: 1e-4 … 1e-2 (of the smallest edge per step)
+            (
+                "flow_step_tolerance",
+                Setting::RealOrOff {
+                    value: flow_step_tolerance,
+                    lo: 1e-9,
+                    hi: 1.0,
                 },
             ),
             ("dt_max_s", real(dt_max_s, 1e-15, 1e-3)),

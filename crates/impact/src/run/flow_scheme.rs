@@ -152,6 +152,31 @@ impl<'a> StepFormula<'a> {
     }
 }
 
+/// The local error indicator of a BDF2 step from Xⁿ to Xⁿ⁺¹ of size τ, over the smallest edge
+/// of the mesh: the largest distance of a free node's new position from the second-order
+/// extrapolation of its motion, X_p = Xⁿ + τVⁿ + ½τ² (Vⁿ − Vⁿ⁻¹)/τ_{n−1}. Both are second order,
+/// so |Xⁿ⁺¹ − X_p| ~ τ³ X‴ (order 3 in τ; its constant is the study's business, which chose
+/// the tolerance). Nodes in contact at the end of the step (placed on the substrate) are left
+/// out; None without a history (the first step of a mesh, backward Euler).
+pub fn step_error_over_edge(old: &Droplet, new: &Droplet, tau_s: f64) -> Option<f64> {
+    let previous = old.previous.as_ref()?;
+    let (x, v) = (&old.mesh.x, &old.v);
+    let mut worst = 0.0f64;
+    for i in 0..x.len() {
+        if new.in_contact[i] {
+            continue;
+        }
+        let mut gap_sq = 0.0;
+        for c in 0..2 {
+            let a = (v[i][c] - previous.v[i][c]) / previous.tau_s;
+            let predicted = x[i][c] + tau_s * v[i][c] + 0.5 * tau_s * tau_s * a;
+            gap_sq += (new.mesh.x[i][c] - predicted).powi(2);
+        }
+        worst = worst.max(gap_sq);
+    }
+    Some(worst.sqrt() / old.mesh.min_edge())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,5 +201,65 @@ mod tests {
                 assert!((lhs - tau * dy(t1)).abs() < 1e-13, "ω = {omega}: {lhs}");
             }
         }
+    }
+
+    /// The indicator is the extrapolation's miss: zero for a motion of constant acceleration
+    /// (the extrapolation is exact), and for a constant jerk j at equal steps the closed form
+    /// |X(t+τ) − X_p| = (1/6 + 1/4) |j| τ³ = (5/12) |j| τ³ (the motion's jτ³/6, and the
+    /// backward-difference acceleration's miss −jτ/2 times τ²/2), so of order 3.
+    #[test]
+    fn the_step_error_indicator_is_the_extrapolation_miss_of_order_three() {
+        use crate::droplet::{initial_droplet, PreviousStep};
+        let num = crate::numerics::Numerics::default();
+        let d0 = initial_droplet(
+            20e-6,
+            0.0,
+            &|_, _| 3400.0,
+            &flight::Material::zirconia(),
+            &num,
+        )
+        .unwrap();
+        let h = d0.mesh.min_edge();
+        // every node moves along r with x(t) = x₀ + a t²/2 + j t³/6, sampled at −τ, 0, τ
+        let state = |a: f64, j: f64, t: f64| -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+            let x = d0
+                .mesh
+                .x
+                .iter()
+                .map(|p| [p[0] + 0.5 * a * t * t + j * t.powi(3) / 6.0, p[1]]);
+            let v = d0.mesh.x.iter().map(|_| [a * t + 0.5 * j * t * t, 0.0]);
+            (x.collect(), v.collect())
+        };
+        let indicator = |a: f64, j: f64, tau: f64| {
+            let (xm, vm) = state(a, j, -tau);
+            let (x0, v0) = state(a, j, 0.0);
+            let (x1, v1) = state(a, j, tau);
+            let mut old = d0.clone();
+            old.mesh.x = x0;
+            old.v = v0;
+            old.previous = Some(std::sync::Arc::new(PreviousStep {
+                x: xm,
+                v: vm,
+                tau_s: tau,
+            }));
+            let mut new = old.clone();
+            new.mesh.x = x1;
+            new.v = v1;
+            new.in_contact = vec![false; new.v.len()];
+            step_error_over_edge(&old, &new, tau).unwrap()
+        };
+        let tau = 1e-9;
+        // the rigid motion moves no edge: h is the mesh's
+        assert!(
+            indicator(1e9, 0.0, tau) < 1e-12,
+            "{:e}",
+            indicator(1e9, 0.0, tau)
+        );
+        let j = 1e18;
+        let closed = 5.0 / 12.0 * j * tau.powi(3) / h;
+        let e = indicator(0.0, j, tau);
+        // round-off of positions ~1e-5 m against a miss of ~4e-10 m: 1e-6 relative
+        assert!((e / closed - 1.0).abs() < 1e-5, "{e:e} against {closed:e}");
+        assert!((indicator(0.0, j, 2.0 * tau) / e / 8.0 - 1.0).abs() < 1e-5);
     }
 }

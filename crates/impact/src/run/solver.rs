@@ -108,6 +108,10 @@ fn run_recording(
             Err(why) => s.reject(&mut d, tau, why)?,
             Ok((next, energy, heat)) => {
                 s.guard(&d, &energy)?;
+                if let Some(retry_s) = s.judge_error(&d, &next, tau) {
+                    s.reject_for_error(&d, tau, retry_s);
+                    continue;
+                }
                 d = s.book(d, next, &energy, heat.as_ref(), progress)?;
                 match s.sheet_policy(&mut d)? {
                     SheetVerdict::Stop => break,
@@ -155,6 +159,10 @@ struct Spreading<'a> {
     consecutive_rejections: usize,
     last_rejection: Option<String>,
     remeshed_for_failure: bool,
+    /// The error control of the flow step (`numerics.flow_step_tolerance`) and the step it
+    /// asks for next.
+    error_control: Option<flight::step_control::StepController>,
+    tau_error: Option<f64>,
     /// The first step (s) and the steps in a row far below it (the stall guard).
     first_tau: Option<f64>,
     stalled_steps: usize,
@@ -273,6 +281,16 @@ impl<'a> Spreading<'a> {
             consecutive_rejections: 0,
             last_rejection: None,
             remeshed_for_failure: false,
+            error_control: num.flow_step_tolerance.map(|tol| {
+                flight::step_control::StepController::with_tolerance(
+                    tol,
+                    STEP_ERROR_ORDER,
+                    num.dt_max_s,
+                    num.dt_min_s,
+                    num.dt_max_s,
+                )
+            }),
+            tau_error: None,
             first_tau: None,
             stalled_steps: 0,
             history: vec![[0.0, spreading(d, diameter).0]],
@@ -336,7 +354,10 @@ impl<'a> Spreading<'a> {
             CourantLimit::Global => num.courant * d.mesh.min_edge() / vmax,
             CourantLimit::Element => num.courant * element_courant_time_s(d),
         };
-        let tau = tau.min(num.dt_max_s) * self.tau_factor;
+        let tau = tau
+            .min(num.dt_max_s)
+            .min(self.tau_error.unwrap_or(f64::INFINITY))
+            * self.tau_factor;
         // stall: a step that stays far below the first one means an unresolved thin feature
         // (an ejecta sheet at the contact line); stop instead of crawling on
         let tau_first = *self.first_tau.get_or_insert(tau);
@@ -406,6 +427,37 @@ impl<'a> Spreading<'a> {
             self.tau_factor = 1.0;
         }
         Ok(())
+    }
+
+    /// The error control's verdict on a completed step (`numerics.flow_step_tolerance`): None
+    /// to keep it (the next step's size noted), or the size to retry it with. Steps without a
+    /// history (the first of a mesh) are kept unjudged.
+    fn judge_error(&mut self, d: &Droplet, next: &Droplet, tau: f64) -> Option<f64> {
+        let control = self.error_control.as_mut()?;
+        let error = crate::run::flow_scheme::step_error_over_edge(d, next, tau)?;
+        match control.judge(tau, error) {
+            flight::step_control::Verdict::Accept { next_s } => {
+                self.tau_error = Some(next_s);
+                None
+            }
+            flight::step_control::Verdict::Retry { step_s } => Some(step_s),
+            // at the smallest step: kept, and the next step is the smallest (the stall and
+            // τ_min guards then judge the run)
+            flight::step_control::Verdict::GiveUp => {
+                self.tau_error = Some(self.p.num.dt_min_s);
+                None
+            }
+        }
+    }
+
+    /// A step the error control refused: retried at `retry_s` (not a failure: the Courant
+    /// step factor is kept).
+    fn reject_for_error(&mut self, d: &Droplet, tau: f64, retry_s: f64) {
+        if self.p.num.trace {
+            crate::run::trace::rejection(d, tau, "local error above the tolerance");
+        }
+        self.rejected += 1;
+        self.tau_error = Some(retry_s / self.tau_factor);
     }
 
     /// The guards of an accepted step: the flow solve's forward error and the contact
@@ -718,6 +770,9 @@ impl<'a> Spreading<'a> {
         warnings
     }
 }
+
+/// Order in τ of the flow step's error indicator (`flow_scheme::step_error_over_edge`).
+const STEP_ERROR_ORDER: f64 = 3.0;
 
 /// The kept factor's conjugate gradients of `num.factor_reuse_iterations` (none at 0).
 fn factor_reuse(num: &Numerics) -> Option<FactorReuse> {
