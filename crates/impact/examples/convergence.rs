@@ -13,6 +13,9 @@
 //! cargo run --release -p impact --example convergence -- step-control OUT.csv
 //!     the error-controlled flow step over its tolerance (the Courant step at C = 0.8 its
 //!     cap): n = 1 and n = 6 isothermal
+//! cargo run --release -p impact --example convergence -- round-off OUT.csv
+//!     the defaults' round-off spread: n = 1 isothermal and thermal with the impact speed
+//!     × (1 + k·1e-9), k = 0 … 7
 //! cargo run --release -p impact --example convergence -- grad-div OUT.csv
 //!     γ/μ of the grad-div term (flow::divergence_fluctuation) at the default mesh and step
 //! cargo run --release -p impact --example convergence -- splat-resolution OUT.csv
@@ -453,6 +456,30 @@ fn step_control_study(base: Numerics) -> (&'static str, Vec<Run>) {
     ("case,flow_step_tolerance,courant", runs)
 }
 
+/// The round-off spread of the defaults: the impact speed × (1 + k·1e-9), k = 0 … 7, a change
+/// of the input far below any physical one, isothermal and thermal n = 1
+/// (`data/studies/impact-round-off.csv`): the spread of ξ (and t_es) over k is what a change
+/// of the arithmetic moves a result by, the floor of every band that compares two runs.
+fn round_off_study(base: Numerics) -> (&'static str, Vec<Run>) {
+    let mut runs = vec![];
+    for (name, case) in [
+        ("isothermal", reference()),
+        ("thermal", thermal_reference()),
+    ] {
+        for k in 0..8 {
+            runs.push((
+                format!("{name},{k}"),
+                Case {
+                    velocity_m_s: case.velocity_m_s * (1.0 + k as f64 * 1e-9),
+                    ..case.clone()
+                },
+                base,
+            ));
+        }
+    }
+    ("case,speed_change_1e-9", runs)
+}
+
 /// γ/μ of the grad-div term at the default mesh and step.
 fn grad_div_study(base: Numerics) -> (&'static str, Vec<Run>) {
     let runs = one_per_value(
@@ -654,6 +681,7 @@ fn study_runs(study: &str, quick: bool, base: Numerics) -> Option<(&'static str,
         "courant-limit" => courant_limit_study(base),
         "touchdown" => touchdown_study(base),
         "step-control" => step_control_study(base),
+        "round-off" => round_off_study(base),
         "grad-div" => grad_div_study(base),
         "splat-resolution" => splat_resolution_study(base),
         "pocket" => pocket_study(base),
@@ -691,7 +719,7 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
+    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|round-off|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
