@@ -284,6 +284,8 @@ pub fn run(pop: &Population, rows: &[Row], out: &Path) -> Result<CheckReport, Fa
         .collect();
     let reruns: Vec<CheckRow> = wanted
         .par_iter()
+        // one rerun per task (as the grid's runs: their costs differ by 100×)
+        .with_max_len(1)
         .map(|(stage, model, k)| {
             cached
                 .iter()

@@ -129,6 +129,9 @@ pub struct Sample {
     pub splashed: bool,
     /// The diagnostic of a failed run.
     pub failed: Option<String>,
+    /// The run's wall time (s: flight and impact), for the cost of the grid.
+    #[serde(default)]
+    pub wall_s: f64,
 }
 
 impl Sample {
@@ -204,7 +207,9 @@ fn sample(pop: &Population, full: &impact::io::scene::Prepared, d: f64, x: f64) 
         offset_m: x,
         injection_velocity_m_s: None,
     };
+    let clock = std::time::Instant::now();
     let row: Row = pop.row_at(u64::MAX, &draw, pop.flight.model, full, None);
+    let wall_s = clock.elapsed().as_secs_f64();
     let solid = row.state == State::Solid;
     let spread = row.deposited() && row.failed.is_none();
     Sample {
@@ -223,6 +228,7 @@ fn sample(pop: &Population, full: &impact::io::scene::Prepared, d: f64, x: f64) 
         },
         splashed: row.splashed == Some(true),
         failed: row.failed,
+        wall_s,
     }
 }
 
@@ -268,6 +274,11 @@ impl Emulator {
             .chain(&centres)
             .collect::<Vec<_>>()
             .par_iter()
+            // one run per task: the runs' costs differ by 100× (a splashing near-axis particle
+            // 124 s, a 20 µm one 1.4 s), and rayon's default split hands each core half the
+            // list, never split again unless stolen: the grid's 505 s of runs took 331 s on two
+            // cores, the first half's sum, against 253 s for the best split
+            .with_max_len(1)
             .map(|(d, x)| sample(pop, &full, *d, *x))
             .collect();
         let (nodes, centres) = all.split_at(points.len());
@@ -467,6 +478,7 @@ mod tests {
             t_es_s: Some(1e-5),
             splashed: false,
             failed: None,
+            wall_s: 0.0,
         };
         let (ln_d, x) = (
             vec![(20e-6f64).ln(), (40e-6f64).ln()],

@@ -79,7 +79,9 @@ pub fn run(
     };
     let emulator_wall_s = started.elapsed().as_secs_f64();
     pool.install(|| {
-        todo.par_iter().try_for_each(|&k| {
+        // one particle per task: a particle without an emulator cell is a solver run of
+        // seconds among the emulated ones of a millisecond (as the grid's runs)
+        todo.par_iter().with_max_len(1).try_for_each(|&k| {
             let row = pop.row(k, emulator.as_ref());
             let _writing = crate::interrupt::writing();
             table.lock().unwrap().append(&row)?;
