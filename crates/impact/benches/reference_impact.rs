@@ -32,10 +32,13 @@ fn isothermal_reference_xi(num: &Numerics) -> f64 {
 /// spreading coupled to conduction, then the heat-only phase.
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn reference_case_thermal_to_complete_solidification() -> f64 {
-    let num = Numerics::default();
-    let phys = Physics::default();
+    thermal_reference_t_es(&Numerics::default())
+}
+
+/// t_es of the thermal reference with the numerics `num`.
+fn thermal_reference_t_es(num: &Numerics) -> f64 {
     Particle::uniform(20e-6, 180.0, 3400.0)
-        .solve(&phys, &num, false, 0)
+        .solve(&Physics::default(), num, false, 0)
         .unwrap()
         .solidification
         .and_then(|s| s.t_solid_end_s)
@@ -80,17 +83,7 @@ fn reference_case_by_flow_scheme(scheme_and_courant: &str) -> f64 {
 /// C = 0.3.
 #[divan::bench(sample_count = 3, sample_size = 1, args = ["backward-euler 0.2", "bdf2 0.3"])]
 fn reference_case_thermal_by_flow_scheme(scheme_and_courant: &str) -> f64 {
-    Particle::uniform(20e-6, 180.0, 3400.0)
-        .solve(
-            &Physics::default(),
-            &numerics_of(scheme_and_courant),
-            false,
-            0,
-        )
-        .unwrap()
-        .solidification
-        .and_then(|s| s.t_solid_end_s)
-        .unwrap()
+    thermal_reference_t_es(&numerics_of(scheme_and_courant))
 }
 
 /// The heat solves' Cholesky variant (`Numerics::heat_factorization`): the thermal reference
@@ -100,20 +93,10 @@ fn reference_case_thermal_by_flow_scheme(scheme_and_courant: &str) -> f64 {
     impact::numerics::Factorization::Supernodal,
 ])]
 fn reference_case_thermal_by_heat_factorization(kind: impact::numerics::Factorization) -> f64 {
-    Particle::uniform(20e-6, 180.0, 3400.0)
-        .solve(
-            &Physics::default(),
-            &Numerics {
-                heat_factorization: kind,
-                ..Numerics::default()
-            },
-            false,
-            0,
-        )
-        .unwrap()
-        .solidification
-        .and_then(|s| s.t_solid_end_s)
-        .unwrap()
+    thermal_reference_t_es(&Numerics {
+        heat_factorization: kind,
+        ..Numerics::default()
+    })
 }
 
 /// One heat step alone on the splat of the isothermal reference at the end of spreading (the

@@ -163,6 +163,31 @@ fn flight_particle_10_um() -> Particle {
 type Run = (String, Case, Numerics);
 
 /// The thermal n = 1 case: the reference with heat and solidification.
+/// Table III n = 2 isothermal: the reference at 120 m/s.
+fn table3_n2() -> Case {
+    Case {
+        velocity_m_s: 120.0,
+        ..reference()
+    }
+}
+
+/// Table III n = 6 isothermal: the reference at 40 µm.
+fn table3_n6() -> Case {
+    Case {
+        diameter_m: 40e-6,
+        ..reference()
+    }
+}
+
+/// A setting's key in the numerics (its serde name: `bdf2`, `element`), for a study's labels.
+fn key_of(setting: impl serde::Serialize) -> String {
+    serde_json::to_value(setting)
+        .unwrap()
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
 fn thermal_reference() -> Case {
     Case {
         thermal: true,
@@ -229,14 +254,8 @@ fn mesh_study(quick: bool, base: Numerics) -> (&'static str, Vec<Run>) {
 fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
     use impact::numerics::FlowScheme;
     let mut runs = vec![];
-    let n2 = Case {
-        velocity_m_s: 120.0,
-        ..reference()
-    };
-    let n6 = Case {
-        diameter_m: 40e-6,
-        ..reference()
-    };
+    let n2 = table3_n2();
+    let n6 = table3_n6();
     let sweeps: [(&str, Case, f64, FlowScheme, &[f64]); 10] = [
         (
             "isothermal",
@@ -311,8 +330,7 @@ fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
     ];
     for (name, case, n, scheme, courants) in sweeps {
         // the scheme's key, as `numerics.flow_scheme` takes it
-        let label = serde_json::to_value(scheme).unwrap();
-        let label = label.as_str().unwrap();
+        let label = key_of(scheme);
         for &c in courants {
             runs.push((
                 format!("{name},{label},{n},{c}"),
@@ -334,14 +352,8 @@ fn flow_scheme_study(base: Numerics) -> (&'static str, Vec<Run>) {
 /// (`data/studies/impact-courant-limit.csv`).
 fn courant_limit_study(base: Numerics) -> (&'static str, Vec<Run>) {
     use impact::numerics::CourantLimit;
-    let n2 = Case {
-        velocity_m_s: 120.0,
-        ..reference()
-    };
-    let n6 = Case {
-        diameter_m: 40e-6,
-        ..reference()
-    };
+    let n2 = table3_n2();
+    let n6 = table3_n6();
     let sweeps: [(&str, Case, CourantLimit, &[f64]); 8] = [
         (
             "isothermal",
@@ -370,8 +382,7 @@ fn courant_limit_study(base: Numerics) -> (&'static str, Vec<Run>) {
     let mut runs = vec![];
     for (name, case, limit, courants) in sweeps {
         // the limit's key, as `numerics.courant_limit` takes it
-        let label = serde_json::to_value(limit).unwrap();
-        let label = label.as_str().unwrap().to_string();
+        let label = key_of(limit);
         for &c in courants {
             runs.push((
                 format!("{name},{label},{c}"),
@@ -391,14 +402,8 @@ fn courant_limit_study(base: Numerics) -> (&'static str, Vec<Run>) {
 /// capture alone) × C under BDF2 at d/24: isothermal n = 1, thermal n = 1, and isothermal n = 2
 /// and n = 6 of Table III (`data/studies/impact-touchdown.csv`).
 fn touchdown_study(base: Numerics) -> (&'static str, Vec<Run>) {
-    let n2 = Case {
-        velocity_m_s: 120.0,
-        ..reference()
-    };
-    let n6 = Case {
-        diameter_m: 40e-6,
-        ..reference()
-    };
+    let n2 = table3_n2();
+    let n6 = table3_n6();
     let sweeps: [(&str, Case, &[f64]); 4] = [
         ("isothermal", reference(), &[0.3, 0.2, 0.1]),
         ("thermal", thermal_reference(), &[0.3, 0.2]),
@@ -428,10 +433,7 @@ fn touchdown_study(base: Numerics) -> (&'static str, Vec<Run>) {
 /// its cap) over the tolerance, against the Courant step alone, under BDF2 at d/24: isothermal
 /// n = 1 and n = 6 (`data/studies/impact-step-control.csv`).
 fn step_control_study(base: Numerics) -> (&'static str, Vec<Run>) {
-    let n6 = Case {
-        diameter_m: 40e-6,
-        ..reference()
-    };
+    let n6 = table3_n6();
     let mut runs = vec![];
     for (name, case, tolerances) in [
         (
@@ -514,10 +516,7 @@ fn splat_resolution_study(base: Numerics) -> (&'static str, Vec<Run>) {
 /// The height (d/M) below which gas pockets under the lamella are closed, for n = 1 and n = 6
 /// (d = 40 µm, the case whose lamella traps pockets).
 fn pocket_study(base: Numerics) -> (&'static str, Vec<Run>) {
-    let n6 = Case {
-        diameter_m: 40e-6,
-        ..reference()
-    };
+    let n6 = table3_n6();
     let mut runs = vec![];
     for (name, case) in [("n1", reference()), ("n6", n6)] {
         runs.extend(one_per_value(

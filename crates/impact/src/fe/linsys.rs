@@ -663,6 +663,14 @@ mod tests {
         t
     }
 
+    /// max_i |a_i − b_i|.
+    fn max_difference(a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    }
+
     /// ‖b − A x‖∞ for the lower-triangle triplets of A.
     fn residual_norm(t: &[Triplet<usize, usize, f64>], b: &[f64], x: &[f64]) -> f64 {
         residual(t, b, x).iter().fold(0.0, |m, r| m.max(r.abs()))
@@ -797,11 +805,7 @@ mod tests {
                     }
                 }
             }
-            let worst = ax
-                .iter()
-                .zip(&b)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let worst = max_difference(&ax, &b);
             // diagonally dominant (condition number ~ 10³): round-off is ~1e-13
             assert!(worst < 1e-10, "{kind:?}: residual {worst:e}");
             assert_eq!(solver.symbolic_count, 1);
@@ -841,11 +845,7 @@ mod tests {
         let direct = CholeskySolver::default()
             .solve_system(n, &near, &b)
             .unwrap();
-        let gap = x
-            .iter()
-            .zip(&direct)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let gap = max_difference(&x, &direct);
         // the tolerance 1e-12 of |x| ≈ 0.3, and the round-off of both solves
         assert!(gap < 1e-12, "gap {gap:e}");
         // the diagonal scaled by 1, 31 or 61 in turn along the chain: a change of full rank

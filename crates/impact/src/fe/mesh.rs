@@ -337,14 +337,21 @@ impl Mesh {
 
     /// Shortest vertex-edge length (m).
     pub fn min_edge(&self) -> f64 {
+        self.tri
+            .iter()
+            .map(|t| self.min_edge_sq_of(t))
+            .fold(f64::INFINITY, f64::min)
+            .sqrt()
+    }
+
+    /// The square of triangle `t`'s shortest vertex-to-vertex edge (m²).
+    pub fn min_edge_sq_of(&self, t: &[usize; 6]) -> f64 {
         let mut h_sq = f64::INFINITY;
-        for t in &self.tri {
-            for k in 0..3 {
-                let (a, b) = (self.x[t[k]], self.x[t[(k + 1) % 3]]);
-                h_sq = h_sq.min((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2));
-            }
+        for k in 0..3 {
+            let (a, b) = (self.x[t[k]], self.x[t[(k + 1) % 3]]);
+            h_sq = h_sq.min((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2));
         }
-        h_sq.sqrt()
+        h_sq
     }
 }
 

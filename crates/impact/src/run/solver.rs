@@ -196,17 +196,11 @@ fn fastest_speed(d: &Droplet, floor: f64) -> f64 {
 /// min over the elements of h_e/|v|_e: each element's smallest edge over its fastest node's
 /// speed (s), the time of `CourantLimit::Element`'s step at C = 1.
 fn element_courant_time_s(d: &Droplet) -> f64 {
-    let x = &d.mesh.x;
     d.mesh
         .tri
         .iter()
         .map(|t| {
-            let h_sq = (0..3)
-                .map(|k| {
-                    let (a, b) = (x[t[k]], x[t[(k + 1) % 3]]);
-                    (b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)
-                })
-                .fold(f64::INFINITY, f64::min);
+            let h_sq = d.mesh.min_edge_sq_of(t);
             let v_sq = t
                 .iter()
                 .map(|&i| d.v[i][0].powi(2) + d.v[i][1].powi(2))
@@ -436,15 +430,17 @@ impl<'a> Spreading<'a> {
         let control = self.error_control.as_mut()?;
         let error = crate::run::flow_scheme::step_error_over_edge(d, next, tau)?;
         match control.judge(tau, error) {
+            // the controller's steps are taken as they are: the step factor (of the
+            // rejections for failure) multiplies the limit, so it is divided out here
             flight::step_control::Verdict::Accept { next_s } => {
-                self.tau_error = Some(next_s);
+                self.tau_error = Some(next_s / self.tau_factor);
                 None
             }
             flight::step_control::Verdict::Retry { step_s } => Some(step_s),
             // at the smallest step: kept, and the next step is the smallest (the stall and
             // τ_min guards then judge the run)
             flight::step_control::Verdict::GiveUp => {
-                self.tau_error = Some(self.p.num.dt_min_s);
+                self.tau_error = Some(self.p.num.dt_min_s / self.tau_factor);
                 None
             }
         }
