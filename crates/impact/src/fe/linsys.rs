@@ -317,16 +317,16 @@ pub struct FactorReuse {
     pub tolerance: f64,
 }
 
-/// r = b − A x for the symmetric A given by its lower-triangle `triplets` (duplicates summed).
-fn residual(triplets: &[Triplet<usize, usize, f64>], b: &[f64], x: &[f64]) -> Vec<f64> {
-    let mut r = b.to_vec();
+/// y = A x for the symmetric A given by its lower-triangle `triplets` (duplicates summed).
+fn triplet_product(triplets: &[Triplet<usize, usize, f64>], x: &[f64]) -> Vec<f64> {
+    let mut y = vec![0.0; x.len()];
     for t in triplets {
-        r[t.row] -= t.val * x[t.col];
+        y[t.row] += t.val * x[t.col];
         if t.row != t.col {
-            r[t.col] -= t.val * x[t.row];
+            y[t.col] += t.val * x[t.row];
         }
     }
-    r
+    y
 }
 
 /// The triplet positions of the last assembly and their map to the compressed matrix.
@@ -504,12 +504,8 @@ impl CholeskySolver {
         let values: Vec<f64> = triplets.iter().map(|t| t.val).collect();
         let a = SparseColMat::new_from_argsort(pattern.matrix.clone(), &pattern.argsort, &values)
             .map_err(|e| SolveError(format!("sparse matrix: {e:?}")))?;
-        let zero = vec![0.0; rhs.len()];
         self.factor_and_solve(a.as_ref(), rhs, SymmetricOrdering::Amd, |x| {
-            residual(triplets, &zero, x)
-                .into_iter()
-                .map(|v| -v)
-                .collect()
+            triplet_product(triplets, x)
         })
     }
 
@@ -673,7 +669,7 @@ mod tests {
 
     /// ‖b − A x‖∞ for the lower-triangle triplets of A.
     fn residual_norm(t: &[Triplet<usize, usize, f64>], b: &[f64], x: &[f64]) -> f64 {
-        residual(t, b, x).iter().fold(0.0, |m, r| m.max(r.abs()))
+        max_difference(b, &triplet_product(t, x))
     }
 
     /// The latent defect of a factor kept by a mesh counter: two systems of the same size but
