@@ -209,6 +209,11 @@ pub enum SheetAction {
     Detach,
     /// Report the first sheet and follow it (until the numerics give up).
     Continue,
+    /// End the run at the first free sheet, as `Stop` (no ξ) but flagged as `Detach` flags
+    /// it: a splash. Attached films are the lamella, as under `Detach`. For runs that only
+    /// need to know whether the particle splashes, since a splash's ξ is round-off chaotic
+    /// (the population's grid).
+    StopAtSplash,
 }
 
 impl SheetAction {
@@ -217,7 +222,10 @@ impl SheetAction {
             "stop" => Ok(SheetAction::Stop),
             "detach" => Ok(SheetAction::Detach),
             "continue" => Ok(SheetAction::Continue),
-            _ => Err(format!("`{s}`: accepted stop, detach or continue")),
+            "stop-at-splash" => Ok(SheetAction::StopAtSplash),
+            _ => Err(format!(
+                "`{s}`: accepted stop, detach, continue or stop-at-splash"
+            )),
         }
     }
 }
@@ -428,6 +436,7 @@ impl Numerics {
             SheetAction::Stop => "stop",
             SheetAction::Detach => "detach",
             SheetAction::Continue => "continue",
+            SheetAction::StopAtSplash => "stop-at-splash",
         };
         let variant = |f: Factorization| match f {
             Factorization::Auto => "auto",
@@ -520,7 +529,7 @@ impl Numerics {
                 "sheet",
                 Setting::Word {
                     value: sheet,
-                    accepted: &["stop", "detach", "continue"],
+                    accepted: &["stop", "detach", "continue", "stop-at-splash"],
                 },
             ),
             // the coupling study: 1 … 4

@@ -136,8 +136,9 @@ struct Cli {
     frames: Option<usize>,
     /// On a lamella sheet (film thinner than 100 nm running faster than capillarity can hold
     /// it): `detach` [default] cuts a free sheet off as splashed mass (reported in `splash`) and
-    /// goes on; `stop` ends the run at the first sheet without ξ; `continue` follows it.
-    #[arg(long, value_parser = ["detach", "stop", "continue"])]
+    /// goes on; `stop` ends the run at the first sheet without ξ; `continue` follows it;
+    /// `stop-at-splash` ends the run at the first free sheet without ξ, flagged as a splash.
+    #[arg(long, value_parser = ["detach", "stop", "continue", "stop-at-splash"])]
     sheet: Option<String>,
     /// A numerical parameter, KEY=VALUE (repeatable; the scene's `numerics` object) [default:
     /// each key's, listed by --help].

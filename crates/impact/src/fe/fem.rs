@@ -39,8 +39,25 @@ pub const RULE7: [(f64, f64, f64); 7] = {
     ]
 };
 
+/// The shape functions and reference derivatives at the points of `RULE7`, evaluated once
+/// at compile time (the same operations as at run time: no contraction to fused multiply-adds).
+const RULE7_SHAPES: [([f64; 6], [[f64; 2]; 6]); 7] = {
+    let mut out = [([0.0; 6], [[0.0; 2]; 6]); 7];
+    let mut q = 0;
+    while q < 7 {
+        out[q] = shape(RULE7[q].0, RULE7[q].1);
+        q += 1;
+    }
+    out
+};
+
+/// ∂(4 a b)/∂(ξ, η) of an edge function from its two barycentrics and their gradients.
+const fn edge_gradient(a: f64, da: [f64; 2], b: f64, db: [f64; 2]) -> [f64; 2] {
+    [4.0 * (a * db[0] + b * da[0]), 4.0 * (a * db[1] + b * da[1])]
+}
+
 /// P2 shape functions and their reference derivatives at (ξ, η).
-pub fn shape(xi: f64, eta: f64) -> ([f64; 6], [[f64; 2]; 6]) {
+pub const fn shape(xi: f64, eta: f64) -> ([f64; 6], [[f64; 2]; 6]) {
     let (l1, l2, l3) = (1.0 - xi - eta, xi, eta);
     let (d1, d2, d3) = ([-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]);
     let n = [
@@ -51,16 +68,13 @@ pub fn shape(xi: f64, eta: f64) -> ([f64; 6], [[f64; 2]; 6]) {
         4.0 * l2 * l3,
         4.0 * l3 * l1,
     ];
-    let lin = |a: f64, da: [f64; 2], b: f64, db: [f64; 2]| {
-        [4.0 * (a * db[0] + b * da[0]), 4.0 * (a * db[1] + b * da[1])]
-    };
     let dn = [
         [(4.0 * l1 - 1.0) * d1[0], (4.0 * l1 - 1.0) * d1[1]],
         [(4.0 * l2 - 1.0) * d2[0], (4.0 * l2 - 1.0) * d2[1]],
         [(4.0 * l3 - 1.0) * d3[0], (4.0 * l3 - 1.0) * d3[1]],
-        lin(l1, d1, l2, d2),
-        lin(l2, d2, l3, d3),
-        lin(l3, d3, l1, d1),
+        edge_gradient(l1, d1, l2, d2),
+        edge_gradient(l2, d2, l3, d3),
+        edge_gradient(l3, d3, l1, d1),
     ];
     (n, dn)
 }
@@ -94,8 +108,8 @@ pub fn quadrature(x: &ElementNodes) -> Result<[QuadPoint; 7], Inverted> {
         z: 0.0,
         dv: 0.0,
     }; 7];
-    for (q, &(xi, eta, w)) in RULE7.iter().enumerate() {
-        let (n, dref) = shape(xi, eta);
+    for (q, &(_, _, w)) in RULE7.iter().enumerate() {
+        let (n, dref) = RULE7_SHAPES[q];
         let (mut r, mut z) = (0.0, 0.0);
         let mut j = [[0.0; 2]; 2]; // j[i][k] = ∂x_i/∂ξ_k
         for a in 0..6 {

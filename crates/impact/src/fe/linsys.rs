@@ -131,61 +131,65 @@ pub struct SlotPattern {
     renumber: Vec<usize>,
 }
 
-/// The lower-triangle pattern (row ≥ column) of the cliques, in CSC form: each column's rows
-/// counted, placed in one array and sorted with their repeats dropped (two passes over the
-/// cliques, no array per column).
+/// The lower-triangle pattern (row ≥ column) of the cliques, in CSC form, the rows of each
+/// column sorted: each index's column gathered from the cliques that hold it, a member seen
+/// twice (an edge shared by two elements) dropped by a marker, so that no pair is stored
+/// twice nor sorted with its repeats.
 fn lower_pattern<'a>(
     n: usize,
     cliques: impl Iterator<Item = &'a [usize]> + Clone,
     renumber: &[usize],
 ) -> (Vec<usize>, Vec<usize>) {
-    let lower_pairs = |c: &'a [usize]| {
-        c.iter().flat_map(move |&i| {
-            c.iter().filter_map(move |&j| {
-                let (ri, rj) = (renumber[i], renumber[j]);
-                (rj < ri).then_some((rj, ri))
-            })
-        })
-    };
-    // every column holds its diagonal
-    let mut start = vec![1usize; n + 1];
-    start[n] = 0;
-    for (col, _) in cliques.clone().flat_map(lower_pairs) {
-        start[col] += 1;
+    // the cliques holding each index (CSR: `holding[first[i]..first[i + 1]]`)
+    let mut first = vec![0usize; n + 1];
+    for c in cliques.clone() {
+        for &i in c {
+            first[i + 1] += 1;
+        }
     }
-    let mut total = 0;
-    for s in start.iter_mut() {
-        (*s, total) = (total, total + *s);
+    for i in 0..n {
+        first[i + 1] += first[i];
     }
-    let mut next = start.clone();
-    let mut rows = vec![0usize; total];
-    for j in 0..n {
-        rows[next[j]] = j;
-        next[j] += 1;
+    let mut next = first.clone();
+    let mut holding = vec![0usize; first[n]];
+    let members: Vec<&[usize]> = cliques.collect();
+    for (k, c) in members.iter().enumerate() {
+        for &i in c.iter() {
+            holding[next[i]] = k;
+            next[i] += 1;
+        }
     }
-    for (col, row) in cliques.flat_map(lower_pairs) {
-        rows[next[col]] = row;
-        next[col] += 1;
+    // each index's rows below its diagonal, by the caller's numbering
+    let mut marker = vec![usize::MAX; n];
+    let mut rows_of = Vec::with_capacity(n);
+    for i in 0..n {
+        let col = renumber[i];
+        let mut rows = vec![col];
+        marker[i] = i;
+        for &k in &holding[first[i]..first[i + 1]] {
+            for &j in members[k] {
+                if marker[j] != i && renumber[j] > col {
+                    marker[j] = i;
+                    rows.push(renumber[j]);
+                }
+            }
+        }
+        rows.sort_unstable();
+        rows_of.push(rows);
+    }
+    // laid out by stored column
+    let mut by_column: Vec<usize> = vec![0; n];
+    for i in 0..n {
+        by_column[renumber[i]] = i;
     }
     let mut col_ptr = Vec::with_capacity(n + 1);
     col_ptr.push(0);
-    let mut kept = 0;
-    for j in 0..n {
-        let column = &mut rows[start[j]..start[j + 1]];
-        column.sort_unstable();
-        let mut last = usize::MAX;
-        for k in start[j]..start[j + 1] {
-            let r = rows[k];
-            if r != last {
-                rows[kept] = r;
-                kept += 1;
-                last = r;
-            }
-        }
-        col_ptr.push(kept);
+    let mut row_idx = Vec::with_capacity(rows_of.iter().map(Vec::len).sum());
+    for &i in &by_column {
+        row_idx.extend_from_slice(&rows_of[i]);
+        col_ptr.push(row_idx.len());
     }
-    rows.truncate(kept);
-    (col_ptr, rows)
+    (col_ptr, row_idx)
 }
 
 impl SlotPattern {
@@ -703,6 +707,46 @@ mod tests {
             assert_eq!(solver.symbolic_count, 2, "{kind:?}");
             assert_eq!(solver.numeric_count, 3, "{kind:?}");
         }
+    }
+
+    /// The gathered pattern is the set of the cliques' pairs and the diagonal, renumbered,
+    /// each column's rows sorted and distinct: overlapping cliques (shared members, as
+    /// elements share edges) under a scrambled numbering, against the pairs put in a set.
+    #[test]
+    fn the_lower_pattern_is_the_renumbered_set_of_clique_pairs() {
+        let n = 40;
+        let cliques: Vec<Vec<usize>> = (0..30)
+            .map(|e| (0..6).map(|k| (7 * e + 3 * k * k + k) % n).collect())
+            .map(|mut c: Vec<usize>| {
+                c.sort_unstable();
+                c.dedup();
+                c
+            })
+            .collect();
+        let renumber: Vec<usize> = (0..n).map(|i| (17 * i + 5) % n).collect();
+        let (col_ptr, rows) = lower_pattern(n, cliques.iter().map(|c| c.as_slice()), &renumber);
+        let mut expected = std::collections::BTreeSet::new();
+        for i in 0..n {
+            expected.insert((renumber[i], renumber[i]));
+        }
+        for c in &cliques {
+            for &i in c {
+                for &j in c {
+                    let (ri, rj) = (renumber[i], renumber[j]);
+                    expected.insert((ri.min(rj), ri.max(rj)));
+                }
+            }
+        }
+        let mut got = vec![];
+        for col in 0..n {
+            let column = &rows[col_ptr[col]..col_ptr[col + 1]];
+            assert!(
+                column.windows(2).all(|w| w[0] < w[1]),
+                "column {col} sorted"
+            );
+            got.extend(column.iter().map(|&r| (col, r)));
+        }
+        assert_eq!(got, expected.into_iter().collect::<Vec<_>>());
     }
 
     /// A system assembled into its slot pattern (stored in a fill-reducing order) solves as

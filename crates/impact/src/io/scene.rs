@@ -80,7 +80,8 @@ pub struct Settings {
     /// What a lamella sheet (a film thinner than the rupture thickness, `sheet::detect_sheet`)
     /// does: `"detach"` (default) cuts a free sheet off as splashed mass, reports it and goes on
     /// to the end of spreading; `"stop"` ends the run at the first sheet without ξ (status
-    /// `lamella-sheet`); `"continue"` reports it and follows the film.
+    /// `lamella-sheet`); `"continue"` reports it and follows the film; `"stop-at-splash"` ends
+    /// the run at the first free sheet without ξ, flagged as a splash.
     pub sheet: String,
     /// Numerical parameters: keys of `Numerics` and their values (JSON), over its defaults; the
     /// keys of `NUMERICS_ALSO_FLAT` here or flat, not both.

@@ -11,7 +11,8 @@
 //! The run ends when the kinetic energy is below `kinetic_stop` of its initial value. A film
 //! thinner than the rupture thickness (`detect_sheet`) is, by `SheetAction`, cut off as
 //! splashed mass when both its faces are free (default, `Detach`: reported, volume and energy
-//! booked), ends the run without ξ (`Stop`), or is followed (`Continue`).
+//! booked), ends the run without ξ (`Stop`; `StopAtSplash` at a free sheet only), or is followed
+//! (`Continue`).
 
 use crate::droplet::{droplet_enthalpy, kinetic_energy, solid_fraction, surface_energy};
 use crate::droplet::{mean_surface_temperature_K, spreading, volume, Droplet};
@@ -130,7 +131,8 @@ enum SheetVerdict {
     Go,
     /// A free sheet was cut off (the mesh is new).
     Remeshed,
-    /// The run ends at the sheet (`SheetAction::Stop`, or a film on a slipping wall).
+    /// The run ends at the sheet (`SheetAction::Stop`, a free one under `StopAtSplash`, or a
+    /// film on a slipping wall).
     Stop,
 }
 
@@ -548,12 +550,16 @@ impl<'a> Spreading<'a> {
     }
 
     /// Lamella sheets (`detect_sheet`) by `SheetAction`: a free one cut off (`Detach`), the
-    /// run ended at one (`Stop`, or a film on a slipping wall under `Detach`), or followed.
+    /// run ended at one (`Stop`, a free one under `StopAtSplash`, or a film on a slipping wall
+    /// under either), or followed.
     fn sheet_policy(&mut self, d: &mut Droplet) -> Result<SheetVerdict, Failure> {
         let (phys, num, diameter) = (self.p.phys, self.p.num, self.p.diameter_m);
-        if num.sheet == SheetAction::Detach {
+        if matches!(num.sheet, SheetAction::Detach | SheetAction::StopAtSplash) {
             if let Some(found) = detect_sheet(d, diameter, phys, true) {
                 self.sheet.get_or_insert(found);
+                if num.sheet == SheetAction::StopAtSplash {
+                    return Ok(SheetVerdict::Stop);
+                }
                 self.remesh(d, true).map_err(|m| self.fail(m, d))?;
                 self.last_contact_vertices = contact_vertices(d);
                 return Ok(SheetVerdict::Remeshed);
@@ -617,7 +623,8 @@ impl<'a> Spreading<'a> {
             crate::remesh::shape::BULK_VOLUME_FRACTION,
         );
         let stopped_by_sheet = self.attached_sheet.is_some()
-            || (num.sheet == SheetAction::Stop && self.sheet.is_some());
+            || (matches!(num.sheet, SheetAction::Stop | SheetAction::StopAtSplash)
+                && self.sheet.is_some());
         if thermal && !stopped_by_sheet {
             let history = &self.history;
             let tau_last = history

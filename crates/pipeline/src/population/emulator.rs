@@ -61,8 +61,9 @@ pub const EMULATOR_MIN_BOUND: f64 = 0.04;
 /// grid stored before is built again, not read with every point taken as unsplashed); 3 since
 /// the flow step's default scheme is BDF2 (the identity holds the settings given, not the
 /// solver's defaults, so a grid of the former backward-Euler solver would be read as this one's);
-/// 4 since the heat solves factorise simplicial (`heat_factorization = auto`).
-pub const GRID_FORMAT: u32 = 4;
+/// 4 since the heat solves factorise simplicial (`heat_factorization = auto`); 5 since a run
+/// stops at its first free sheet (`sheet = stop-at-splash`), so a splashed point has no ξ.
+pub const GRID_FORMAT: u32 = 5;
 
 /// The grid's size (`emulator` in the population file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -257,7 +258,7 @@ impl Emulator {
         let (x_lo, x_hi) = widen(x_lo, x_hi, 1e-5);
         let ln_d = linspace(d_lo, d_hi, s.nodes_diameter);
         let xs = linspace(x_lo, x_hi, s.nodes_offset);
-        let full = pop.full_impact();
+        let full = pop.grid_impact();
         let points: Vec<(f64, f64)> = ln_d
             .iter()
             .flat_map(|u| xs.iter().map(move |x| (u.exp(), *x)))

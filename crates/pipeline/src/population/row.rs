@@ -128,11 +128,30 @@ impl Population {
         }
     }
 
-    /// The impact settings with the thermal solver forced: the full solver the emulator's grid
-    /// and the check run.
+    /// The impact settings with the thermal solver forced: the full solver the check runs.
     pub fn full_impact(&self) -> Prepared {
+        self.thermal_solver(|_| {})
+    }
+
+    /// The grid's solver (`emulator`): the full one, ended at its first free sheet
+    /// (`sheet = stop-at-splash`) where the population cuts free sheets off (`detach`, the
+    /// default). A grid point that splashes is unusable whatever it gives after (a cell
+    /// holding it is not trusted, its ξ round-off chaotic), and a splashing run is among the
+    /// grid's longest (the shipped powder's 39 µm axis particle: 124-131 s of the grid's 517 s
+    /// of runs, to the end of its solidification).
+    pub fn grid_impact(&self) -> Prepared {
+        self.thermal_solver(|s| {
+            if s.sheet == "detach" {
+                s.sheet = "stop-at-splash".into();
+            }
+        })
+    }
+
+    /// The population's impact settings with the thermal solver forced and `adjust` applied.
+    fn thermal_solver(&self, adjust: impl FnOnce(&mut impact::io::scene::Settings)) -> Prepared {
         let mut settings = self.impact.settings.clone();
         settings.model = impact::physics::reduced::Model::FemThermal.name().into();
+        adjust(&mut settings);
         settings
             .prepare()
             .expect("the population's settings prepared, and a forced model changes no range")
@@ -250,5 +269,39 @@ impl Population {
         row.splashed = p.model.is_solver().then_some(p.splashed);
         row.failed = p.failed.map(|f| format!("impact: {f}"));
         row
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn population(impact: serde_json::Value) -> Population {
+        let file = serde_json::json!({
+            "schema": "splat.population/1",
+            "particles": 10,
+            "seed": 1,
+            "flight": {},
+            "size": {"sieve": [{"min_m": 3e-5, "max_m": 4e-5, "mass_fraction": 1.0}]},
+            "injection": {"offset_m": {"fixed": {"offset_m": 0.0}}, "velocity_m_s": "jet"},
+            "impact": impact,
+        });
+        Population::from_value(file, std::path::Path::new("."), "test", "test").unwrap()
+    }
+
+    /// The grid stops its runs at the first free sheet where the population cuts free sheets
+    /// off (the default), and keeps a policy the file chose; the check's solver keeps the
+    /// population's policy, whatever it is.
+    #[test]
+    fn the_grid_stops_at_a_splash_only_where_the_population_detaches() {
+        let default = population(serde_json::json!({}));
+        assert_eq!(default.grid_impact().settings.sheet, "stop-at-splash");
+        assert_eq!(default.full_impact().settings.sheet, "detach");
+        for chosen in ["stop", "continue"] {
+            let p = population(serde_json::json!({ "sheet": chosen }));
+            assert_eq!(p.grid_impact().settings.sheet, chosen);
+            assert_eq!(p.full_impact().settings.sheet, chosen);
+        }
+        assert_eq!(default.grid_impact().settings.model, "fem-thermal");
     }
 }
