@@ -109,6 +109,8 @@ pub struct Numerics {
     pub factor_reuse_iterations: usize,
     /// The flow step's time scheme (`crate::run::flow_scheme`).
     pub flow_scheme: FlowScheme,
+    /// How remeshing locates the new mesh's points in the old one (`InverseMap`).
+    pub inverse_map: InverseMap,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -152,6 +154,7 @@ impl Default for Numerics {
             heat_factorization: Factorization::Auto,
             factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
+            inverse_map: InverseMap::FourIterations,
             trace: false,
         }
     }
@@ -195,6 +198,23 @@ pub enum CourantLimit {
     /// τ = C min_e h_e/|v|_e, each element's smallest edge over its own fastest node's speed:
     /// never shorter than the global step (data/studies/impact-courant-limit.csv).
     Element,
+}
+
+/// How point location at remeshing inverts an element's isoparametric map
+/// (`remesh::remesh::Locator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InverseMap {
+    /// Four Newton iterations from the straight triangle's coordinates, taken whatever they
+    /// give: the default until the result tables are regenerated under `Converged`. On a
+    /// neighbour's curved map an unconverged iterate can name coordinates that map up to 2.4
+    /// element sizes from the point, and the element is then taken as holding it (13-18 points
+    /// per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
+    #[default]
+    FourIterations,
+    /// Newton to a miss of `remesh::remesh::INVERSE_MAP_TOLERANCE` of the element's size, at
+    /// most `INVERSE_MAP_ITERATIONS` times; an unconverged candidate never holds the point.
+    Converged,
 }
 
 /// What the run does when a lamella sheet forms.
@@ -428,6 +448,7 @@ impl Numerics {
             heat_factorization,
             factor_reuse_iterations,
             flow_scheme,
+            inverse_map,
             trace,
         } = *self;
         let real = |value, lo, hi| Setting::Real { value, lo, hi };
@@ -445,6 +466,10 @@ impl Numerics {
         };
         let (factorization, heat_factorization) =
             (variant(factorization), variant(heat_factorization));
+        let inverse_map = match inverse_map {
+            InverseMap::FourIterations => "four-iterations",
+            InverseMap::Converged => "converged",
+        };
         let courant_limit = match courant_limit {
             CourantLimit::Global => "global",
             CourantLimit::Element => "element",
@@ -563,6 +588,13 @@ impl Numerics {
                 Setting::Word {
                     value: flow_scheme,
                     accepted: &["backward-euler", "bdf2"],
+                },
+            ),
+            (
+                "inverse_map",
+                Setting::Word {
+                    value: inverse_map,
+                    accepted: &["four-iterations", "converged"],
                 },
             ),
             ("trace", Setting::Flag(trace)),

@@ -24,6 +24,7 @@
 use impact::fe::fem::{quadrature, shape};
 use impact::fe::flow::element_nodes;
 use impact::fe::mesh::{Mesh, Outline};
+use impact::numerics::InverseMap;
 use impact::remesh::remesh::{locate_points, project, regenerate};
 
 const D: f64 = 20e-6;
@@ -69,7 +70,7 @@ fn integral_of_old_on_new(old: &Mesh, u_old: &[f64], new: &Mesh, g: &dyn Fn(f64)
             weights.push(q.dv);
         }
     }
-    locate_points(old, &points)
+    locate_points(old, &points, InverseMap::default())
         .into_iter()
         .zip(weights)
         .map(|((e, xi, eta), w)| {
@@ -99,7 +100,9 @@ fn projection_keeps_the_integral_and_does_not_raise_the_square_integral() {
             ("front", front, 2e-4),
         ] {
             let u_old: Vec<f64> = old.x.iter().map(|p| f(*p)).collect();
-            let u_new = project(&old, &new, &[(&u_old, 1)]).unwrap().remove(0);
+            let u_new = project(&old, &new, &[(&u_old, 1)], InverseMap::default())
+                .unwrap()
+                .remove(0);
             let id = |u: f64| u;
             let sq = |u: f64| u * u;
             let scale =
@@ -142,7 +145,9 @@ fn projection_reproduces_a_field_of_its_own_space() {
     let new = remeshed(&old, D / 30.0);
     let f = |p: [f64; 2]| 3.0 + 2e5 * p[0] - 1e5 * p[1];
     let u_old: Vec<f64> = old.x.iter().map(|p| f(*p)).collect();
-    let u_new = project(&old, &new, &[(&u_old, 1)]).unwrap().remove(0);
+    let u_new = project(&old, &new, &[(&u_old, 1)], InverseMap::default())
+        .unwrap()
+        .remove(0);
     let worst = new
         .x
         .iter()

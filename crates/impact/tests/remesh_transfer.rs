@@ -10,6 +10,7 @@
 //! change below 1e-5 (quadratic boundary through points of the same quadratic curves).
 
 use impact::fe::mesh::{Mesh, Outline};
+use impact::numerics::InverseMap;
 use impact::remesh::remesh::{regenerate, transfer};
 
 #[test]
@@ -31,7 +32,7 @@ fn linear_field_survives_remeshing_and_volume_is_kept() {
     )
     .unwrap()
     .0;
-    let out = transfer(&old, &new, &[(&values, 1)]);
+    let out = transfer(&old, &new, &[(&values, 1)], InverseMap::default());
     let worst = new
         .x
         .iter()

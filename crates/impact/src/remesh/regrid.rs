@@ -117,9 +117,9 @@ pub fn remesh_droplet(
         CarriedHeat::Temperature => d.thermal.temperature_K(),
     };
     let mut fields = if !num.transfer_by_projection {
-        remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)])
+        remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)
     } else {
-        remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)])?
+        remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)?
     };
     let n = new_mesh.x.len();
     let eps = 1e-9 * diameter;
@@ -149,7 +149,7 @@ pub fn remesh_droplet(
         .map(|&u| if u { 1.0 } else { 0.0 })
         .collect();
     // the new nodes located in the old mesh once, for the marker and the solidification times
-    let located = remesh::locate_points(mesh, &new_mesh.x);
+    let located = remesh::locate_points(mesh, &new_mesh.x, num.inverse_map);
     let marker_new = remesh::transfer_at(mesh, &located, &[(&marker, 1)]).remove(0);
     let solidified_s = remesh::transfer_nearest_at(mesh, &located, &d.solidified_s);
     let new = Droplet {

@@ -14,6 +14,7 @@
 
 use crate::fe::fem::shape;
 use crate::fe::mesh::{Mesh, MeshError, Outline, Side};
+use crate::numerics::InverseMap;
 use crate::remesh::outline::signed_area;
 use crate::remesh::outline::{
     close_pockets, detach_sheet, keep_volume, untangle, MAX_LOOP_AREA_FRACTION,
@@ -157,9 +158,14 @@ pub fn resample_outline(
 }
 
 /// Interpolates nodal fields of `old` at the nodes of `new` (eq. (35)). `fields` is a list of
-/// node-wise vectors with `stride` values per node.
-pub fn transfer(old: &Mesh, new: &Mesh, fields: &[(&[f64], usize)]) -> Vec<Vec<f64>> {
-    transfer_at(old, &locate_points(old, &new.x), fields)
+/// node-wise vectors with `stride` values per node; the nodes located by `inversion`.
+pub fn transfer(
+    old: &Mesh,
+    new: &Mesh,
+    fields: &[(&[f64], usize)],
+    inversion: InverseMap,
+) -> Vec<Vec<f64>> {
+    transfer_at(old, &locate_points(old, &new.x, inversion), fields)
 }
 
 /// `transfer` at points already located in `old` (`locate_points`).
@@ -186,6 +192,7 @@ pub fn transfer_at(
 
 /// Bucket grid over the old triangles for point location.
 struct Locator {
+    inversion: InverseMap,
     origin: [f64; 2],
     cell: f64,
     dims: [usize; 2],
@@ -195,7 +202,7 @@ struct Locator {
 }
 
 impl Locator {
-    fn new(mesh: &Mesh) -> Locator {
+    fn new(mesh: &Mesh, inversion: InverseMap) -> Locator {
         let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
         for p in &mesh.x {
             for c in 0..2 {
@@ -242,6 +249,7 @@ impl Locator {
             }
         }
         Locator {
+            inversion,
             origin: lo,
             cell,
             dims,
@@ -251,7 +259,9 @@ impl Locator {
     }
 
     /// Element and reference coordinates of the point; just outside the mesh, the nearest
-    /// element's coordinates extended; farther out, clamped into the triangle.
+    /// element's coordinates extended; farther out, clamped into the triangle. Under
+    /// `InverseMap::Converged` a candidate holds the point only where its map's inversion
+    /// converged onto it (`inverse_map`).
     fn locate(&self, mesh: &Mesh, p: [f64; 2]) -> (usize, f64, f64) {
         let i = (((p[0] - self.origin[0]) / self.cell).max(0.0) as usize).min(self.dims[0] - 1);
         let j = (((p[1] - self.origin[1]) / self.cell).max(0.0) as usize).min(self.dims[1] - 1);
@@ -273,12 +283,12 @@ impl Locator {
                         if outside_box && best.0 != usize::MAX {
                             continue;
                         }
-                        let (xi, eta) = inverse_map(mesh, t, p);
+                        let (xi, eta, converged) = inverse_map(mesh, t, p, self.inversion);
                         let inside = (1.0 - xi - eta).min(xi).min(eta);
                         if inside > best.1 {
                             best = (t, inside, xi, eta);
                         }
-                        if inside >= -1e-9 {
+                        if converged && inside >= -1e-9 {
                             return (t, xi.max(0.0), eta.max(0.0));
                         }
                     }
@@ -308,16 +318,35 @@ impl Locator {
     }
 }
 
-/// Reference coordinates of `p` in element `t` (Newton on the isoparametric map, from the
-/// straight-triangle guess).
-fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
+/// Newton iterations of `inverse_map` at most: from the straight triangle's coordinates the
+/// iteration converges quadratically on a moderately curved element, in 3-5 iterations.
+pub const INVERSE_MAP_ITERATIONS: usize = 12;
+
+/// The miss |x(ξ, η) − p| over the element's size below which `inverse_map` has converged:
+/// well above the round-off of coordinates ~10⁻⁵ m on elements down to ~10⁻⁸ m (10⁻¹³).
+pub const INVERSE_MAP_TOLERANCE: f64 = 1e-10;
+
+/// Reference coordinates of `p` in element `t` and whether they are converged: Newton on the
+/// isoparametric map from the straight triangle's coordinates. `InverseMap::FourIterations`:
+/// four iterations, counted converged. `InverseMap::Converged`: until the mapped point misses
+/// `p` by less than `INVERSE_MAP_TOLERANCE` of the element's size, at most
+/// `INVERSE_MAP_ITERATIONS` times; unconverged (a point far outside a curved element, where
+/// the map folds), the last iterate names coordinates that map elsewhere, and `locate` takes
+/// them for the nearest element only, never for one holding the point.
+fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2], inversion: InverseMap) -> (f64, f64, bool) {
+    let strict = inversion == InverseMap::Converged;
+    let iterations = if strict { INVERSE_MAP_ITERATIONS } else { 4 };
     let tri = &mesh.tri[t];
     let x: [[f64; 2]; 6] = std::array::from_fn(|k| mesh.x[tri[k]]);
     let (a, b, c) = (x[0], x[1], x[2]);
+    let size = [(a, b), (b, c), (c, a)]
+        .iter()
+        .map(|(u, w)| (w[0] - u[0]).hypot(w[1] - u[1]))
+        .fold(0.0, f64::max);
     let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
     let mut xi = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / det;
     let mut eta = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / det;
-    for _ in 0..4 {
+    for _ in 0..iterations {
         let (n, dn) = shape(xi, eta);
         let mut f = [-p[0], -p[1]];
         let mut j = [[0.0; 2]; 2];
@@ -328,6 +357,9 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
                 j[d][1] += x[k][d] * dn[k][1];
             }
         }
+        if strict && f[0].hypot(f[1]) <= INVERSE_MAP_TOLERANCE * size {
+            return (xi, eta, true);
+        }
         let dj = j[0][0] * j[1][1] - j[0][1] * j[1][0];
         if dj.abs() < 1e-300 {
             break;
@@ -335,7 +367,7 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2]) -> (f64, f64) {
         xi -= (j[1][1] * f[0] - j[0][1] * f[1]) / dj;
         eta -= (-j[1][0] * f[0] + j[0][0] * f[1]) / dj;
     }
-    (xi, eta)
+    (xi, eta, !strict)
 }
 
 /// What `regenerate` did besides meshing.
@@ -413,16 +445,17 @@ pub const OUTLINE_RETRIES: i32 = 2;
 /// `M_new u = ∫ N_new u_old dV`, the old field evaluated at the new quadrature points. It
 /// conserves ∫ u dV (momentum, for the velocity) and cannot increase ∫ u² dV (kinetic energy):
 /// the projection onto a subspace is a contraction, unlike nodal interpolation, which injects
-/// energy where the old field is steep.
+/// energy where the old field is steep. The quadrature points are located by `inversion`.
 pub fn project(
     old: &Mesh,
     new: &Mesh,
     fields: &[(&[f64], usize)],
+    inversion: InverseMap,
 ) -> Result<Vec<Vec<f64>>, String> {
     use crate::fe::fem::quadrature;
     use crate::fe::flow::element_nodes;
     use crate::fe::linsys::{Assembler, CholeskySolver, DofMap};
-    let locator = Locator::new(old);
+    let locator = Locator::new(old, inversion);
     let n = new.x.len();
     // scalar mass matrix in the r slot of a DofMap with the z components fixed
     let map = DofMap::new(n, |_, c| if c == 1 { Some(0.0) } else { None });
@@ -484,8 +517,8 @@ pub fn project(
 /// A nodal field of `old` at the nodes of `new`, each taking the value of the node of its old
 /// element nearest in reference coordinates (no mixing: for markers and event times, which
 /// interpolation would blur or, where undefined (NaN), spread).
-pub fn transfer_nearest(old: &Mesh, new: &Mesh, field: &[f64]) -> Vec<f64> {
-    transfer_nearest_at(old, &locate_points(old, &new.x), field)
+pub fn transfer_nearest(old: &Mesh, new: &Mesh, field: &[f64], inversion: InverseMap) -> Vec<f64> {
+    transfer_nearest_at(old, &locate_points(old, &new.x, inversion), field)
 }
 
 /// `transfer_nearest` at points already located in `old` (`locate_points`).
@@ -500,8 +533,68 @@ pub fn transfer_nearest_at(old: &Mesh, located: &[(usize, f64, f64)], field: &[f
         .collect()
 }
 
-/// Element and reference coordinates (ξ, η) of each point in the old mesh.
-pub fn locate_points(old: &Mesh, points: &[[f64; 2]]) -> Vec<(usize, f64, f64)> {
-    let locator = Locator::new(old);
+/// Element and reference coordinates (ξ, η) of each point in the old mesh (`Locator::locate`
+/// under `inversion`).
+pub fn locate_points(
+    old: &Mesh,
+    points: &[[f64; 2]],
+    inversion: InverseMap,
+) -> Vec<(usize, f64, f64)> {
+    let locator = Locator::new(old, inversion);
     points.iter().map(|p| locator.locate(old, *p)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fe::mesh::Outline;
+
+    /// The reference sphere (d = 20 µm at d/12) with its nodes moved by a smooth shear that
+    /// bows every edge, as a Lagrangian step between two remeshes does.
+    fn sheared_sphere() -> Mesh {
+        let d = 20e-6;
+        let mut mesh =
+            Mesh::from_outline(&Outline::sphere(0.5 * d, 0.0, |_, _| d / 12.0), d / 12.0).unwrap();
+        for p in &mut mesh.x {
+            let (r, z) = (p[0] / d, p[1] / d);
+            p[0] = d * r * (1.0 + 0.45 * (2.0 * std::f64::consts::PI * z).sin());
+            p[1] = d * (z + 1.2 * r * r * (std::f64::consts::PI * z).sin());
+        }
+        mesh
+    }
+
+    /// Every point of the mesh is given an element and coordinates that its map sends to the
+    /// point, to the inversion's tolerance: the images of a lattice of reference points in
+    /// every element of the sheared sphere (no element folded) are located back onto
+    /// themselves. A Newton iteration stopped unconverged on a neighbour's map gave points
+    /// coordinates that map up to 2.4 element sizes away in the Table III n = 1 runs.
+    #[test]
+    fn a_point_of_the_mesh_is_located_where_its_element_maps_it() {
+        let mesh = sheared_sphere();
+        let locator = Locator::new(&mesh, InverseMap::Converged);
+        let map = |t: usize, xi: f64, eta: f64| -> [f64; 2] {
+            let (n, _) = shape(xi, eta);
+            std::array::from_fn(|c| (0..6).map(|k| n[k] * mesh.x[mesh.tri[t][k]][c]).sum())
+        };
+        let lattice = 6;
+        for t in 0..mesh.tri.len() {
+            let x = crate::fe::flow::element_nodes(&mesh.x, &mesh.tri[t]);
+            assert!(crate::fe::fem::quadrature(&x).is_ok(), "element {t} folded");
+            let size = mesh.min_edge_sq_of(&mesh.tri[t]).sqrt();
+            for a in 0..=lattice {
+                for b in 0..=lattice - a {
+                    let p = map(t, a as f64 / lattice as f64, b as f64 / lattice as f64);
+                    let (u, xi, eta) = locator.locate(&mesh, p);
+                    let q = map(u, xi, eta);
+                    let miss = (q[0] - p[0]).hypot(q[1] - p[1]);
+                    // the inversion's tolerance, 1e-10 of the element's size, and the clamp
+                    // of coordinates within 1e-9 of an edge
+                    assert!(
+                        miss < 1e-8 * size,
+                        "{p:?} of element {t}: miss {miss:e} m in {u}"
+                    );
+                }
+            }
+        }
+    }
 }
