@@ -339,10 +339,16 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2], inversion: InverseMap) -> (f6
     let tri = &mesh.tri[t];
     let x: [[f64; 2]; 6] = std::array::from_fn(|k| mesh.x[tri[k]]);
     let (a, b, c) = (x[0], x[1], x[2]);
-    let size = [(a, b), (b, c), (c, a)]
-        .iter()
-        .map(|(u, w)| (w[0] - u[0]).hypot(w[1] - u[1]))
-        .fold(0.0, f64::max);
+    // the convergence test's scale, the longest straight edge (not needed for four iterations,
+    // which take ~1.3 M inversions a run)
+    let size = if strict {
+        [(a, b), (b, c), (c, a)]
+            .iter()
+            .map(|(u, w)| (w[0] - u[0]).hypot(w[1] - u[1]))
+            .fold(0.0, f64::max)
+    } else {
+        0.0
+    };
     let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
     let mut xi = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / det;
     let mut eta = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / det;
