@@ -106,7 +106,10 @@ pub fn remesh_droplet(
         &size,
         h,
         d.volume_m3,
-        num.pocket_height_over_d * diameter,
+        remesh::Joining {
+            pocket_height_m: num.pocket_height_over_d * diameter,
+            capture_gap_m: num.contact_gap_over_d * diameter,
+        },
         detach,
     )
     .map_err(|e| e.to_string())?;
