@@ -252,20 +252,35 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
     before - outline.revolved_volume()
 }
 
-/// Lands the free points of an outline closer to the substrate than the contact capture gap
-/// `gap_m` (`numerics.contact_gap_over_d`): they are placed on z = 0, and so is the midpoint of
-/// every segment both of whose ends then lie there. The first step would capture them anyway
-/// (`run::momentum`), whatever its size; captured there, a point next to the contact line
-/// flattens the thin wedge element it spans with two substrate points, and the step fails at
-/// every size. Landed before meshing, the mesh is built around the new contact. Returns the
-/// number of points landed; the volume moved is restored by `keep_volume`.
+/// Lands the free points at the contact line closer to the substrate than the contact capture
+/// gap `gap_m` (`numerics.contact_gap_over_d`): a free-surface point within the gap next to a
+/// point on z = 0 is placed on z = 0, and so on outwards along the outline while the points
+/// stay within it; so is the midpoint of every segment both of whose ends then lie there. The
+/// first step would capture them anyway (`run::momentum`), whatever its size; captured there, a
+/// point next to the contact line flattens the thin wedge element it spans with two substrate
+/// points, and the step fails at every size. Landed before meshing, the mesh is built around the
+/// new contact. Points within the gap away from the contact (a lamella's underside over a gas
+/// pocket) are left to `close_pockets`: landing them would lay outline over the substrate's.
+/// Returns the number of points landed; the volume moved is restored by `keep_volume`.
 pub fn land_points_within(outline: &mut Outline, gap_m: f64) -> usize {
     let n = outline.points.len();
+    let free_point = |o: &Outline, i: usize| {
+        o.sides[i] == Side::Surface && o.sides[(i + n - 1) % n] == Side::Surface
+    };
     let mut landed = 0;
-    for p in outline.points.iter_mut() {
-        if p[1] > 0.0 && p[1] < gap_m {
-            p[1] = 0.0;
-            landed += 1;
+    loop {
+        let before = landed;
+        for i in 0..n {
+            let z = outline.points[i][1];
+            let beside_substrate =
+                outline.points[(i + n - 1) % n][1] == 0.0 || outline.points[(i + 1) % n][1] == 0.0;
+            if z > 0.0 && z < gap_m && beside_substrate && free_point(outline, i) {
+                outline.points[i][1] = 0.0;
+                landed += 1;
+            }
+        }
+        if landed == before {
+            break;
         }
     }
     if landed > 0 {
@@ -542,9 +557,10 @@ mod tests {
     }
 
     /// A lamella's front, µm: the substrate from the axis to (2, 0), the free surface on at
-    /// heights 3 nm and 5 nm, then up and back to the axis. With a 4 nm capture gap the 3 nm
-    /// point lands, with the midpoint of the segment joining it to the substrate; the 5 nm point
-    /// and the midpoint beside it stay.
+    /// heights 3 nm and 5 nm, up, and back to the axis over an underside dipping to 2 nm. With
+    /// a 4 nm capture gap the 3 nm point lands, with the midpoint of the segment joining it to
+    /// the substrate; the 5 nm point and the midpoint beside it stay, and so does the underside
+    /// point, away from the contact line.
     #[test]
     fn points_within_the_capture_gap_land_on_the_substrate() {
         let um = 1e-6;
@@ -554,9 +570,11 @@ mod tests {
             [2.5 * um, 3e-9],
             [3.0 * um, 5e-9],
             [3.0 * um, 1.0 * um],
+            [1.5 * um, 2e-9],
             [0.0, 1.0 * um],
         ]);
         assert_eq!(land_points_within(&mut outline, 4e-9), 1);
+        assert_eq!(outline.points[5], [1.5 * um, 2e-9]);
         assert_eq!(outline.points[2], [2.5 * um, 0.0]);
         assert_eq!(outline.midpoints[1][1], 0.0);
         assert_eq!(outline.points[3], [3.0 * um, 5e-9]);
