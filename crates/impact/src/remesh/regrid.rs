@@ -11,7 +11,7 @@ use crate::droplet::{
     Droplet, ThermalState,
 };
 use crate::fe::flow::element_nodes;
-use crate::fe::mesh::{Mesh, Side};
+use crate::fe::mesh::Side;
 use crate::numerics::Numerics;
 use crate::remesh::remesh;
 use crate::remesh::sheet::Splash;
@@ -26,13 +26,6 @@ pub(crate) fn target_size(d: &Droplet, diameter: f64, num: &Numerics) -> f64 {
         .min(height / num.elements_across)
         .max(num.min_size_over_d * diameter)
 }
-
-/// The boundary spacing, against the first, of the one retry of a regeneration whose mesh
-/// holds an inverted element or whose projection's mass matrix is not positive definite: half,
-/// as the outline's own retries (`remesh::OUTLINE_RETRIES`). The Table IV axis particle's run
-/// (`data/studies/default-study.csv`) needed it once at 61 ns, where the projection's
-/// factorisation failed on the first mesh.
-pub const REMESH_RETRY_SPACING: f64 = 0.5;
 
 /// Regenerates the droplet's mesh and carries velocity, the thermal state (`CarriedHeat`) and
 /// contact over (the new mesh's density and enthalpy law are `material`'s).
@@ -113,39 +106,30 @@ pub fn remesh_droplet(
     // the new outline encloses the droplet's initial volume: what the steps let drift since the
     // last remesh (the penalty's compressibility, nodes placed on z = 0 from the capture gap)
     // is restored here and booked (`RemeshLog::volume_restored`)
-    let attempt = |refine: f64| -> Result<(Mesh, remesh::Regenerated, Vec<Vec<f64>>), String> {
-        let spacing = |r: f64, z: f64| refine * size(r, z);
-        let (new_mesh, done) = remesh::regenerate(
-            mesh,
-            &|i| corner[i],
-            &spacing,
-            h,
-            d.volume_m3,
-            remesh::Joining {
-                pocket_height_m: num.pocket_height_over_d * diameter,
-                capture_gap_m: num.contact_gap_over_d * diameter,
-            },
-            detach,
-        )
-        .map_err(|e| e.to_string())?;
-        for t in &new_mesh.tri {
-            crate::fe::fem::quadrature(&element_nodes(&new_mesh.x, t))
-                .map_err(|q| format!("remeshing produced an {q}"))?;
-        }
-        let fields = if !num.transfer_by_projection {
-            remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)
-        } else {
-            remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)?
-        };
-        Ok((new_mesh, done, fields))
+    let (new_mesh, done) = remesh::regenerate(
+        mesh,
+        &|i| corner[i],
+        &size,
+        h,
+        d.volume_m3,
+        remesh::Joining {
+            pocket_height_m: num.pocket_height_over_d * diameter,
+            capture_gap_m: num.contact_gap_over_d * diameter,
+        },
+        detach,
+    )
+    .map_err(|e| e.to_string())?;
+    // an inverted element of the new mesh is reported as such, before the projection would
+    // fail to factorise its mass matrix
+    for t in &new_mesh.tri {
+        crate::fe::fem::quadrature(&element_nodes(&new_mesh.x, t))
+            .map_err(|q| format!("remeshing produced an {q}"))?;
+    }
+    let mut fields = if !num.transfer_by_projection {
+        remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)
+    } else {
+        remesh::project(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)?
     };
-    // a new mesh holding an inverted element, or whose mass matrix the projection cannot
-    // factorise, is regenerated once at `REMESH_RETRY_SPACING` of the boundary spacing (another
-    // resampling of the same outline) before the remesh fails
-    let (new_mesh, done, mut fields) = attempt(1.0).or_else(|first| {
-        attempt(REMESH_RETRY_SPACING)
-            .map_err(|second| format!("{first}; regenerated at half the spacing: {second}"))
-    })?;
     let n = new_mesh.x.len();
     let eps = 1e-9 * diameter;
     let in_contact: Vec<bool> = new_mesh.x.iter().map(|p| p[1] <= eps).collect();
