@@ -718,16 +718,16 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|round-off|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick] [four-iterations-inverse-map]";
+    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|round-off|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick] [converged-inverse-map]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
-    // four-iterations-inverse-map: the study under the remeshing's former point location
-    // (`numerics.inverse_map = four-iterations`, the defect kept to reproduce older results)
-    let inverse_map = if args.iter().any(|a| a == "four-iterations-inverse-map") {
-        impact::numerics::InverseMap::FourIterations
-    } else {
+    // converged-inverse-map: the study under the remeshing's converged point location
+    // (`numerics.inverse_map = converged`, not yet the default)
+    let inverse_map = if args.iter().any(|a| a == "converged-inverse-map") {
         impact::numerics::InverseMap::Converged
+    } else {
+        impact::numerics::InverseMap::FourIterations
     };
     let base = Numerics {
         trace: std::env::var_os("SPLAT_TRACE").is_some(),

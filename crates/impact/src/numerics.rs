@@ -154,7 +154,7 @@ impl Default for Numerics {
             heat_factorization: Factorization::Auto,
             factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
-            inverse_map: InverseMap::Converged,
+            inverse_map: InverseMap::FourIterations,
             trace: false,
         }
     }
@@ -206,15 +206,14 @@ pub enum CourantLimit {
 #[serde(rename_all = "kebab-case")]
 pub enum InverseMap {
     /// Four Newton iterations from the straight triangle's coordinates, taken whatever they
-    /// give: the former inversion, kept only to reproduce results made before its fix. On a
+    /// give: the default until the result tables are regenerated under `Converged`. On a
     /// neighbour's curved map an unconverged iterate can name coordinates that map up to 2.4
     /// element sizes from the point, and the element is then taken as holding it (13-18 points
     /// per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
+    #[default]
     FourIterations,
     /// Newton to a miss of `remesh::remesh::INVERSE_MAP_TOLERANCE` of the element's size, at
-    /// most `INVERSE_MAP_ITERATIONS` times; an unconverged candidate never holds the point:
-    /// the default.
-    #[default]
+    /// most `INVERSE_MAP_ITERATIONS` times; an unconverged candidate never holds the point.
     Converged,
 }
 

@@ -229,6 +229,21 @@ impl Mesh {
             let (mab, mbc, mca) = (m(a, b, &mut x), m(b, c, &mut x), m(c, a, &mut x));
             tri.push([a, b, c, mab, mbc, mca]);
         }
+        // an outline lying over itself (collinear stretches on the substrate) is not seen as a
+        // crossing, and the faces it bounds come out as outer: its nodes would hold no element
+        let mut used = vec![false; x.len()];
+        for t in &tri {
+            for &k in t {
+                used[k] = true;
+            }
+        }
+        if let Some(k) = (0..n).find(|&k| !used[k]) {
+            let p = outline.points[k];
+            return Err(MeshError(format!(
+                "the boundary lies over itself near r = {:.3e} m, z = {:.3e} m: outline point {k} is in no triangle",
+                p[0], p[1]
+            )));
+        }
         let mut mesh = Mesh {
             x,
             tri,
@@ -374,6 +389,27 @@ mod tests {
         };
         let e = Mesh::from_outline(&o, 0.2).unwrap_err();
         assert!(e.0.contains("intersects itself"), "{}", e.0);
+    }
+
+    /// The outline of a splat whose front folds back over the substrate: (0, 0) → (2, 0) →
+    /// (1, 0), two stretches of z = 0 lying over each other, then up and back to the axis. The
+    /// crossing test does not see collinear overlaps; the mesh would hold no triangle at the
+    /// outline's points, and is refused naming where.
+    #[test]
+    fn an_outline_lying_over_itself_is_an_error() {
+        let pts = vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.5, 1.0], [0.0, 1.0]];
+        let n = pts.len();
+        let mids = (0..n).map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+        });
+        let o = Outline {
+            midpoints: mids.collect(),
+            sides: vec![Side::Surface; n],
+            points: pts,
+        };
+        let e = Mesh::from_outline(&o, 0.2).unwrap_err();
+        assert!(e.0.contains("lies over itself"), "{}", e.0);
     }
 
     #[test]

@@ -19,8 +19,7 @@
 //!   on the substrate; a node joins when its new position would come within
 //!   `contact_gap_over_d`·d of z = 0 (no air film is modelled; at remeshing, gas pockets under
 //!   the lamella lower than `pocket_height_over_d`·d are closed likewise), keeps at most its approach
-//!   speed (`landing_velocity`) and is placed on z = 0 (a midside node only with both ends of
-//!   its edge, `hold_midsides_beside_free_ends`); k_n is `contact_factor` times the
+//!   speed (`landing_velocity`) and is placed on z = 0; k_n is `contact_factor` times the
 //!   node's diagonal of the rest of the matrix (tied to the local stiffness; docs/design.md,
 //!   "Contact and friction");
 //! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
@@ -400,15 +399,12 @@ fn solve_with_contact(
             .map_err(|e| e.0)?;
         v = map.expand(&sol);
         constrained.clone_from(&contact);
-        let gap = num.contact_gap_over_d * diameter;
-        let mut joining: Vec<bool> = (0..x.len())
-            .map(|i| !contact[i] && x[i][1] + tau_x * v[i][1] < gap)
-            .collect();
-        hold_midsides_beside_free_ends(&d.mesh.tri, &contact, &mut joining);
         let mut added = false;
-        for i in (0..x.len()).filter(|&i| joining[i]) {
-            contact[i] = true;
-            added = true;
+        for i in 0..x.len() {
+            if !contact[i] && x[i][1] + tau_x * v[i][1] < num.contact_gap_over_d * diameter {
+                contact[i] = true;
+                added = true;
+            }
         }
         // iterate the regularised friction on the current normal forces until k_t settles
         let friction_settled = matches!(phys.wall, Wall::NoSlip | Wall::Coulomb { friction: 0.0 })
@@ -430,24 +426,6 @@ fn solve_with_contact(
         k_n,
         k_t,
     })
-}
-
-/// Keeps out of the joining nodes every edge's midside node whose edge does not land whole: a
-/// midside node joins with both its ends only (in contact or joining). Placed on z = 0 beside
-/// an end at height z_b, it would bow the quadratic edge under the substrate to −z_b/8 (the
-/// edge through heights 0, 0, z_b), whatever the step size, and invert the thin element at
-/// the contact line (isothermal Table III n = 10, a Table IV two-layer run at d/28): on the
-/// free surface, and on an interior edge rising from the substrate to a node within twice
-/// the gap. `tri` holds P2 triangles, the midside nodes of edges ab, bc, ca at 3, 4, 5.
-fn hold_midsides_beside_free_ends(tri: &[[usize; 6]], contact: &[bool], joining: &mut [bool]) {
-    for t in tri {
-        for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
-            let landed = |k: usize| contact[k] || joining[k];
-            if joining[m] && !(landed(a) && landed(b)) {
-                joining[m] = false;
-            }
-        }
-    }
 }
 
 /// The step's viscous dissipation (and its power shared to the nodes as the heat source) and
@@ -584,24 +562,4 @@ pub fn pressures(d: &Droplet, mu: &[f64], num: &Numerics) -> Vec<f64> {
             element_pressure(&qp, num.penalty_factor * mu[k], &ve)
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A triangle a, b, c (0, 1, 2) with midside nodes ab 3, bc 4, ca 5, a in contact: with b
-    /// and c free, no midside node joins however close it comes; with b joining, ab's does;
-    /// bc's and ca's (c free) never.
-    #[test]
-    fn a_midside_node_lands_only_with_both_ends_of_its_edge() {
-        let tri = [[0, 1, 2, 3, 4, 5]];
-        let contact = [true, false, false, false, false, false];
-        let mut joining = [false, false, false, true, true, true];
-        hold_midsides_beside_free_ends(&tri, &contact, &mut joining);
-        assert_eq!(joining, [false; 6]);
-        let mut joining = [false, true, false, true, true, true];
-        hold_midsides_beside_free_ends(&tri, &contact, &mut joining);
-        assert_eq!(joining, [false, true, false, true, false, false]);
-    }
 }
