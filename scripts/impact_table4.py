@@ -18,7 +18,7 @@ fractions, eq. (40) and the paper's values.
 
 Usage (from the repository root, after `cargo build --release`):
   scripts/impact_table4.py [DIR]             # default data/studies: impact-table4.csv (every run)
-                                             # and impact-table4-summary.csv (~25 min, 2 cores)
+                                             # and impact-table4-summary.csv (~7 min, 2 cores)
   scripts/impact_table4.py --quick [DIR]     # default variant only (~5 min)
   scripts/impact_table4.py --rows "flight 7 mm,flight-inverse 0.36" [DIR]
                                              # rerun these rows, replace them in DIR's tables
