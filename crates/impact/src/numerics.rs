@@ -111,6 +111,8 @@ pub struct Numerics {
     pub flow_scheme: FlowScheme,
     /// How remeshing locates the new mesh's points in the old one (`InverseMap`).
     pub inverse_map: InverseMap,
+    /// How nodes next to the contact line are kept off the substrate (`ContactLine`).
+    pub contact_line: ContactLine,
     /// Log steps and rejections on stderr.
     pub trace: bool,
 }
@@ -155,6 +157,7 @@ impl Default for Numerics {
             factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
             inverse_map: InverseMap::FourIterations,
+            contact_line: ContactLine::Pinned,
             trace: false,
         }
     }
@@ -215,6 +218,26 @@ pub enum InverseMap {
     /// Newton to a miss of `remesh::remesh::INVERSE_MAP_TOLERANCE` of the element's size, at
     /// most `INVERSE_MAP_ITERATIONS` times; an unconverged candidate never holds the point.
     Converged,
+}
+
+/// How the nodes next to the contact line are kept off the substrate
+/// (docs/studies.md, "Point location at remeshing").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactLine {
+    /// A node within the capture gap is placed on z = 0 whatever its edge (a midside node
+    /// beside a free end bows its quadratic edge under the substrate to −z_b/8), and the
+    /// volume offset at remeshing may move a free point under it: the default, which the
+    /// four-iteration inversion's results were made with.
+    #[default]
+    Pinned,
+    /// A midside node joins the contact only with both ends of its edge and is kept at or
+    /// above the Bernstein floor z_m ≥ (z_a + z_b)/4 of an edge leaving the contact, so no
+    /// quadratic edge dips under the substrate; the volume offset keeps points and edges
+    /// above z = 0; a remeshed outline lands its free points contiguous with the contact line
+    /// within the capture gap. Made for `inverse_map = converged`, under which `Pinned` stops
+    /// runs at elements inverted under the substrate.
+    Floored,
 }
 
 /// What the run does when a lamella sheet forms.
@@ -449,6 +472,7 @@ impl Numerics {
             factor_reuse_iterations,
             flow_scheme,
             inverse_map,
+            contact_line,
             trace,
         } = *self;
         let real = |value, lo, hi| Setting::Real { value, lo, hi };
@@ -469,6 +493,10 @@ impl Numerics {
         let inverse_map = match inverse_map {
             InverseMap::FourIterations => "four-iterations",
             InverseMap::Converged => "converged",
+        };
+        let contact_line = match contact_line {
+            ContactLine::Pinned => "pinned",
+            ContactLine::Floored => "floored",
         };
         let courant_limit = match courant_limit {
             CourantLimit::Global => "global",
@@ -595,6 +623,13 @@ impl Numerics {
                 Setting::Word {
                     value: inverse_map,
                     accepted: &["four-iterations", "converged"],
+                },
+            ),
+            (
+                "contact_line",
+                Setting::Word {
+                    value: contact_line,
+                    accepted: &["pinned", "floored"],
                 },
             ),
             ("trace", Setting::Flag(trace)),

@@ -25,7 +25,7 @@ use impact::fe::fem::{quadrature, shape};
 use impact::fe::flow::element_nodes;
 use impact::fe::mesh::{Mesh, Outline};
 use impact::numerics::InverseMap;
-use impact::remesh::remesh::{locate_points, project, regenerate};
+use impact::remesh::remesh::{locate_points, project, regenerate, Joining};
 
 const D: f64 = 20e-6;
 
@@ -41,7 +41,7 @@ fn remeshed(old: &Mesh, h: f64) -> Mesh {
         &|_, _| h,
         h,
         old.outline().revolved_volume(),
-        0.0,
+        Joining::default(),
         None,
     )
     .unwrap()

@@ -11,7 +11,7 @@
 
 use impact::fe::mesh::{Mesh, Outline};
 use impact::numerics::InverseMap;
-use impact::remesh::remesh::{regenerate, transfer};
+use impact::remesh::remesh::{regenerate, transfer, Joining};
 
 #[test]
 fn linear_field_survives_remeshing_and_volume_is_kept() {
@@ -27,7 +27,7 @@ fn linear_field_survives_remeshing_and_volume_is_kept() {
         &|_, _| d / 30.0,
         d / 30.0,
         old.outline().revolved_volume(),
-        0.0,
+        Joining::default(),
         None,
     )
     .unwrap()

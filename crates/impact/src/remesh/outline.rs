@@ -252,6 +252,47 @@ pub fn detach_sheet(outline: &mut Outline, thickness_m: f64, min_length_m: f64) 
     before - outline.revolved_volume()
 }
 
+/// Lands the free points at the contact line closer to the substrate than the contact capture
+/// gap `gap_m` (`numerics.contact_gap_over_d`): a free-surface point within the gap next to a
+/// point on z = 0 is placed on z = 0, and so on outwards along the outline while the points
+/// stay within it; so is the midpoint of every segment both of whose ends then lie there. The
+/// first step would capture them anyway (`run::momentum`), whatever its size; captured there, a
+/// point next to the contact line flattens the thin wedge element it spans with two substrate
+/// points, and the step fails at every size. Landed before meshing, the mesh is built around the
+/// new contact. Points within the gap away from the contact (a lamella's underside over a gas
+/// pocket) are left to `close_pockets`: landing them would lay outline over the substrate's.
+/// Returns the number of points landed; the volume moved is restored by `keep_volume`.
+pub fn land_points_within(outline: &mut Outline, gap_m: f64) -> usize {
+    let n = outline.points.len();
+    let free_point = |o: &Outline, i: usize| {
+        o.sides[i] == Side::Surface && o.sides[(i + n - 1) % n] == Side::Surface
+    };
+    let mut landed = 0;
+    loop {
+        let before = landed;
+        for i in 0..n {
+            let z = outline.points[i][1];
+            let beside_substrate =
+                outline.points[(i + n - 1) % n][1] == 0.0 || outline.points[(i + 1) % n][1] == 0.0;
+            if z > 0.0 && z < gap_m && beside_substrate && free_point(outline, i) {
+                outline.points[i][1] = 0.0;
+                landed += 1;
+            }
+        }
+        if landed == before {
+            break;
+        }
+    }
+    if landed > 0 {
+        for i in 0..n {
+            if outline.points[i][1] == 0.0 && outline.points[(i + 1) % n][1] == 0.0 {
+                outline.midpoints[i][1] = 0.0;
+            }
+        }
+    }
+    landed
+}
+
 /// Closes the thin gas pockets of an outline: a run of free-surface points between two points
 /// on the substrate z = 0, the later one farther out (an underside of the lamella that left the
 /// substrate and landed again ahead), none higher than `max_height_m`. Its points are replaced
@@ -307,8 +348,16 @@ pub fn close_pockets(outline: &mut Outline, max_height_m: f64) -> usize {
 /// δ = ΔV / A_free, A_free = ∮ 2πr ds of the moved part (the first-order volume change of a
 /// normal offset), repeated until the relative volume error is below 1e-13. The offset is of
 /// the order of the resampling error of the quadratic edges (nanometres), far below the
-/// element size, so the boundary shape is unchanged to that order.
-pub fn keep_volume(outline: &mut Outline, target_m3: f64) {
+/// element size, so the boundary shape is unchanged to that order. `above_substrate`
+/// (`ContactLine::Floored`): no free point or edge is moved below the substrate z = 0; next to
+/// the contact line the offset can put one ~1e-10 m under it, where the first step inverts its
+/// element.
+pub fn keep_volume(outline: &mut Outline, target_m3: f64, above_substrate: bool) {
+    let floor_z = if above_substrate {
+        0.0
+    } else {
+        f64::NEG_INFINITY
+    };
     let n = outline.points.len();
     let on_substrate = substrate_test(outline);
     // a point moves when it is on a free-surface segment (before or after it) and not on z = 0
@@ -355,7 +404,7 @@ pub fn keep_volume(outline: &mut Outline, target_m3: f64) {
                 if p[0] > 0.0 {
                     p[0] += delta * nv[0];
                 }
-                p[1] += delta * nv[1];
+                p[1] = (p[1] + delta * nv[1]).max(floor_z);
             }
             if free_segment(i) {
                 let nv = normal(old[i], old[(i + 1) % n]);
@@ -363,6 +412,16 @@ pub fn keep_volume(outline: &mut Outline, target_m3: f64) {
                 m[0] += delta * nv[0];
                 m[1] += delta * nv[1];
             }
+        }
+        // nor any free edge: a quadratic edge between heights z_a, z_b ≥ 0 through its
+        // midpoint at z_m stays above z = 0 when its Bernstein control height
+        // 2 z_m − (z_a + z_b)/2 is not negative. Only an edge leaving the contact line can
+        // break this (a midpoint at z = 0 beside a contact point bows the edge under the
+        // substrate to −z_b/8); elsewhere z_m is near (z_a + z_b)/2
+        for i in (0..n).filter(|&i| above_substrate && free_segment(i)) {
+            let floor = 0.25 * (outline.points[i][1] + outline.points[(i + 1) % n][1]);
+            let m = &mut outline.midpoints[i];
+            m[1] = m[1].max(floor);
         }
     }
 }
@@ -499,5 +558,66 @@ mod tests {
             segment_crossing([0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 1.0]),
             Some([1.0, 0.0])
         );
+    }
+
+    /// A lamella's front, µm: the substrate from the axis to (2, 0), the free surface on at
+    /// heights 3 nm and 5 nm, up, and back to the axis over an underside dipping to 2 nm. With
+    /// a 4 nm capture gap the 3 nm point lands, with the midpoint of the segment joining it to
+    /// the substrate; the 5 nm point and the midpoint beside it stay, and so does the underside
+    /// point, away from the contact line.
+    #[test]
+    fn points_within_the_capture_gap_land_on_the_substrate() {
+        let um = 1e-6;
+        let mut outline = outline_of(vec![
+            [0.0, 0.0],
+            [2.0 * um, 0.0],
+            [2.5 * um, 3e-9],
+            [3.0 * um, 5e-9],
+            [3.0 * um, 1.0 * um],
+            [1.5 * um, 2e-9],
+            [0.0, 1.0 * um],
+        ]);
+        assert_eq!(land_points_within(&mut outline, 4e-9), 1);
+        assert_eq!(outline.points[5], [1.5 * um, 2e-9]);
+        assert_eq!(outline.points[2], [2.5 * um, 0.0]);
+        assert_eq!(outline.midpoints[1][1], 0.0);
+        assert_eq!(outline.points[3], [3.0 * um, 5e-9]);
+        assert_eq!(
+            outline.midpoints[2][1], 4e-9,
+            "beside a free point: not landed"
+        );
+    }
+
+    /// After the volume offset no free edge dips under z = 0: an edge leaving the contact
+    /// point (0, 0) for (1, 0.02) µm through a midpoint on the substrate is lifted to the
+    /// Bernstein floor, a quarter of its ends' heights, so the quadratic through them stays
+    /// above the substrate.
+    #[test]
+    fn no_free_edge_dips_under_the_substrate_after_the_volume_offset() {
+        let um = 1e-6;
+        let mut outline = outline_of(vec![
+            [0.0, 0.0],
+            [1.0 * um, 0.0],
+            [2.0 * um, 0.02 * um],
+            [2.0 * um, 1.0 * um],
+            [0.0, 1.0 * um],
+        ]);
+        outline.midpoints[1] = [1.5 * um, 0.0];
+        let target = outline.revolved_volume() * (1.0 + 1e-6);
+        keep_volume(&mut outline, target, true);
+        for i in 0..outline.points.len() {
+            let (a, m, b) = (
+                outline.points[i],
+                outline.midpoints[i],
+                outline.points[(i + 1) % outline.points.len()],
+            );
+            for k in 0..=20 {
+                let u = k as f64 / 20.0;
+                let z = a[1] * (1.0 - u) * (1.0 - 2.0 * u)
+                    + m[1] * 4.0 * u * (1.0 - u)
+                    + b[1] * u * (2.0 * u - 1.0);
+                assert!(z >= -1e-12 * um, "segment {i} at u = {u}: z = {z:e} m");
+            }
+        }
     }
 }

@@ -12,7 +12,7 @@ use crate::droplet::{
 };
 use crate::fe::flow::element_nodes;
 use crate::fe::mesh::Side;
-use crate::numerics::Numerics;
+use crate::numerics::{ContactLine, Numerics};
 use crate::remesh::remesh;
 use crate::remesh::sheet::Splash;
 use crate::run::problem::Problem;
@@ -40,6 +40,7 @@ pub fn remesh_droplet(
     detach: Option<(f64, f64)>,
 ) -> Result<(Droplet, f64, remesh::Regenerated), String> {
     let h = target_size(d, diameter, num);
+    let floored = num.contact_line == ContactLine::Floored;
     let contact = &d.in_contact;
     let mesh = &d.mesh;
     // corners: where the boundary changes side (the poles on the axis) and the contact line,
@@ -97,6 +98,12 @@ pub fn remesh_droplet(
             .min(near_line)
             .clamp(h_min, h0)
     };
+    let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
+    let carried = CarriedHeat::of(material);
+    let heat = match carried {
+        CarriedHeat::Enthalpy => d.thermal.enthalpy_J_kg(),
+        CarriedHeat::Temperature => d.thermal.temperature_K(),
+    };
     // the new outline encloses the droplet's initial volume: what the steps let drift since the
     // last remesh (the penalty's compressibility, nodes placed on z = 0 from the capture gap)
     // is restored here and booked (`RemeshLog::volume_restored`)
@@ -106,16 +113,24 @@ pub fn remesh_droplet(
         &size,
         h,
         d.volume_m3,
-        num.pocket_height_over_d * diameter,
+        remesh::Joining {
+            pocket_height_m: num.pocket_height_over_d * diameter,
+            capture_gap_m: if floored {
+                num.contact_gap_over_d * diameter
+            } else {
+                0.0
+            },
+            above_substrate: floored,
+        },
         detach,
     )
     .map_err(|e| e.to_string())?;
-    let v_flat: Vec<f64> = d.v.iter().flat_map(|p| [p[0], p[1]]).collect();
-    let carried = CarriedHeat::of(material);
-    let heat = match carried {
-        CarriedHeat::Enthalpy => d.thermal.enthalpy_J_kg(),
-        CarriedHeat::Temperature => d.thermal.temperature_K(),
-    };
+    // an inverted element of the new mesh is reported as such, before the projection would
+    // fail to factorise its mass matrix
+    for t in &new_mesh.tri {
+        crate::fe::fem::quadrature(&element_nodes(&new_mesh.x, t))
+            .map_err(|q| format!("remeshing produced an {q}"))?;
+    }
     let mut fields = if !num.transfer_by_projection {
         remesh::transfer(mesh, &new_mesh, &[(&v_flat, 2), (heat, 1)], num.inverse_map)
     } else {
@@ -134,10 +149,6 @@ pub fn remesh_droplet(
         })
         .collect();
     // contact forces are re-estimated from the next step (lagged friction starts from zero)
-    for t in &new_mesh.tri {
-        crate::fe::fem::quadrature(&element_nodes(&new_mesh.x, t))
-            .map_err(|q| format!("remeshing produced an {q}"))?;
-    }
     // uniform density on the new mesh: carrying the effective density ρ dV_ref/dV over was
     // tried and fails (the P0 penalty lets quadrature-point volumes drift by tens of per cent
     // within an element near the contact, so the carried field is not a density)

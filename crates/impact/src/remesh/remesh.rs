@@ -17,7 +17,7 @@ use crate::fe::mesh::{Mesh, MeshError, Outline, Side};
 use crate::numerics::InverseMap;
 use crate::remesh::outline::signed_area;
 use crate::remesh::outline::{
-    close_pockets, detach_sheet, keep_volume, untangle, MAX_LOOP_AREA_FRACTION,
+    close_pockets, detach_sheet, keep_volume, land_points_within, untangle, MAX_LOOP_AREA_FRACTION,
 };
 
 /// Point and arc-length derivative on a quadratic edge at ξ ∈ [−1, 1].
@@ -388,19 +388,35 @@ pub struct Regenerated {
     pub detached_m3: f64,
 }
 
+/// How close to the substrate a regenerated outline joins it: gas pockets under the splat
+/// lower than `pocket_height_m` are closed, free points nearer than `capture_gap_m` landed.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Joining {
+    pub pocket_height_m: f64,
+    pub capture_gap_m: f64,
+    /// The volume offset keeps points and edges above the substrate (`ContactLine::Floored`).
+    pub above_substrate: bool,
+}
+
 /// Regenerates `mesh` with target size `h` and boundary spacing `size`. With `detach` =
 /// (thickness, length) a free sheet is cut off first (`detach_sheet`); gas pockets under the
-/// splat lower than `pocket_height_m` are closed (`close_pockets`); the outline then encloses
-/// `volume_m3` less what was cut off.
+/// splat lower than `pocket_height_m` are closed (`close_pockets`), and free points nearer the
+/// substrate than the contact capture gap `capture_gap_m` are landed on it
+/// (`land_points_within`); the outline then encloses `volume_m3` less what was cut off.
 pub fn regenerate(
     mesh: &Mesh,
     is_corner: &dyn Fn(usize) -> bool,
     size: &dyn Fn(f64, f64) -> f64,
     h: f64,
     volume_m3: f64,
-    pocket_height_m: f64,
+    substrate: Joining,
     detach: Option<(f64, f64)>,
 ) -> Result<(Mesh, Regenerated), MeshError> {
+    let Joining {
+        pocket_height_m,
+        capture_gap_m,
+        above_substrate,
+    } = substrate;
     // a resampled outline whose straight segments cross (a film thinner than the spacing, its
     // surface curving down to the substrate at the contact line) is resampled at half the
     // spacing, up to `OUTLINE_RETRIES` times, before the remesh fails
@@ -418,13 +434,14 @@ pub fn regenerate(
             done.detached_m3 = cut / v_mesh * volume_m3;
         }
         done.pockets_closed = close_pockets(&mut outline, pocket_height_m);
+        land_points_within(&mut outline, capture_gap_m);
         if untangled {
             let section = signed_area(&outline.points).abs();
             let v_tangled = outline.revolved_volume();
             done.loops_cut = untangle(&mut outline, MAX_LOOP_AREA_FRACTION * section)?.0;
             done.loop_volume_m3 = (v_tangled - outline.revolved_volume()).abs();
         }
-        keep_volume(&mut outline, volume_m3 - done.detached_m3);
+        keep_volume(&mut outline, volume_m3 - done.detached_m3, above_substrate);
         match Mesh::from_outline(&outline, h) {
             Ok(m) => return Ok((m, done)),
             Err(e) if e.0.contains("intersects itself") && !untangled => {

@@ -19,7 +19,8 @@
 //!   on the substrate; a node joins when its new position would come within
 //!   `contact_gap_over_d`·d of z = 0 (no air film is modelled; at remeshing, gas pockets under
 //!   the lamella lower than `pocket_height_over_d`·d are closed likewise), keeps at most its approach
-//!   speed (`landing_velocity`) and is placed on z = 0; k_n is `contact_factor` times the
+//!   speed (`landing_velocity`) and is placed on z = 0 (a midside node only with both ends of
+//!   its edge, `hold_midsides_beside_free_ends`); k_n is `contact_factor` times the
 //!   node's diagonal of the rest of the matrix (tied to the local stiffness; docs/design.md,
 //!   "Contact and friction");
 //! - regularised Coulomb friction (eq. (21)-(22)) `F_t = −k_t v_r`, `k_t = min(c_f |F_n|/|v_r|,
@@ -35,8 +36,8 @@ use crate::fe::linsys::{CholeskySolver, DofMap, SlotPattern};
 use crate::fe::mesh::Side;
 use crate::fe::surface::{surface_tension_load, surface_tension_load_of, surface_tension_matrix};
 use crate::numerics::{
-    Factorization, FlowScheme, Numerics, FRICTION_SETTLED_FLOOR_M_S, FRICTION_SETTLED_REL,
-    FRICTION_SPEED_FLOOR_M_S,
+    ContactLine, Factorization, FlowScheme, Numerics, FRICTION_SETTLED_FLOOR_M_S,
+    FRICTION_SETTLED_REL, FRICTION_SPEED_FLOOR_M_S,
 };
 use crate::physics::model::{Physics, Wall};
 use crate::run::flow_scheme::StepFormula;
@@ -175,6 +176,7 @@ pub(crate) fn step(
     let mut energy = element_energies(d, tau, &formula, &system.element_ops, &contact.v);
     energy.solve_error = cholesky.forward_error_estimate;
     let keep_history = num.flow_scheme == FlowScheme::Bdf2;
+    let floored = num.contact_line == ContactLine::Floored;
     let new = advance_nodes(
         d,
         tau,
@@ -182,7 +184,7 @@ pub(crate) fn step(
         &flow.on_axis,
         contact,
         &mut energy,
-        keep_history,
+        (keep_history, floored),
     )?;
     Ok((new, energy))
 }
@@ -399,12 +401,17 @@ fn solve_with_contact(
             .map_err(|e| e.0)?;
         v = map.expand(&sol);
         constrained.clone_from(&contact);
+        let gap = num.contact_gap_over_d * diameter;
+        let mut joining: Vec<bool> = (0..x.len())
+            .map(|i| !contact[i] && x[i][1] + tau_x * v[i][1] < gap)
+            .collect();
+        if num.contact_line == ContactLine::Floored {
+            hold_midsides_beside_free_ends(&d.mesh.tri, &contact, &mut joining);
+        }
         let mut added = false;
-        for i in 0..x.len() {
-            if !contact[i] && x[i][1] + tau_x * v[i][1] < num.contact_gap_over_d * diameter {
-                contact[i] = true;
-                added = true;
-            }
+        for i in (0..x.len()).filter(|&i| joining[i]) {
+            contact[i] = true;
+            added = true;
         }
         // iterate the regularised friction on the current normal forces until k_t settles
         let friction_settled = matches!(phys.wall, Wall::NoSlip | Wall::Coulomb { friction: 0.0 })
@@ -426,6 +433,24 @@ fn solve_with_contact(
         k_n,
         k_t,
     })
+}
+
+/// Keeps out of the joining nodes every edge's midside node whose edge does not land whole: a
+/// midside node joins with both its ends only (in contact or joining). Placed on z = 0 beside
+/// an end at height z_b, it would bow the quadratic edge under the substrate to −z_b/8 (the
+/// edge through heights 0, 0, z_b), whatever the step size, and invert the thin element at
+/// the contact line (isothermal Table III n = 10, a Table IV two-layer run at d/28): on the
+/// free surface, and on an interior edge rising from the substrate to a node within twice
+/// the gap. `tri` holds P2 triangles, the midside nodes of edges ab, bc, ca at 3, 4, 5.
+fn hold_midsides_beside_free_ends(tri: &[[usize; 6]], contact: &[bool], joining: &mut [bool]) {
+    for t in tri {
+        for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
+            let landed = |k: usize| contact[k] || joining[k];
+            if joining[m] && !(landed(a) && landed(b)) {
+                joining[m] = false;
+            }
+        }
+    }
 }
 
 /// The step's viscous dissipation (and its power shared to the nodes as the heat source) and
@@ -467,7 +492,7 @@ fn advance_nodes(
     on_axis: &[bool],
     c: ContactSolution,
     energy: &mut StepEnergy,
-    keep_history: bool,
+    (keep_history, floored): (bool, bool),
 ) -> Result<Droplet, String> {
     let (x, v, tau_x) = (&formula.history_x, &c.v, formula.tau_x);
     let mut new = d.clone();
@@ -493,6 +518,20 @@ fn advance_nodes(
         }
         if on_axis[i] {
             new.mesh.x[i][0] = 0.0;
+        }
+    }
+    // `ContactLine::Floored`: an edge leaving the contact keeps its midside node at or above the
+    // Bernstein floor, a quarter of its ends' heights, so the quadratic edge stays above the
+    // substrate (a midside node held out of the contact, `hold_midsides_beside_free_ends`,
+    // would otherwise sink under it: 25-70 nm in the runs it stopped)
+    for t in d.mesh.tri.iter().filter(|_| floored) {
+        for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
+            if !c.contact[m] && (c.contact[a] || c.contact[b]) {
+                let floor = 0.25 * (new.mesh.x[a][1] + new.mesh.x[b][1]);
+                if new.mesh.x[m][1] < floor {
+                    new.mesh.x[m][1] = floor;
+                }
+            }
         }
     }
     new.v = c.v;
@@ -562,4 +601,24 @@ pub fn pressures(d: &Droplet, mu: &[f64], num: &Numerics) -> Vec<f64> {
             element_pressure(&qp, num.penalty_factor * mu[k], &ve)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A triangle a, b, c (0, 1, 2) with midside nodes ab 3, bc 4, ca 5, a in contact: with b
+    /// and c free, no midside node joins however close it comes; with b joining, ab's does;
+    /// bc's and ca's (c free) never.
+    #[test]
+    fn a_midside_node_lands_only_with_both_ends_of_its_edge() {
+        let tri = [[0, 1, 2, 3, 4, 5]];
+        let contact = [true, false, false, false, false, false];
+        let mut joining = [false, false, false, true, true, true];
+        hold_midsides_beside_free_ends(&tri, &contact, &mut joining);
+        assert_eq!(joining, [false; 6]);
+        let mut joining = [false, true, false, true, true, true];
+        hold_midsides_beside_free_ends(&tri, &contact, &mut joining);
+        assert_eq!(joining, [false, true, false, true, false, false]);
+    }
 }
