@@ -172,7 +172,6 @@ pub fn initial_droplet(
     material: &Material,
     num: &Numerics,
 ) -> Result<Droplet, String> {
-    let density = material.density_kg_m3;
     let h = num.mesh_size_over_d * d;
     let radius = 0.5 * d;
     // finer near the first contact point (the bottom pole)
@@ -182,6 +181,21 @@ pub fn initial_droplet(
     };
     let outline = Outline::sphere(radius, 0.0, size);
     let mesh = Mesh::from_outline(&outline, h).map_err(|e| e.to_string())?;
+    droplet_on_mesh(mesh, d, speed, temperature, material)
+}
+
+/// A droplet of diameter `d` on `mesh` (resting on z = 0, centred at z = d/2), moving down at
+/// `speed`, of `material` at `temperature(r, z)` (K, z from the centre); the nodes on z = 0
+/// in contact.
+pub fn droplet_on_mesh(
+    mesh: Mesh,
+    d: f64,
+    speed: f64,
+    temperature: &dyn Fn(f64, f64) -> f64,
+    material: &Material,
+) -> Result<Droplet, String> {
+    let density = material.density_kg_m3;
+    let radius = 0.5 * d;
     let n = mesh.x.len();
     let mut in_contact = vec![false; n];
     for (i, p) in mesh.x.iter().enumerate() {

@@ -209,7 +209,9 @@ pub enum CourantLimit {
 #[serde(rename_all = "kebab-case")]
 pub enum InverseMap {
     /// Four Newton iterations from the straight triangle's coordinates, taken whatever they
-    /// give: the default until the result tables are regenerated under `Converged`. On a
+    /// give: the default until the result tables are regenerated under `Converged` with
+    /// `ContactLine::Floored` (under `Pinned` the converged inversion stops runs at the
+    /// contact line). On a
     /// neighbour's curved map an unconverged iterate can name coordinates that map up to 2.4
     /// element sizes from the point, and the element is then taken as holding it (13-18 points
     /// per Table III n = 1 run; docs/studies.md, "Point location at remeshing").

@@ -16,7 +16,7 @@
 //! cut off is the flange's but for the film near its root and tip that the resampled outline
 //! keeps (measured 0.85 of the flange): between 0.7 and 1.
 
-use impact::droplet::{mass_with_density, volume, Droplet, ThermalState};
+use impact::droplet::{droplet_on_mesh, Droplet};
 use impact::fe::mesh::{Mesh, Outline, Side};
 use impact::numerics::{Numerics, SheetAction};
 use impact::physics::model::Physics;
@@ -93,26 +93,14 @@ fn flanged_sphere(num: &Numerics, phys: &Physics) -> Droplet {
         sides: b.outline.iter().map(|s| s.2).collect(),
     };
     let mesh = Mesh::from_outline(&outline, h).expect("the flanged sphere meshes");
-    let n = mesh.x.len();
-    let material = phys.material();
-    let density_q = vec![[material.density_kg_m3; 7]; mesh.tri.len()];
-    let (mass, ref_dv) = mass_with_density(&mesh, &density_q).expect("no element folded");
-    Droplet {
-        volume_m3: volume(&mesh),
-        v: vec![[0.0, -SPEED_M_S]; n],
-        thermal: ThermalState::from_temperatures(&material, &vec![TEMPERATURE_K; n]),
-        unmelted: vec![false; n],
-        solidified_s: vec![f64::NAN; n],
-        in_contact: mesh.x.iter().map(|p| p[1] <= 1e-12 * DIAMETER_M).collect(),
-        contact_force: vec![0.0; n],
+    droplet_on_mesh(
         mesh,
-        t: 0.0,
-        mass: std::sync::Arc::new(mass),
-        density_q,
-        ref_dv,
-        substrate: None,
-        previous: None,
-    }
+        DIAMETER_M,
+        SPEED_M_S,
+        &|_, _| TEMPERATURE_K,
+        &phys.material(),
+    )
+    .expect("no element folded")
 }
 
 #[test]

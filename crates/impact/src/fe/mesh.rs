@@ -156,6 +156,12 @@ pub fn revolved_segment_within(
     std::f64::consts::PI * s
 }
 
+/// The three edges of a P2 triangle as (midside node, end, end): the midside nodes of edges
+/// ab, bc, ca sit at 3, 4, 5.
+pub fn edges_with_midsides(t: &[usize; 6]) -> [(usize, usize, usize); 3] {
+    [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])]
+}
+
 impl Mesh {
     /// Triangulates the outline with triangles of about `h` (m) edge length.
     pub fn from_outline(outline: &Outline, h: f64) -> Result<Mesh, MeshError> {
@@ -269,7 +275,7 @@ impl Mesh {
             if crate::fe::fem::quadrature(&crate::fe::flow::element_nodes(&self.x, &t)).is_ok() {
                 continue;
             }
-            for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
+            for (m, a, b) in edges_with_midsides(&t) {
                 if m >= self.vertices && self.boundary.iter().any(|(e, _)| e[1] == m) {
                     self.x[m] = [
                         0.5 * (self.x[a][0] + self.x[b][0]),

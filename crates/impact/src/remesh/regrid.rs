@@ -40,7 +40,6 @@ pub fn remesh_droplet(
     detach: Option<(f64, f64)>,
 ) -> Result<(Droplet, f64, remesh::Regenerated), String> {
     let h = target_size(d, diameter, num);
-    let floored = num.contact_line == ContactLine::Floored;
     let contact = &d.in_contact;
     let mesh = &d.mesh;
     // corners: where the boundary changes side (the poles on the axis) and the contact line,
@@ -115,12 +114,8 @@ pub fn remesh_droplet(
         d.volume_m3,
         remesh::Joining {
             pocket_height_m: num.pocket_height_over_d * diameter,
-            capture_gap_m: if floored {
-                num.contact_gap_over_d * diameter
-            } else {
-                0.0
-            },
-            above_substrate: floored,
+            capture_gap_m: (num.contact_line == ContactLine::Floored)
+                .then_some(num.contact_gap_over_d * diameter),
         },
         detach,
     )

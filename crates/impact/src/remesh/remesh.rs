@@ -389,20 +389,20 @@ pub struct Regenerated {
 }
 
 /// How close to the substrate a regenerated outline joins it: gas pockets under the splat
-/// lower than `pocket_height_m` are closed, free points nearer than `capture_gap_m` landed.
+/// lower than `pocket_height_m` are closed. Under `ContactLine::Floored`, `capture_gap_m` is
+/// the contact capture gap: free points at the contact line nearer than it are landed, and
+/// the volume offset keeps points and edges above the substrate; None under `Pinned`.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Joining {
     pub pocket_height_m: f64,
-    pub capture_gap_m: f64,
-    /// The volume offset keeps points and edges above the substrate (`ContactLine::Floored`).
-    pub above_substrate: bool,
+    pub capture_gap_m: Option<f64>,
 }
 
 /// Regenerates `mesh` with target size `h` and boundary spacing `size`. With `detach` =
 /// (thickness, length) a free sheet is cut off first (`detach_sheet`); gas pockets under the
-/// splat lower than `pocket_height_m` are closed (`close_pockets`), and free points nearer the
-/// substrate than the contact capture gap `capture_gap_m` are landed on it
-/// (`land_points_within`); the outline then encloses `volume_m3` less what was cut off.
+/// splat lower than `pocket_height_m` are closed (`close_pockets`), and, given a capture gap,
+/// the free points at the contact line within it are landed (`land_points_within`); the
+/// outline then encloses `volume_m3` less what was cut off (`keep_volume`).
 pub fn regenerate(
     mesh: &Mesh,
     is_corner: &dyn Fn(usize) -> bool,
@@ -415,7 +415,6 @@ pub fn regenerate(
     let Joining {
         pocket_height_m,
         capture_gap_m,
-        above_substrate,
     } = substrate;
     // a resampled outline whose straight segments cross (a film thinner than the spacing, its
     // surface curving down to the substrate at the contact line) is resampled at half the
@@ -434,14 +433,20 @@ pub fn regenerate(
             done.detached_m3 = cut / v_mesh * volume_m3;
         }
         done.pockets_closed = close_pockets(&mut outline, pocket_height_m);
-        land_points_within(&mut outline, capture_gap_m);
+        if let Some(gap_m) = capture_gap_m {
+            land_points_within(&mut outline, gap_m);
+        }
         if untangled {
             let section = signed_area(&outline.points).abs();
             let v_tangled = outline.revolved_volume();
             done.loops_cut = untangle(&mut outline, MAX_LOOP_AREA_FRACTION * section)?.0;
             done.loop_volume_m3 = (v_tangled - outline.revolved_volume()).abs();
         }
-        keep_volume(&mut outline, volume_m3 - done.detached_m3, above_substrate);
+        keep_volume(
+            &mut outline,
+            volume_m3 - done.detached_m3,
+            capture_gap_m.is_some(),
+        );
         match Mesh::from_outline(&outline, h) {
             Ok(m) => return Ok((m, done)),
             Err(e) if e.0.contains("intersects itself") && !untangled => {

@@ -33,7 +33,7 @@ use crate::droplet::{edge_on_substrate, PreviousStep};
 use crate::droplet::{element_viscosity, local, quad_form, Droplet};
 use crate::fe::flow::{element_nodes, element_pressure, viscous_matrix, volumetric_matrix};
 use crate::fe::linsys::{CholeskySolver, DofMap, SlotPattern};
-use crate::fe::mesh::Side;
+use crate::fe::mesh::{edges_with_midsides, Side};
 use crate::fe::surface::{surface_tension_load, surface_tension_load_of, surface_tension_matrix};
 use crate::numerics::{
     ContactLine, Factorization, FlowScheme, Numerics, FRICTION_SETTLED_FLOOR_M_S,
@@ -176,7 +176,6 @@ pub(crate) fn step(
     let mut energy = element_energies(d, tau, &formula, &system.element_ops, &contact.v);
     energy.solve_error = cholesky.forward_error_estimate;
     let keep_history = num.flow_scheme == FlowScheme::Bdf2;
-    let floored = num.contact_line == ContactLine::Floored;
     let new = advance_nodes(
         d,
         tau,
@@ -184,7 +183,7 @@ pub(crate) fn step(
         &flow.on_axis,
         contact,
         &mut energy,
-        (keep_history, floored),
+        keep_history,
     )?;
     Ok((new, energy))
 }
@@ -338,6 +337,8 @@ struct ContactSolution {
     constrained: Vec<bool>,
     k_n: Vec<f64>,
     k_t: Vec<f64>,
+    /// The contact line is held by the Bernstein floor (`ContactLine::Floored`).
+    floored: bool,
 }
 
 /// Term (5): contact and friction, iterated on the contact set (nodes join as they come within
@@ -432,6 +433,7 @@ fn solve_with_contact(
         constrained,
         k_n,
         k_t,
+        floored: num.contact_line == ContactLine::Floored,
     })
 }
 
@@ -441,10 +443,10 @@ fn solve_with_contact(
 /// edge through heights 0, 0, z_b), whatever the step size, and invert the thin element at
 /// the contact line (isothermal Table III n = 10, a Table IV two-layer run at d/28): on the
 /// free surface, and on an interior edge rising from the substrate to a node within twice
-/// the gap. `tri` holds P2 triangles, the midside nodes of edges ab, bc, ca at 3, 4, 5.
+/// the gap.
 fn hold_midsides_beside_free_ends(tri: &[[usize; 6]], contact: &[bool], joining: &mut [bool]) {
     for t in tri {
-        for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
+        for (m, a, b) in edges_with_midsides(t) {
             let landed = |k: usize| contact[k] || joining[k];
             if joining[m] && !(landed(a) && landed(b)) {
                 joining[m] = false;
@@ -492,7 +494,7 @@ fn advance_nodes(
     on_axis: &[bool],
     c: ContactSolution,
     energy: &mut StepEnergy,
-    (keep_history, floored): (bool, bool),
+    keep_history: bool,
 ) -> Result<Droplet, String> {
     let (x, v, tau_x) = (&formula.history_x, &c.v, formula.tau_x);
     let mut new = d.clone();
@@ -524,8 +526,8 @@ fn advance_nodes(
     // Bernstein floor, a quarter of its ends' heights, so the quadratic edge stays above the
     // substrate (a midside node held out of the contact, `hold_midsides_beside_free_ends`,
     // would otherwise sink under it: 25-70 nm in the runs it stopped)
-    for t in d.mesh.tri.iter().filter(|_| floored) {
-        for (m, a, b) in [(t[3], t[0], t[1]), (t[4], t[1], t[2]), (t[5], t[2], t[0])] {
+    for t in d.mesh.tri.iter().filter(|_| c.floored) {
+        for (m, a, b) in edges_with_midsides(t) {
             if !c.contact[m] && (c.contact[a] || c.contact[b]) {
                 let floor = 0.25 * (new.mesh.x[a][1] + new.mesh.x[b][1]);
                 if new.mesh.x[m][1] < floor {
