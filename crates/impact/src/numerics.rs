@@ -156,8 +156,8 @@ impl Default for Numerics {
             heat_factorization: Factorization::Auto,
             factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
-            inverse_map: InverseMap::FourIterations,
-            contact_line: ContactLine::Pinned,
+            inverse_map: InverseMap::Converged,
+            contact_line: ContactLine::Floored,
             trace: false,
         }
     }
@@ -209,16 +209,16 @@ pub enum CourantLimit {
 #[serde(rename_all = "kebab-case")]
 pub enum InverseMap {
     /// Four Newton iterations from the straight triangle's coordinates, taken whatever they
-    /// give: the default until the result tables are regenerated under `Converged` with
-    /// `ContactLine::Floored` (under `Pinned` the converged inversion stops runs at the
-    /// contact line). On a
-    /// neighbour's curved map an unconverged iterate can name coordinates that map up to 2.4
-    /// element sizes from the point, and the element is then taken as holding it (13-18 points
-    /// per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
-    #[default]
+    /// give: the inversion of releases before the contact line was floored, kept to reproduce
+    /// them. On a neighbour's curved map an unconverged iterate can name coordinates that map
+    /// up to 2.4 element sizes from the point, and the element is then taken as holding it
+    /// (13-18 points per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
     FourIterations,
     /// Newton to a miss of `remesh::remesh::INVERSE_MAP_TOLERANCE` of the element's size, at
     /// most `INVERSE_MAP_ITERATIONS` times; an unconverged candidate never holds the point.
+    /// The default, with `ContactLine::Floored` (under `Pinned` it stops runs at the contact
+    /// line).
+    #[default]
     Converged,
 }
 
@@ -229,16 +229,16 @@ pub enum InverseMap {
 pub enum ContactLine {
     /// A node within the capture gap is placed on z = 0 whatever its edge (a midside node
     /// beside a free end bows its quadratic edge under the substrate to −z_b/8), and the
-    /// volume offset at remeshing may move a free point under it: the default, which the
-    /// four-iteration inversion's results were made with.
-    #[default]
+    /// volume offset at remeshing may move a free point under it: the contact line of
+    /// releases before the floor, kept with `inverse_map = four-iterations` to reproduce them.
     Pinned,
     /// A midside node joins the contact only with both ends of its edge and is kept at or
     /// above the Bernstein floor z_m ≥ (z_a + z_b)/4 of an edge leaving the contact, so no
     /// quadratic edge dips under the substrate; the volume offset keeps points and edges
     /// above z = 0; a remeshed outline lands its free points contiguous with the contact line
-    /// within the capture gap. Made for `inverse_map = converged`, under which `Pinned` stops
-    /// runs at elements inverted under the substrate.
+    /// within the capture gap. The default, made for `inverse_map = converged`, under which
+    /// `Pinned` stops runs at elements inverted under the substrate.
+    #[default]
     Floored,
 }
 
