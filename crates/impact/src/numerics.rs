@@ -29,9 +29,11 @@ pub struct Numerics {
     /// k_max relative to k_n.
     pub sticking_factor: f64,
     /// C of τ = C h_min / |v|_max: 0.3 under BDF2 (the default scheme), by the flow-scheme study
-    /// (data/studies/impact-flow-scheme.csv): n = 1 at d/24 gives ξ 3.2635 / 3.2637 / 3.2636 at
-    /// C = 0.3 / 0.2 / 0.1 under BDF2, within 5e-5 of the step-converged 3.2637, and 3.2665
-    /// (+8.7e-4) at 0.4; backward Euler needs C = 0.05 for 2.7e-4 (3.2646).
+    /// (data/studies/impact-flow-scheme.csv): n = 1 at d/24 gives ξ 3.2602 / 3.2589 / 3.2587 at
+    /// C = 0.3 / 0.2 / 0.1 under BDF2, 1.4e-3 from the step-converged 3.2588 and within the
+    /// remesher's round-off band (2.3e-3 wide), and 3.2625 at 0.4, 3.2629 at 0.5; backward Euler
+    /// needs C = 0.05 for 1.2e-3 (3.2600). Under release 0.1.0's remeshing, whose round-off band
+    /// was 1.3e-4: BDF2 3.2635 / 3.2637 / 3.2636, within 5e-5 of 3.2637, +8.7e-4 at 0.4.
     pub courant: f64,
     /// Whose edge and speed the Courant step takes (`CourantLimit`).
     pub courant_limit: CourantLimit,
