@@ -152,10 +152,14 @@ fn flight_particle_3_5_mm() -> Particle {
     Particle::from_profile(&p, None, None, "3.5 mm profile").unwrap()
 }
 
-/// The 10 µm particle of flight's defaults (the shipped 13,000 K jet, on its axis): fully
-/// melted, its surface hotter than its centre.
+/// The 10 µm particle the self-convergence test pins: flight's on the axis of the 13,000 K jet
+/// as calibrated before the Knudsen correction, fully melted, its surface hotter than its
+/// centre (the stored profile; the present jet freezes a 10 µm particle before impact).
 fn flight_particle_10_um() -> Particle {
-    let p = flight::run::shipped_jet_profile(10e-6, 0.0).unwrap();
+    let p: flight::profile::Profile = serde_json::from_str(include_str!(
+        "../tests/data/ten-um-axis-flight-profile.json"
+    ))
+    .unwrap();
     Particle::from_profile(&p, None, None, "10 um profile").unwrap()
 }
 

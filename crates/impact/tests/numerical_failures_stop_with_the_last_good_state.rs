@@ -138,7 +138,9 @@ fn nan_temperature_cuts_the_step_then_stops() {
 /// Penalty too weak (κ/μ = 10 instead of 10⁷): the droplet compresses between remeshes, and the
 /// run stops at the first remesh that would have to restore more than `max_volume_drift` (2 %)
 /// of the volume, naming the penalty, instead of quietly restoring it; the default penalty
-/// drifts by < 1e-3 on the same case (measured ≤ 3e-4).
+/// drifts by less than a quarter of that guard on the same case (measured 2.0e-3 under the
+/// floored contact line, whose lifts of midside nodes to their floor add volume that the next
+/// remesh restores; 3e-4 under release 0.1.0's pinned one), so the guard separates the two.
 #[test]
 fn too_weak_a_penalty_stops_at_the_volume_drift() {
     let (phys, num) = base();
@@ -181,7 +183,7 @@ fn too_weak_a_penalty_stops_at_the_volume_drift() {
     )
     .unwrap_or_else(|f| panic!("{}", f.message));
     assert!(
-        ok.stats.max_remesh_volume_change < 1e-3,
+        ok.stats.max_remesh_volume_change < 0.25 * num.max_volume_drift,
         "{}",
         ok.stats.max_remesh_volume_change
     );

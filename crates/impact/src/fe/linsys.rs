@@ -159,12 +159,16 @@ fn lower_pattern<'a>(
             next[i] += 1;
         }
     }
-    // each index's rows below its diagonal, by the caller's numbering
+    // each index's rows below its diagonal, by the caller's numbering, one slice per index
+    // of one array (`rows[start[i]..start[i + 1]]`, sorted)
     let mut marker = vec![usize::MAX; n];
-    let mut rows_of = Vec::with_capacity(n);
+    let mut start = Vec::with_capacity(n + 1);
+    let mut rows: Vec<usize> = Vec::with_capacity(first[n]);
+    start.push(0);
     for i in 0..n {
         let col = renumber[i];
-        let mut rows = vec![col];
+        let begin = rows.len();
+        rows.push(col);
         marker[i] = i;
         for &k in &holding[first[i]..first[i + 1]] {
             for &j in members[k] {
@@ -174,8 +178,8 @@ fn lower_pattern<'a>(
                 }
             }
         }
-        rows.sort_unstable();
-        rows_of.push(rows);
+        rows[begin..].sort_unstable();
+        start.push(rows.len());
     }
     // laid out by stored column
     let mut by_column: Vec<usize> = vec![0; n];
@@ -184,9 +188,9 @@ fn lower_pattern<'a>(
     }
     let mut col_ptr = Vec::with_capacity(n + 1);
     col_ptr.push(0);
-    let mut row_idx = Vec::with_capacity(rows_of.iter().map(Vec::len).sum());
+    let mut row_idx = Vec::with_capacity(rows.len());
     for &i in &by_column {
-        row_idx.extend_from_slice(&rows_of[i]);
+        row_idx.extend_from_slice(&rows[start[i]..start[i + 1]]);
         col_ptr.push(row_idx.len());
     }
     (col_ptr, row_idx)

@@ -261,6 +261,10 @@ pub(crate) struct RemeshLog {
     /// Loops cut off self-crossing outlines (`remesh::untangle`) and the volume they held (m³).
     pub(crate) loops_cut: usize,
     pub(crate) loop_volume_m3: f64,
+    /// Remeshes that kept their outline without the volume offset
+    /// (`remesh::Regenerated::offset_skipped`) and the largest volume left to the next (m³).
+    pub(crate) offsets_skipped: usize,
+    pub(crate) offset_skipped_m3: f64,
     /// Book the enthalpy the transfers change (thermal runs).
     pub(crate) thermal: bool,
     pub(crate) enthalpy_change_J: f64,
@@ -290,6 +294,10 @@ pub(crate) fn remesh_accounted(
     let (new, dv, done) = remesh_droplet(d, diameter, &material, num, cut)?;
     log.loops_cut += done.loops_cut;
     log.loop_volume_m3 += done.loop_volume_m3;
+    if done.offset_skipped {
+        log.offsets_skipped += 1;
+        log.offset_skipped_m3 = log.offset_skipped_m3.max(done.offset_skipped_m3);
+    }
     if dv.abs() > num.max_volume_drift {
         return Err(format!(
             "the volume drifted by {:.2} % since the last remesh at t = {:.4e} s (accepted {:.1} %): the incompressibility penalty (penalty_factor = {:.1e}) is too weak for this flow",

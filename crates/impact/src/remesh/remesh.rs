@@ -271,6 +271,12 @@ impl Locator {
             let (ja, jb) = (j.saturating_sub(radius), (j + radius).min(self.dims[1] - 1));
             for ii in ia..=ib {
                 for jj in ja..=jb {
+                    // the cells inside the ring were scanned at a smaller radius: none of
+                    // their elements held the point, and `best` has seen them all
+                    let inner = radius > 0 && ii.abs_diff(i) < radius && jj.abs_diff(j) < radius;
+                    if inner {
+                        continue;
+                    }
                     for &t in &self.buckets[ii * self.dims[1] + jj] {
                         // a point outside the element's box (widened by a tenth) cannot be
                         // inside it; skip the Newton inversion unless no candidate exists yet
@@ -341,14 +347,16 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2], inversion: InverseMap) -> (f6
     let (a, b, c) = (x[0], x[1], x[2]);
     // the convergence test's scale, the longest straight edge (not needed for four iterations,
     // which take ~1.3 M inversions a run)
-    let size = if strict {
+    // (squared: a miss is compared with the tolerance in squares, without a root per iterate)
+    let size_sq = if strict {
         [(a, b), (b, c), (c, a)]
             .iter()
-            .map(|(u, w)| (w[0] - u[0]).hypot(w[1] - u[1]))
+            .map(|(u, w)| (w[0] - u[0]).powi(2) + (w[1] - u[1]).powi(2))
             .fold(0.0, f64::max)
     } else {
         0.0
     };
+    let tolerance_sq = INVERSE_MAP_TOLERANCE * INVERSE_MAP_TOLERANCE * size_sq;
     let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
     let mut xi = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / det;
     let mut eta = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / det;
@@ -363,7 +371,7 @@ fn inverse_map(mesh: &Mesh, t: usize, p: [f64; 2], inversion: InverseMap) -> (f6
                 j[d][1] += x[k][d] * dn[k][1];
             }
         }
-        if strict && f[0].hypot(f[1]) <= INVERSE_MAP_TOLERANCE * size {
+        if strict && f[0] * f[0] + f[1] * f[1] <= tolerance_sq {
             return (xi, eta, true);
         }
         let dj = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -386,6 +394,11 @@ pub struct Regenerated {
     pub loop_volume_m3: f64,
     /// Revolved volume of the sheet cut off (m³), 0 if none.
     pub detached_m3: f64,
+    /// The volume offset was left out (the offset outline crossed itself where the outline
+    /// before it did not), and the volume it would have restored (m³): the next remesh
+    /// restores it.
+    pub offset_skipped: bool,
+    pub offset_skipped_m3: f64,
 }
 
 /// How close to the substrate a regenerated outline joins it: gas pockets under the splat
@@ -442,6 +455,10 @@ pub fn regenerate(
             done.loops_cut = untangle(&mut outline, MAX_LOOP_AREA_FRACTION * section)?.0;
             done.loop_volume_m3 = (v_tangled - outline.revolved_volume()).abs();
         }
+        // the last attempt keeps the outline before its offset, should the offset (nanometres
+        // along the normals) make it cross itself: a lamella's underside folded within a
+        // nanometre of its own top at the contact line
+        let unoffset = untangled.then(|| outline.clone());
         keep_volume(
             &mut outline,
             volume_m3 - done.detached_m3,
@@ -449,6 +466,16 @@ pub fn regenerate(
         );
         match Mesh::from_outline(&outline, h) {
             Ok(m) => return Ok((m, done)),
+            Err(e) if e.0.contains("intersects itself") && untangled => {
+                let before = unoffset.expect("kept on the last attempt");
+                let Ok(m) = Mesh::from_outline(&before, h) else {
+                    return Err(e);
+                };
+                done.offset_skipped = true;
+                done.offset_skipped_m3 =
+                    (volume_m3 - done.detached_m3 - before.revolved_volume()).abs();
+                return Ok((m, done));
+            }
             Err(e) if e.0.contains("intersects itself") && !untangled => {
                 if refine > 0.5f64.powi(OUTLINE_RETRIES) {
                     refine *= 0.5;

@@ -763,6 +763,13 @@ impl<'a> Spreading<'a> {
             // the heat budget is complete here (`finish` books the final enthalpy first)
             warnings.extend(self.heat_budget.closure_warning());
         }
+        if log.offsets_skipped > 0 {
+            warnings.push(format!(
+                "{} remesh(es) kept the outline without its volume offset (the offset made the outline cross itself where the lamella folds within a nanometre of itself at the contact line), leaving up to {:.1e} of the volume to the next remesh",
+                log.offsets_skipped,
+                log.offset_skipped_m3 / self.v0
+            ));
+        }
         if log.loops_cut > 0 {
             warnings.push(format!(
                 "{} loop(s) cut off self-crossing outlines at remeshing (the film folding at the contact line), holding {:.1e} of the volume, restored over the free surface",
