@@ -183,11 +183,13 @@ pub enum Factorization {
 #[serde(rename_all = "kebab-case")]
 pub enum FlowScheme {
     /// First order, L-stable: the paper's step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1),
-    /// the default before BDF2 (with C = 0.2: ξ of n = 1 6.6e-4 above the step-converged value).
+    /// the default before BDF2 (with C = 0.2: ξ of n = 1 2.5e-3 above the step-converged value).
     BackwardEuler,
     /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh: the
-    /// default. At C = 0.3 n = 1's ξ is within 5e-5 of the step-converged value, where backward
-    /// Euler at C = 0.2 is 6.6e-4 above it, in 0.8× the time (data/studies/impact-flow-scheme.csv).
+    /// default. At C = 0.3 n = 1's ξ is 1.4e-3 above the step-converged value, inside the
+    /// remesher's round-off band (2.3e-3), where backward Euler needs C = 0.05 and 3.3× the time
+    /// for 1.2e-3 (data/studies/impact-flow-scheme.csv; under release 0.1.0's remeshing, whose
+    /// band was 1.3e-4: within 5e-5, against backward Euler's 6.6e-4 at C = 0.2).
     #[default]
     Bdf2,
 }
