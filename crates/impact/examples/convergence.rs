@@ -722,27 +722,20 @@ fn run_two_at_a_time(runs: &[Run]) -> Vec<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|round-off|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick] [four-iterations-inverse-map]";
+    let usage = "usage: convergence (mesh|flow-scheme|courant-limit|touchdown|step-control|round-off|grad-div|splat-resolution|pocket|heat-step|coupling|pins|penalty|contact|remesh-angle|viscosity|sheet-thickness) OUT.csv [quick] [converged-inverse-map]";
     let study = args.get(1).expect(usage).as_str();
     let out = args.get(2).expect(usage).clone();
     let quick = args.iter().any(|a| a == "quick");
-    // four-iterations-inverse-map: the study under release 0.1.0's remeshing (four Newton
-    // iterations for point location, the contact line pinned), to compare with the default
-    let (inverse_map, contact_line) = if args.iter().any(|a| a == "four-iterations-inverse-map") {
-        (
-            impact::numerics::InverseMap::FourIterations,
-            impact::numerics::ContactLine::Pinned,
-        )
+    // converged-inverse-map: the study under the remeshing's converged point location
+    // (`numerics.inverse_map = converged`, not yet the default)
+    let inverse_map = if args.iter().any(|a| a == "converged-inverse-map") {
+        impact::numerics::InverseMap::Converged
     } else {
-        (
-            impact::numerics::InverseMap::Converged,
-            impact::numerics::ContactLine::Floored,
-        )
+        impact::numerics::InverseMap::FourIterations
     };
     let base = Numerics {
         trace: std::env::var_os("SPLAT_TRACE").is_some(),
         inverse_map,
-        contact_line,
         ..Numerics::default()
     };
     let (settings_header, mut runs) =

@@ -29,11 +29,9 @@ pub struct Numerics {
     /// k_max relative to k_n.
     pub sticking_factor: f64,
     /// C of τ = C h_min / |v|_max: 0.3 under BDF2 (the default scheme), by the flow-scheme study
-    /// (data/studies/impact-flow-scheme.csv): n = 1 at d/24 gives ξ 3.2602 / 3.2589 / 3.2587 at
-    /// C = 0.3 / 0.2 / 0.1 under BDF2, 1.4e-3 from the step-converged 3.2588 and within the
-    /// remesher's round-off band (2.3e-3 wide), and 3.2625 at 0.4, 3.2629 at 0.5; backward Euler
-    /// needs C = 0.05 for 1.2e-3 (3.2600). Under release 0.1.0's remeshing, whose round-off band
-    /// was 1.3e-4: BDF2 3.2635 / 3.2637 / 3.2636, within 5e-5 of 3.2637, +8.7e-4 at 0.4.
+    /// (data/studies/impact-flow-scheme.csv): n = 1 at d/24 gives ξ 3.2635 / 3.2637 / 3.2636 at
+    /// C = 0.3 / 0.2 / 0.1 under BDF2, within 5e-5 of the step-converged 3.2637, and 3.2665
+    /// (+8.7e-4) at 0.4; backward Euler needs C = 0.05 for 2.7e-4 (3.2646).
     pub courant: f64,
     /// Whose edge and speed the Courant step takes (`CourantLimit`).
     pub courant_limit: CourantLimit,
@@ -158,8 +156,8 @@ impl Default for Numerics {
             heat_factorization: Factorization::Auto,
             factor_reuse_iterations: 0,
             flow_scheme: FlowScheme::Bdf2,
-            inverse_map: InverseMap::Converged,
-            contact_line: ContactLine::Floored,
+            inverse_map: InverseMap::FourIterations,
+            contact_line: ContactLine::Pinned,
             trace: false,
         }
     }
@@ -183,13 +181,11 @@ pub enum Factorization {
 #[serde(rename_all = "kebab-case")]
 pub enum FlowScheme {
     /// First order, L-stable: the paper's step (eq. (16)-(17) with a = 0, b = 1, c = 0, d = 1),
-    /// the default before BDF2 (with C = 0.2: ξ of n = 1 2.5e-3 above the step-converged value).
+    /// the default before BDF2 (with C = 0.2: ξ of n = 1 6.6e-4 above the step-converged value).
     BackwardEuler,
     /// Variable-step BDF2, second order, restarting with backward Euler on a new mesh: the
-    /// default. At C = 0.3 n = 1's ξ is 1.4e-3 above the step-converged value, inside the
-    /// remesher's round-off band (2.3e-3), where backward Euler needs C = 0.05 and 3.3× the time
-    /// for 1.2e-3 (data/studies/impact-flow-scheme.csv; under release 0.1.0's remeshing, whose
-    /// band was 1.3e-4: within 5e-5, against backward Euler's 6.6e-4 at C = 0.2).
+    /// default. At C = 0.3 n = 1's ξ is within 5e-5 of the step-converged value, where backward
+    /// Euler at C = 0.2 is 6.6e-4 above it, in 0.8× the time (data/studies/impact-flow-scheme.csv).
     #[default]
     Bdf2,
 }
@@ -213,16 +209,16 @@ pub enum CourantLimit {
 #[serde(rename_all = "kebab-case")]
 pub enum InverseMap {
     /// Four Newton iterations from the straight triangle's coordinates, taken whatever they
-    /// give: the inversion of releases before the contact line was floored, kept to reproduce
-    /// them. On a neighbour's curved map an unconverged iterate can name coordinates that map
-    /// up to 2.4 element sizes from the point, and the element is then taken as holding it
-    /// (13-18 points per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
+    /// give: the default until the result tables are regenerated under `Converged` with
+    /// `ContactLine::Floored` (under `Pinned` the converged inversion stops runs at the
+    /// contact line). On a
+    /// neighbour's curved map an unconverged iterate can name coordinates that map up to 2.4
+    /// element sizes from the point, and the element is then taken as holding it (13-18 points
+    /// per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
+    #[default]
     FourIterations,
     /// Newton to a miss of `remesh::remesh::INVERSE_MAP_TOLERANCE` of the element's size, at
     /// most `INVERSE_MAP_ITERATIONS` times; an unconverged candidate never holds the point.
-    /// The default, with `ContactLine::Floored` (under `Pinned` it stops runs at the contact
-    /// line).
-    #[default]
     Converged,
 }
 
@@ -233,16 +229,16 @@ pub enum InverseMap {
 pub enum ContactLine {
     /// A node within the capture gap is placed on z = 0 whatever its edge (a midside node
     /// beside a free end bows its quadratic edge under the substrate to −z_b/8), and the
-    /// volume offset at remeshing may move a free point under it: the contact line of
-    /// releases before the floor, kept with `inverse_map = four-iterations` to reproduce them.
+    /// volume offset at remeshing may move a free point under it: the default, which the
+    /// four-iteration inversion's results were made with.
+    #[default]
     Pinned,
     /// A midside node joins the contact only with both ends of its edge and is kept at or
     /// above the Bernstein floor z_m ≥ (z_a + z_b)/4 of an edge leaving the contact, so no
     /// quadratic edge dips under the substrate; the volume offset keeps points and edges
     /// above z = 0; a remeshed outline lands its free points contiguous with the contact line
-    /// within the capture gap. The default, made for `inverse_map = converged`, under which
-    /// `Pinned` stops runs at elements inverted under the substrate.
-    #[default]
+    /// within the capture gap. Made for `inverse_map = converged`, under which `Pinned` stops
+    /// runs at elements inverted under the substrate.
     Floored,
 }
 

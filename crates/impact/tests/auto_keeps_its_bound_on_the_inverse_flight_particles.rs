@@ -16,7 +16,7 @@
 //! `flight-inverse 0.83,paper,d/24` (ξ 1.0549), `flight-inverse 0.83,krieger-dougherty,d/24`
 //! (1.0184), `flight-inverse 0.36,paper,d/24` (1.0102) and
 //! `flight-inverse 0.36,krieger-dougherty,d/24` (1.0029); the neighbouring paths at d/16 in
-//! `impact-flight-fed-four-iterations-inverse-map.csv` agree (40 µm at 6.5 mm, a = 0.79: 1.044 and 1.016; at 7 mm,
+//! `impact-flight-fed.csv` agree (40 µm at 6.5 mm, a = 0.79: 1.044 and 1.016; at 7 mm,
 //! a = 0.43: 1.012 and 1.003).
 //! Tolerance: the stated bound itself; the reference's own mesh spread (d/20-d/28: ±0.1 %,
 //! `impact-table4.csv`) is far below it.

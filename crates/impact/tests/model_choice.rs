@@ -56,10 +56,7 @@ fn auto_picks_six_models_for_six_scenes_and_says_why() {
             "fem-isothermal",
         ),
         // a mushy shell (2930 K, between solidus and liquidus) at Re 5.9 of the melt: beyond the
-        // decoupled model's mushy-melt range (Re <= 1), so no closed form covers it. At d/10:
-        // at d/8 this stiff shell stops at the flow solve's conditioning guard (an estimated
-        // velocity error of 1.1e-6 against the accepted 1e-6 at 80 ns), which says nothing of
-        // the model choice this test is about
+        // decoupled model's mushy-melt range (Re <= 1), so no closed form covers it
         (
             &[
                 "--scene",
@@ -69,7 +66,7 @@ fn auto_picks_six_models_for_six_scenes_and_says_why() {
                 "--tolerance",
                 "1",
                 "--mesh-size-over-d",
-                "0.1",
+                "0.125",
             ],
             "fem-thermal",
         ),

@@ -138,9 +138,7 @@ fn nan_temperature_cuts_the_step_then_stops() {
 /// Penalty too weak (κ/μ = 10 instead of 10⁷): the droplet compresses between remeshes, and the
 /// run stops at the first remesh that would have to restore more than `max_volume_drift` (2 %)
 /// of the volume, naming the penalty, instead of quietly restoring it; the default penalty
-/// drifts by less than a quarter of that guard on the same case (measured 2.0e-3 under the
-/// floored contact line, whose lifts of midside nodes to their floor add volume that the next
-/// remesh restores; 3e-4 under release 0.1.0's pinned one), so the guard separates the two.
+/// drifts by < 1e-3 on the same case (measured ≤ 3e-4).
 #[test]
 fn too_weak_a_penalty_stops_at_the_volume_drift() {
     let (phys, num) = base();
@@ -183,7 +181,7 @@ fn too_weak_a_penalty_stops_at_the_volume_drift() {
     )
     .unwrap_or_else(|f| panic!("{}", f.message));
     assert!(
-        ok.stats.max_remesh_volume_change < 0.25 * num.max_volume_drift,
+        ok.stats.max_remesh_volume_change < 1e-3,
         "{}",
         ok.stats.max_remesh_volume_change
     );
@@ -315,11 +313,8 @@ fn too_eager_or_too_lax_remeshing_is_reported_as_a_warning() {
         "{:?}",
         default.stats.warnings
     );
-    // a single step can flatten an element from above the 15° threshold to below
-    // LAX_REMESH_ANGLE_DEG before the next step's remesh (this run: 4.66° once), so the bound
-    // is half of it (the lax run remeshes only below 2°)
     assert!(
-        default.stats.min_angle_deg > 0.5 * impact::numerics::LAX_REMESH_ANGLE_DEG,
+        default.stats.min_angle_deg > 5.0,
         "{}",
         default.stats.min_angle_deg
     );

@@ -5,18 +5,19 @@
 //! the methods fail"). Two penalties enforce constraints approximately:
 //! - the volumetric penalty κ = k μ on the element-mean divergence (incompressibility): too weak
 //!   loses volume, too strong ill-conditions the flow system; over k = 1e3-1e9 the study's ξ lies
-//!   within 0.22 % of the default k = 1e7 (1e3: +0.212 %, 1e9: −0.013 %; release 0.1.0's
-//!   remeshing: +0.233 %, +0.022 %);
+//!   within 0.24 % of the default k = 1e7 (1e3: +0.233 %, 1e9: +0.022 %; under backward Euler at
+//!   C = 0.2, +0.185 % and +0.034 %: the weak penalty's ξ is the same, 3.2711 against 3.2719,
+//!   and the default's fell by the 6.6e-4 of backward Euler's step error);
 //! - the contact penalty k_n, a factor times the contact dof's diagonal: too weak misses the
 //!   prescribed wall velocity; too strong changes nothing but the round-off, since it enters
-//!   only that diagonal (1e12 against the default 1e4: ξ +9.5e-5 of ξ in the study, whose
-//!   factors 1e2-1e12 move it by at most 3.4e-4 of ξ, within the default's round-off spread).
+//!   only that diagonal (1e12 against the default 1e4: ξ +1.6e-4 in the study, 6e-5 under
+//!   backward Euler).
 //!
 //! Case: n = 1 of Table III, isothermal (20 µm, 180 m/s, 3400 K), default numerics otherwise.
 //! Asserted: |ξ(k)/ξ(1e7) − 1| ≤ 0.3 % at k = 1e3 and 1e9 (the study's largest move rounded
-//! up); |ξ(k_n = 1e12)/ξ(1e4) − 1| ≤ 1e-3: the round-off spread of the default's ξ (speed
-//! changes of 1e-9 move it over 3.25941-3.26174, 7.1e-4 of ξ: docs/studies.md, "The defaults'
-//! round-off spread"), rounded up; a penalty that mattered would move it further.
+//! up); |ξ(k_n = 1e12)/ξ(1e4) − 1| ≤ 3e-4: the round-off spread of the default's ξ, which a
+//! change of the inverse isoparametric map's last bits moved by 1.3e-4 (docs/studies.md, "Time
+//! scheme of the flow"), and the study's 1.6e-4.
 //! What fails it: a penalty whose effect on ξ grows with its size. Breakage tried: the penalty on
 //! the whole in-element divergence (the grad-div term at κ in place of γ = 100 μ: P2 velocities
 //! lock), and the κ = 1e9 run no longer spreads (the test fails).
@@ -25,11 +26,11 @@ use impact::io::particle::Particle;
 use impact::numerics::Numerics;
 use impact::physics::model::Physics;
 
-/// The bound on ξ over the volumetric penalty range 1e3-1e9 (measured +0.212 % at 1e3).
+/// The bound on ξ over the volumetric penalty range 1e3-1e9 (measured +0.233 % at 1e3).
 const VOLUMETRIC_BAND: f64 = 3e-3;
-/// The bound on ξ for the contact penalty at 1e12 (measured 9.5e-5; the default's round-off
-/// spread 7.1e-4 of ξ).
-const CONTACT_BAND: f64 = 1e-3;
+/// The bound on ξ for the contact penalty at 1e12 (measured 1.6e-4; the default's round-off
+/// spread 1.3e-4).
+const CONTACT_BAND: f64 = 3e-4;
 
 fn xi(num: Numerics) -> f64 {
     let phys = Physics::default();

@@ -2,28 +2,26 @@
 //!
 //! Source: the mesh × Courant-number convergence study of Table III n = 1
 //! (`cargo run --release -p impact --example convergence -- mesh OUT.csv`,
-//! data/studies/impact-convergence.csv, BDF2, the converged point location and the floored
-//! contact line): over d/12-d/48 × C = 0.4 / 0.3 / 0.15, ξ lies in 3.2450-3.2628; at C ≤ 0.3 in
-//! 3.2574-3.2607, and the finest run (d/48, C = 0.15) gives 3.26004. Speed changes of 1e-9 move
-//! the default's ξ over 3.2594-3.2617 (data/studies/impact-round-off.csv): the remesher's
-//! discrete decisions, the floor under every band here. Under release 0.1.0's remeshing the
-//! study gave 3.2626-3.2665 and a finest run of 3.2631.
+//! data/studies/impact-convergence.csv, BDF2): over d/12-d/48 × C = 0.4 / 0.3 / 0.15, ξ lies in
+//! 3.2626-3.2665; at C ≤ 0.3 in 3.2626-3.2647, and the finest run (d/48, C = 0.15) gives 3.2631.
+//! Under backward Euler the same study gave 3.2649 for its finest run (d/48, C = 0.1), 3.4e-4
+//! above the step-converged 3.2637 of the flow-scheme study (docs/studies.md, "Time scheme of
+//! the flow").
 //! Case: n = 1 of Table III isothermal (20 µm, 180 m/s, 3400 K, μ(3400 K) of eq. (37), no-slip),
 //! at d/16, d/20 and d/24 (the default) × C = 0.3 (the default) and 0.15: six runs, ~35 s of CPU.
-//! Asserted: every run's ξ within ±0.3 % of the finest run's 3.26004 (the band the issue asks of
-//! a converged result at the defaults; the study's C ≤ 0.3 runs lie within −0.08 … +0.02 % of
-//! it), and halving the Courant number moves ξ by less than 0.3 % on every mesh. What the band
-//! can see: a change of the viscosity of ~2 % or more (breakage tried under backward Euler:
-//! A × 1.03 gives ξ −0.48 % on d/16 and fails), and any broken term of the momentum balance;
-//! the runs at C = 0.4 stay inside (0.03-0.09 % above the finest) but for d/16, which takes
-//! another branch (−0.46 %). Measured: −0.080 … +0.040 % over the six runs.
+//! Asserted: every run's ξ within ±0.3 % of the finest run's 3.2631 (the band the issue asks of a
+//! converged result at the defaults; the study's C ≤ 0.3 runs lie within −0.02 … +0.05 % of it),
+//! and halving the Courant number moves ξ by less than 0.3 % on every mesh. What the band can
+//! see: a change of the viscosity of ~2 % or more (breakage tried under backward Euler: A × 1.03
+//! gives ξ −0.48 % on d/16 and fails), and any broken term of the momentum balance; the runs at
+//! C = 0.4, 5e-4 to 1.05e-3 from the finest, stay inside. Measured: −0.015 … +0.056 % over the six runs.
 
 use impact::io::particle::Particle;
 use impact::numerics::Numerics;
 use impact::physics::model::Physics;
 
 /// The finest run of the convergence study (d/48, C = 0.15, BDF2).
-const XI_FINEST: f64 = 3.26004;
+const XI_FINEST: f64 = 3.2631;
 /// The band around it a converged ξ at the defaults must lie in.
 const BAND: f64 = 3e-3;
 

@@ -3,12 +3,13 @@
 //! Source: the convergence study of these cases
 //! (`cargo run --release -p impact --example convergence -- pins OUT.csv`,
 //! data/studies/impact-pins.csv): each case to the end of spreading over d/16, d/20, d/24, d/32,
-//! d/48 × C = 0.2 / 0.1 at the defaults (BDF2, the converged point location, the floored contact
-//! line); the finest run (d/48, C = 0.1) is the reference of n = 1 and the two-layer particle,
-//! the median of the finished runs that of the flight particle, whose finest run took another
-//! branch. Stopping at the end of spreading (`t_solid_max_s = 0`) gives the ξ of a run to
-//! complete solidification: the heat-only phase after it does not move the outline.
-
+//! d/48 × C = 0.2 / 0.1 under backward Euler; the finest run (d/48, C = 0.1) is the reference
+//! (for n = 1 itself ~3e-4 above the step-converged ξ, docs/studies.md, "Time scheme of the
+//! flow"; well inside the bands). Stopping at the end of
+//! spreading (`t_solid_max_s = 0`) gives the ξ of a run to complete solidification: the
+//! heat-only phase after it does not move the outline (d/24, C = 0.2 of thermal n = 1: 3.24887
+//! both ways, data/studies/impact-coupling.csv).
+//!
 //! Cases (Table II reference conditions, no-slip wall, default numerics otherwise):
 //! - thermal n = 1 of Table III: 20 µm, 180 m/s, 3400 K;
 //! - a two-layer particle of Table IV's kind at 20 µm: a molten shell at 3400 K over a solid
@@ -22,19 +23,16 @@
 //! 3.5 mm: within ±0.5 % of 3.4148) at 4-8 times the cost, too much for the test command.
 //!
 //! Asserted per case: ξ of d/16, d/20, d/24 (the default) × C = 0.3 (the default, under BDF2) and
-//! 0.15 within a band of the reference (the two dearer particles on d/16 × C = 0.3, 0.15, d/20
+//! 0.15 within a band of the finest run (the two dearer particles on d/16 × C = 0.3, 0.15, d/20
 //! and d/24 × C = 0.3: `LEAN_GRID`), and
 //! halving C moving ξ by less than the band. The bands come from
-//! the study (their constants say what it measured): ±0.3 % for n = 1, whose finished runs lie
-//! within 0 … +0.23 % of the finest; ±2 % for the flight particle, whose runs lie within −1.6 …
-//! +0.5 % of their median (±0.05 % under release 0.1.0's remeshing: the floored contact line
-//! folds its lamella at the contact line, cutting loops and skipping a volume offset at d/24);
-//! ±5 % for the two-layer particle, whose ξ the remesher's discrete decisions under the solid core
-//! move by up to 2.8 % between meshes.
-
+//! the study (their constants say what it measured): ±0.3 % for n = 1 and the flight particle,
+//! whose ten runs each lie within ±0.08 %; ±5 % for the two-layer particle, whose ξ the
+//! remesher's discrete decisions under the solid core move by up to 3.9 % between meshes.
+//!
 //! Claims of the README checked on the same runs:
 //! - the reduced models' error bounds (`Model::error_bound`) hold on n = 1 (madejski, energy
-//!   balance, fit against the pinned thermal ξ; fem-isothermal: the isothermal pin's 3.26004
+//!   balance, fit against the pinned thermal ξ; fem-isothermal: the isothermal pin's 3.2631
 //!   against it) and on the two-layer particle (decoupled);
 //! - two coupling passes per step are converged: 4 passes move ξ of the two-layer particle by
 //!   less than COUPLING_BAND (2.5 %; one pass moved the 40 µm one by 1 %, data/studies/impact-coupling.csv).
@@ -45,32 +43,27 @@ use impact::numerics::Numerics;
 use impact::physics::model::Physics;
 
 /// Finest run of the study (d/48, C = 0.1), thermal n = 1.
-const XI_N1: f64 = 3.24237;
+const XI_N1: f64 = 3.24776;
 /// Thermal n = 1: the band a converged ξ at the defaults must lie in (the issue's ±0.3 %; the
-/// study's other eight finished runs lie within 0 … +0.23 % of the finest; d/24 at C = 0.1
-/// stopped, its rim rolling over onto the lamella).
+/// study's other nine runs lie within −0.002 … +0.077 % of the finest).
 const BAND_N1: f64 = 3e-3;
 /// Finest run of the study, the 20 µm two-layer particle.
-const XI_TWO_LAYER: f64 = 1.81206;
-/// Two-layer particle: the study's other nine runs lie within −2.0 … +2.8 % of the finest, with
-/// no trend in the mesh (d/16 −0.8 / −2.0 %, d/20 −0.3 / +2.8 %, d/24 +0.8 / +1.6 %, d/32 +1.5 /
-/// +0.1 %, d/48 +0.6 %; under release 0.1.0's remeshing −3.9 … +3.8 %): ξ_bulk moves alike, so
-/// it is the spreading itself, not the film tip. The remesher's discrete decisions at the
-/// contact line of the squeezed shell (touchdowns, pockets) set this reproducibility; ±0.3 % is
-/// not to be had for this particle, and the band is release 0.1.0's 3.9 % rounded up.
+const XI_TWO_LAYER: f64 = 1.84029;
+/// Two-layer particle: the study's other nine runs lie within −3.9 … +3.8 % of the finest, with
+/// no trend in the mesh (d/16 −3.9 / −0.6 %, d/20 +3.5 / +3.8 %, d/24 +0.8 %, d/32 −1.5 / −1.1 %,
+/// d/48 −0.6 %), and halving C at d/16 moves ξ by 3.4 %: ξ_bulk moves alike, so it is the
+/// spreading itself, not the film tip. The remesher's discrete decisions at the contact line of
+/// the squeezed shell (touchdowns, pockets) set this reproducibility; ±0.3 % is not to be had
+/// for this particle, and the band is the study's 3.9 % rounded up.
 const BAND_TWO_LAYER: f64 = 5e-2;
-/// Flight's 10 µm particle: the median of the study's nine finished runs (d/20, C = 0.1); its
-/// finest run (d/48, C = 0.1) remeshed 1521 times in 4340 steps to
-/// 3.754 (+6.8 %), and d/24 at C = 0.1 stopped (the heat step's factorisation).
-const XI_FLIGHT: f64 = 3.51517;
-/// Flight's 10 µm particle: the study's other runs lie within −1.6 … +0.5 % of that median, and the
-/// default d/24 at C = 0.3 at −1.5 % (two loops cut, one volume offset skipped at the contact
-/// line); the band is 1.6 % rounded up. Under release 0.1.0's remeshing this particle held
-/// ±0.05 % and the issue's ±0.3 %: the floored contact line's cost (CHANGELOG, known defects).
-const BAND_FLIGHT: f64 = 2e-2;
+/// Finest run of the study, flight's 10 µm particle.
+const XI_FLIGHT: f64 = 3.52276;
+/// Flight's 10 µm particle: the issue's ±0.3 % (the study's other nine runs lie within
+/// −0.04 … +0.05 % of the finest).
+const BAND_FLIGHT: f64 = 3e-3;
 /// ξ of the isothermal n = 1 pinned by `reference_xi_is_pinned_by_self_convergence` (d/48,
 /// C = 0.15 of data/studies/impact-convergence.csv, BDF2).
-const XI_N1_ISOTHERMAL: f64 = 3.26004;
+const XI_N1_ISOTHERMAL: f64 = 3.2631;
 /// 2 against 4 coupling passes per step on the two-layer particle at the defaults: the largest
 /// move of ξ that still calls 2 passes enough, i.e. below the particle's own ±3.6-3.9 % spread
 /// over meshes. This particle's ξ is round-off sensitive (the remesher's decisions under its

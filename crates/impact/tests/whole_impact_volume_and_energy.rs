@@ -9,16 +9,14 @@
 //! Geometry and parameters: d = 20 µm, V = 180 m/s, T_0 = 3400 K, mesh d/16 (coarse, for CI),
 //! no-slip contact (the default; Coulomb slip forms a sheet, see the README).
 //! Tolerances: final |ΔV/V| < 0.5 % (the issue's); the steps' own drift, restored at each remesh
-//! and summed in absolute value, < 3 % (measured 1.8 % at d/16: the penalty's compressibility,
-//! nodes placed on z = 0 from the capture gap, and the floored contact line's lifts of midside
-//! nodes to their floor, which add volume; 0.43 % under release 0.1.0's pinned contact line); energy closure < 2 % of the initial kinetic
+//! and summed in absolute value, < 2 % (measured ~0.9 % at d/24: the penalty's compressibility
+//! and nodes placed on z = 0 from the capture gap); energy closure < 2 % of the initial kinetic
 //! energy (the issue's; measured 0.3-0.5 %); the kinetic energy the remeshing transfers change
 //! < 2 % of the initial (measured 0.4 %; 17 % before the grad-div term, which keeps the
 //! quadrature-point volumes that the P0 penalty let drift); the run must finish with ξ between
 //! the flattened-sphere bound 1.26 (eq. (39)) and Madejski's 4.44.
-//! Not enforced exactly, so checked over 24 frames: the drift of one remesh interval < 2.5e-3
-//! (measured 1.33e-3 at d/16, the floor's lifts; 2.9e-4 under the pinned contact line, 4.7e-4
-//! under backward Euler; `Numerics::max_volume_drift` stops a run only at 2e-2); no node
+//! Not enforced exactly, so checked over 24 frames: the drift of one remesh interval < 1e-3
+//! (measured 2.9e-4 at d/16, 4.7e-4 under backward Euler; `Numerics::max_volume_drift` stops a run only at 2e-2); no node
 //! below the substrate after a step (z ≥ 0 exactly: captured nodes are placed on it, measured 0),
 //! and within `REMESH_PENETRATION_M` of it right after a remesh; no-slip contact nodes at rest tangentially over the frames a
 //! step made, |v_r| < 5e-5 V (the tangential penalty's slip, measured 2.6e-6 V; 4.8e-6 V under backward Euler; a contact penalty 10⁻³ of the default slips at 3.5e-3 V and fails). A frame taken
@@ -67,7 +65,7 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         o.stats.volume_rel_error
     );
     assert!(
-        o.stats.volume_restored_rel < 3e-2,
+        o.stats.volume_restored_rel < 2e-2,
         "volume restored {}",
         o.stats.volume_restored_rel
     );
@@ -106,7 +104,7 @@ fn reference_impact_keeps_its_volume_and_closes_its_energy_budget() {
         o.frames.len()
     );
     assert!(
-        o.stats.max_remesh_volume_change < 2.5e-3,
+        o.stats.max_remesh_volume_change < 1e-3,
         "per-remesh drift {}",
         o.stats.max_remesh_volume_change
     );

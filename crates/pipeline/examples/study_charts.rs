@@ -443,28 +443,6 @@ fn impact_work_precision_chart(root: &str, out: &Path) {
             style: Style::Line,
         });
     }
-    // the floor under every difference here: the default's ξ over speed changes of 1e-9
-    // (data/studies/impact-round-off.csv), drawn across the chart's wall times
-    let round_off: Vec<f64> = table(&format!("{root}impact-round-off.csv"))
-        .iter()
-        .filter(|r| r["case"] == "isothermal")
-        .filter_map(|r| num(r, "xi"))
-        .collect();
-    let (lo, hi) = round_off
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-    let walls: Vec<f64> = conv.iter().filter_map(|r| num(r, "wall_s")).collect();
-    let (w0, w1) = walls
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-    if hi > lo {
-        let spread = (hi - lo) / xi_ref;
-        series.push(Series {
-            name: format!("the default's round-off spread of ξ ({spread:.1e}, round-off study)"),
-            points: vec![(w0, spread), (w1, spread)],
-            style: Style::Dashed,
-        });
-    }
     series.push(Series {
         name: "default: d/24, C = 0.3, BDF2".into(),
         points: conv

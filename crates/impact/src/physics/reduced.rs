@@ -81,22 +81,18 @@ impl Model {
     /// - madejski: +39 … +49 % over Table III n = 1-10 (`impact-table3-thermal.csv`; eq. (1) is
     ///   an upper bound: it neglects the flow's shape) → 0.50;
     /// - energy-balance: −23 … −28.5 % over n = 1-10, −21 … −31 % over the fully molten
-    ///   particles of the Re grid (`impact-model-grid-four-iterations-inverse-map.csv`; the boundary-layer dissipation
+    ///   particles of the Re grid (`impact-model-grid.csv`; the boundary-layer dissipation
     ///   estimate 4 We/√Re is too large at these Re; it reproduces the α_c effect, n = 5 → 9:
     ///   −5.7 % against the solver's −6.5 %) → 0.32;
     /// - fit: −0.5 … +2.7 % for n = 1-8 and 10, +6.9 % for n = 9 (α_c = 5·10⁶) → 0.07;
     /// - decoupled: +0.1 / −2.2 / +9.7 % for the two-layer a = 1 / 0.83 / 0.36, −3.8 … +15.9 %
     ///   over their core, shell and μ_S variants (`impact-table4.csv`); over the Re grid
-    ///   (`impact-model-grid-four-iterations-inverse-map.csv`) −2.0 … +20.9 %, +21.3 % in an
-    ///   earlier run (the solver's own spread at a = 0.36 is ±2.6 %), and at the present defaults
-    ///   (`impact-model-grid.csv`) −1.5 … +20.3 %; over the particles flown through the jet
-    ///   (`impact-flight-fed-four-iterations-inverse-map.csv`, 20-60 µm, both mushy laws) −18.0 … +19.6 % on the fully
+    ///   (`impact-model-grid.csv`) −2.0 … +20.9 %, +21.3 % in an earlier run (the solver's own
+    ///   spread at a = 0.36 is ±2.6 %); over the particles flown through the jet
+    ///   (`impact-flight-fed.csv`, 20-60 µm, both mushy laws) −18.0 … +19.6 % on the fully
     ///   melted ones with a mushy skin (50 µm at 3 mm, paper, d/24: +19.6 %; 40 µm at 2 mm,
     ///   paper, whose rim fragments: −18.0 % at d/24, +11.9 % at d/20) and −16.7 … +15.7 % on
-    ///   the partly melted ones with a mushy melt in their range (20 µm at 7 mm, paper: −16.7 %),
-    ///   measured under release 0.1.0's remeshing; rerun at the present defaults
-    ///   (`impact-flight-fed.csv`, which `stated_bounds_hold_over_the_study_tables` reads) −13.3 …
-    ///   +19.3 % with a mushy skin and −16.7 … +15.3 % with a mushy melt, 54 covered rows
+    ///   the partly melted ones with a mushy melt in their range (20 µm at 7 mm, paper: −16.7 %)
     ///   → 0.22;
     /// - fem-isothermal: +0.5 … +1.1 % for n = 1-6, −2.8 % for n = 10
     ///   (`impact-table3-isothermal.csv`) → 0.03.
@@ -126,7 +122,7 @@ pub struct Regime {
     /// 3.5 mm particle (`impact-table4.csv`, `default-study.csv`) has Re 6.3 at its surface and
     /// 213 in its melt under `paper`, and eq. (40) gives 1.33 with the first, 2.70 with the
     /// second, against the solver's 2.70. Over the jet's fully melted particles with a mushy
-    /// skin (`impact-flight-fed-four-iterations-inverse-map.csv`) eq. (40) with this Re is within −18.0 … +19.6 %; with μ at
+    /// skin (`impact-flight-fed.csv`) eq. (40) with this Re is within −18.0 … +19.6 %; with μ at
     /// the surface temperature −78 … −3.5 %, with μ at the mean temperature of the liquid alone
     /// −18 … +54 %.
     pub reynolds: f64,
@@ -241,20 +237,20 @@ impl Regime {
 /// +99.1 % on the rows with Re > 100, all under `krieger-dougherty` (40 µm at 5 mm: the
 /// solver's ξ 5.61, Re 264; 50 µm at 5 mm: ξ 1.18, Re 107); with a liquid skin every row is within −18.0 … +19.6 %, the thinnest measured 0.011
 /// of the volume (50 µm at 4 mm: −1.6 % under `paper`, +12.9 % under `krieger-dougherty`)
-/// (`impact-flight-fed-four-iterations-inverse-map.csv`). Below it a partly melted particle's melt counts as all mushy
+/// (`impact-flight-fed.csv`). Below it a partly melted particle's melt counts as all mushy
 /// (`DECOUPLED_MUSHY_MAX_REYNOLDS`).
 pub const DECOUPLED_MIN_LIQUID_FRACTION: f64 = 0.01;
 
 /// Largest mushy fraction of a partly melted particle the decoupled model covers as a liquid
 /// shell over a solid core: the two-layer particles it was measured on (Table IV, the model
 /// grid) have a sharp front, mushy fraction 0. None of the partly melted particles flown through
-/// the jet has a liquid shell (`impact-flight-fed-four-iterations-inverse-map.csv`: liquid fraction 0 on every one), so a
+/// the jet has a liquid shell (`impact-flight-fed.csv`: liquid fraction 0 on every one), so a
 /// shell with a mushy band is not measured and not covered.
 pub const DECOUPLED_MAX_SHELL_MUSHY_FRACTION: f64 = 0.01;
 
 /// Largest Re of the melt at which the decoupled model covers a partly melted particle whose
 /// melt is all mushy: the jet's partly melted particles arrive with a skin re-solidified below
-/// the solidus over a mushy interior (`impact-flight-fed-four-iterations-inverse-map.csv`: surface 2705-2876 K, below the 2880 K solidus, no liquid,
+/// the solidus over a mushy interior (`impact-flight-fed.csv`: surface 2705-2876 K, below the 2880 K solidus, no liquid,
 /// Re of the melt 0.03-2.7) and do not spread (the solver's ξ 1.002-1.14); within
 /// `DECOUPLED_MUSHY_MIN_MELTED_FRACTION`-`DECOUPLED_MUSHY_MAX_MELTED_FRACTION` the largest
 /// measured Re is 0.85 (30 µm at 7.25 mm, paper). At Re ≤ 1 and a ≤ 0.7 the melt term of
@@ -265,13 +261,13 @@ pub const DECOUPLED_MUSHY_MAX_REYNOLDS: f64 = 1.0;
 /// Least melted fraction at which the decoupled model covers a partly melted particle whose
 /// melt is all mushy: eq. (39)'s (2(1 − a))^{1/3} over a particle that does not spread (ξ ≈ 1)
 /// grows to +21.8 … +25.0 % at a = 0.02-0.09 and is +13.0 … +15.7 % at a = 0.22-0.27 (40 µm at
-/// 7.25 mm: +15.7 %, the largest covered) (`impact-flight-fed-four-iterations-inverse-map.csv`, both laws).
+/// 7.25 mm: +15.7 %, the largest covered) (`impact-flight-fed.csv`, both laws).
 pub const DECOUPLED_MUSHY_MIN_MELTED_FRACTION: f64 = 0.2;
 
 /// Largest melted fraction at which the decoupled model covers a partly melted particle whose
 /// melt is all mushy: eq. (39) falls below 1 with a while the particle does not spread, −14.9 …
 /// −16.7 % at a = 0.69 (20 µm at 7 mm, paper: −16.7 %, the largest covered), −17.2 … −19.3 % at
-/// 0.73, −20.8 … −25.9 % at 0.79 and to −51 % at 0.94 (`impact-flight-fed-four-iterations-inverse-map.csv`, both laws).
+/// 0.73, −20.8 … −25.9 % at 0.79 and to −51 % at 0.94 (`impact-flight-fed.csv`, both laws).
 pub const DECOUPLED_MUSHY_MAX_MELTED_FRACTION: f64 = 0.7;
 
 /// Largest Reynolds number the finite-element solver is trusted at: every run up to Re 1228
@@ -448,7 +444,7 @@ mod tests {
 
     /// The choice: a loose tolerance takes the cheapest covering model, a tight one the solver;
     /// a partly melted particle never gets a fully-liquid model. The flight-fed states
-    /// (`impact-flight-fed-four-iterations-inverse-map.csv`): a fully melted particle with a mushy skin (50 µm at 3 mm,
+    /// (`impact-flight-fed.csv`): a fully melted particle with a mushy skin (50 µm at 3 mm,
     /// paper) and a partly melted one with a mushy melt in the covered band (50 µm at 6.5 mm)
     /// get the decoupled model at 0.25 and the solver at 0.1; the 83 % particle's mushy melt is
     /// beyond the band (a > 0.7), and one at Re 6.7 beyond Re 1, so they keep the solver.

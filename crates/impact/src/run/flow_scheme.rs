@@ -41,7 +41,7 @@
 //! Nodes that land within a step keep their pre-landing velocity in the next step's history. A
 //! restart after every landing was measured and is not taken: the contact set grows in most
 //! steps of spreading, so the formula became mostly backward Euler (n = 1, d/24: ξ 3.2656 at
-//! C = 0.3 against 3.2635-3.2640 without, +9e-4 at C = 0.5; under release 0.1.0's remeshing).
+//! C = 0.3 against 3.2635-3.2640 without, +9e-4 at C = 0.5).
 
 use crate::droplet::{quad_form, Droplet};
 use crate::fe::flow::ElementMatrix;
