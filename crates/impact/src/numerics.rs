@@ -209,9 +209,9 @@ pub enum CourantLimit {
 #[serde(rename_all = "kebab-case")]
 pub enum InverseMap {
     /// Four Newton iterations from the straight triangle's coordinates, taken whatever they
-    /// give: the default until the result tables are regenerated under `Converged` with
-    /// `ContactLine::Floored` (under `Pinned` the converged inversion stops runs at the
-    /// contact line). On a
+    /// give: the default, since `Converged` needs `ContactLine::Floored` (under `Pinned` it
+    /// stops runs at the contact line) and the floor gives a liquid lamella a wrong ξ
+    /// (`ContactLine::Floored`). On a
     /// neighbour's curved map an unconverged iterate can name coordinates that map up to 2.4
     /// element sizes from the point, and the element is then taken as holding it (13-18 points
     /// per Table III n = 1 run; docs/studies.md, "Point location at remeshing").
@@ -238,7 +238,9 @@ pub enum ContactLine {
     /// quadratic edge dips under the substrate; the volume offset keeps points and edges
     /// above z = 0; a remeshed outline lands its free points contiguous with the contact line
     /// within the capture gap. Made for `inverse_map = converged`, under which `Pinned` stops
-    /// runs at elements inverted under the substrate.
+    /// runs at elements inverted under the substrate. Not the default: a fully liquid 56 µm
+    /// particle of the shipped powder spreads to ξ 6.30 under it against 3.70 pinned, and its
+    /// lifts add volume (docs/studies.md, "Point location at remeshing").
     Floored,
 }
 

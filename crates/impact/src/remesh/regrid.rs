@@ -262,7 +262,7 @@ pub(crate) struct RemeshLog {
     pub(crate) loops_cut: usize,
     pub(crate) loop_volume_m3: f64,
     /// Remeshes that kept their outline without the volume offset
-    /// (`remesh::Regenerated::offset_skipped`) and the largest volume left to the next (m³).
+    /// (`remesh::Regenerated::offset_skipped_m3`) and the largest volume left to the next (m³).
     pub(crate) offsets_skipped: usize,
     pub(crate) offset_skipped_m3: f64,
     /// Book the enthalpy the transfers change (thermal runs).
@@ -294,9 +294,9 @@ pub(crate) fn remesh_accounted(
     let (new, dv, done) = remesh_droplet(d, diameter, &material, num, cut)?;
     log.loops_cut += done.loops_cut;
     log.loop_volume_m3 += done.loop_volume_m3;
-    if done.offset_skipped {
+    if let Some(v) = done.offset_skipped_m3 {
         log.offsets_skipped += 1;
-        log.offset_skipped_m3 = log.offset_skipped_m3.max(done.offset_skipped_m3);
+        log.offset_skipped_m3 = log.offset_skipped_m3.max(v);
     }
     if dv.abs() > num.max_volume_drift {
         return Err(format!(

@@ -394,11 +394,10 @@ pub struct Regenerated {
     pub loop_volume_m3: f64,
     /// Revolved volume of the sheet cut off (m³), 0 if none.
     pub detached_m3: f64,
-    /// The volume offset was left out (the offset outline crossed itself where the outline
-    /// before it did not), and the volume it would have restored (m³): the next remesh
-    /// restores it.
-    pub offset_skipped: bool,
-    pub offset_skipped_m3: f64,
+    /// The volume the offset would have restored (m³) when it was left out (the offset
+    /// outline crossed itself where the outline before it did not): the next remesh restores
+    /// it. None when the offset was made.
+    pub offset_skipped_m3: Option<f64>,
 }
 
 /// How close to the substrate a regenerated outline joins it: gas pockets under the splat
@@ -471,9 +470,8 @@ pub fn regenerate(
                 let Ok(m) = Mesh::from_outline(&before, h) else {
                     return Err(e);
                 };
-                done.offset_skipped = true;
                 done.offset_skipped_m3 =
-                    (volume_m3 - done.detached_m3 - before.revolved_volume()).abs();
+                    Some((volume_m3 - done.detached_m3 - before.revolved_volume()).abs());
                 return Ok((m, done));
             }
             Err(e) if e.0.contains("intersects itself") && !untangled => {
