@@ -5,6 +5,7 @@
 // the result line is one serde_json::json! object with many keys
 #![recursion_limit = "256"]
 
+pub mod accuracy;
 pub mod droplet;
 pub mod fe;
 pub mod io;

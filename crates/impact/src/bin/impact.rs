@@ -119,6 +119,13 @@ struct Cli {
     /// Initial element size as a fraction of the diameter [default 1/24].
     #[arg(long = "mesh-size-over-d", allow_hyphen_values = true)]
     mesh_size_over_d: Option<f64>,
+    /// Accuracy of ξ asked for, relative (e.g. 1e-3): the initial mesh size and the Courant
+    /// number are the cheapest pair of the work-precision table (n = 1 of Table III,
+    /// data/studies/impact-convergence.csv) whose ξ lies within it of the finest run; refused
+    /// below the table's round-off floor (4.7e-4) and with --mesh-size-over-d or --numerics
+    /// courant.
+    #[arg(long)]
+    accuracy: Option<f64>,
     /// Remesh also when a boundary edge's midside node lies this many chords off the chord's
     /// midpoint (a contact-line node running along the substrate) [default off; the study
     /// scripts/impact_remesh_bulge.py found 2 lets stiff mushy particles finish, but stops the
@@ -250,8 +257,29 @@ fn settings(cli: &Cli) -> Settings {
     if let Some(v) = &cli.mushy_viscosity {
         s.mushy_viscosity = v.clone();
     }
+    // --accuracy replaces the scene's mesh and step, and a mesh or step flag the scene's
+    // accuracy; the two given together are refused
+    let step_flags = cli.mesh_size_over_d.is_some()
+        || cli.numerics.iter().any(|p| {
+            let key = p.split_once('=').map_or(p.as_str(), |(k, _)| k).trim();
+            key == "mesh_size_over_d" || key == "courant"
+        });
+    if let Some(rel) = cli.accuracy {
+        if step_flags {
+            fail(
+                "command line: --accuracy sets the mesh size and the Courant number, and \
+                 --mesh-size-over-d or --numerics courant is given too: give one",
+                EXIT_INPUT,
+            );
+        }
+        s.accuracy = Some(rel);
+        s.mesh_size_over_d = None;
+        s.numerics.remove("mesh_size_over_d");
+        s.numerics.remove("courant");
+    }
     // a numerics flag replaces the scene's value of its key, flat or nested
     if cli.mesh_size_over_d.is_some() {
+        s.accuracy = None;
         s.mesh_size_over_d = cli.mesh_size_over_d;
         s.numerics.remove("mesh_size_over_d");
     }

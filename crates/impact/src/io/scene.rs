@@ -71,6 +71,11 @@ pub struct Settings {
     /// Surface tension (N/m); None: the material's at the particle's mean initial temperature.
     pub surface_tension_N_m: Option<f64>,
     pub mesh_size_over_d: Option<f64>,
+    /// The accuracy of ξ asked for: the initial mesh size and the Courant number are the
+    /// cheapest pair of the work-precision table within it of the finest run
+    /// (`crate::accuracy`); not with `mesh_size_over_d` or `numerics.courant` given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accuracy: Option<f64>,
     /// Remesh also when a boundary edge's midside node lies this many chords off the chord's
     /// midpoint (`Numerics::remesh_bulge`; default off).
     pub remesh_bulge: Option<f64>,
@@ -115,6 +120,7 @@ impl Default for Settings {
             mushy_viscosity: "paper".into(),
             surface_tension_N_m: None,
             mesh_size_over_d: None,
+            accuracy: None,
             remesh_bulge: None,
             max_steps: None,
             frames: 0,
@@ -358,6 +364,18 @@ impl Settings {
             num.sheet = crate::numerics::SheetAction::parse(&self.sheet)
                 .map_err(|e| format!("field `sheet` (--sheet) = {e}"))?;
         }
+        if let Some(rel) = self.accuracy {
+            for key in ["mesh_size_over_d", "courant"] {
+                if self.numerics.contains_key(key) || self.flat_given(key) {
+                    return Err(format!(
+                        "field `accuracy` (--accuracy) sets `{key}`, which is given too: give one"
+                    ));
+                }
+            }
+            let choice = crate::accuracy::choose(&crate::accuracy::table(), rel)?;
+            num.mesh_size_over_d = choice.mesh_size_over_d;
+            num.courant = choice.courant;
+        }
         Ok(num)
     }
 
@@ -365,6 +383,9 @@ impl Settings {
     /// key, in `numerics` or flat.
     pub fn override_numerics(&mut self, given: serde_json::Map<String, serde_json::Value>) {
         for (key, value) in given {
+            if key == "mesh_size_over_d" || key == "courant" {
+                self.accuracy = None;
+            }
             match key.as_str() {
                 "mesh_size_over_d" => self.mesh_size_over_d = None,
                 "remesh_bulge" => self.remesh_bulge = None,
@@ -476,5 +497,47 @@ mod tests {
             e.contains("`diameter_m`") && e.contains("--diameter-m"),
             "{e}"
         );
+    }
+
+    /// `accuracy` sets the mesh and the step to the table's choice; given with either of them
+    /// in the same scene, or below the table's floor, it is refused naming the field.
+    #[test]
+    fn accuracy_sets_the_mesh_and_the_step_and_refuses_either_given_too() {
+        let scene = |text: &str| serde_json::from_str::<Settings>(text).unwrap();
+        let s = scene(r#"{"accuracy": 1e-3}"#);
+        let num = s.numerics();
+        let choice = crate::accuracy::choose(&crate::accuracy::table(), 1e-3).unwrap();
+        assert_eq!(num.mesh_size_over_d, choice.mesh_size_over_d);
+        assert_eq!(num.courant, choice.courant);
+        assert_eq!(
+            Numerics {
+                mesh_size_over_d: Numerics::default().mesh_size_over_d,
+                courant: Numerics::default().courant,
+                ..num
+            },
+            Numerics::default(),
+            "nothing but the mesh and the step moves"
+        );
+        for both in [
+            r#"{"accuracy": 1e-3, "mesh_size_over_d": 0.05}"#,
+            r#"{"accuracy": 1e-3, "numerics": {"courant": 0.2}}"#,
+            r#"{"accuracy": 1e-3, "numerics": {"mesh_size_over_d": 0.05}}"#,
+        ] {
+            let e = scene(both).validate().unwrap_err();
+            assert!(
+                e.contains("field `accuracy`") && e.contains("give one"),
+                "{both}: {e}"
+            );
+        }
+        let e = scene(r#"{"accuracy": 1e-5}"#).validate().unwrap_err();
+        assert!(
+            e.contains("field `accuracy` (--accuracy) = 0.00001") && e.contains("accepted"),
+            "{e}"
+        );
+        // a later layer's mesh or step replaces the accuracy (`override_numerics`)
+        let mut s = scene(r#"{"accuracy": 1e-3}"#);
+        s.override_numerics(serde_json::Map::from_iter([("courant".into(), 0.2.into())]));
+        assert_eq!(s.accuracy, None);
+        assert_eq!(s.numerics().courant, 0.2);
     }
 }

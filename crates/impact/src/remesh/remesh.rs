@@ -650,4 +650,79 @@ mod tests {
             }
         }
     }
+
+    /// A block [0, 1]² with a slit 0.02 wide cut in from its outer side at z = 0.5 (straight
+    /// edges; the side on r = 0 the axis, the others surface, z = 0 the substrate), meshed at
+    /// 0.05.
+    fn slit_block() -> Mesh {
+        let points = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 0.49],
+            [0.3, 0.49],
+            [0.3, 0.51],
+            [1.0, 0.51],
+            [1.0, 1.0],
+            [0.0, 1.0],
+        ];
+        let n = points.len();
+        let outline = Outline {
+            midpoints: (0..n)
+                .map(|i| {
+                    let (a, b) = (points[i], points[(i + 1) % n]);
+                    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+                })
+                .collect(),
+            sides: (0..n)
+                .map(|i| {
+                    if i == n - 1 {
+                        Side::Axis
+                    } else {
+                        Side::Surface
+                    }
+                })
+                .collect(),
+            points,
+        };
+        Mesh::from_outline(&outline, 0.05).unwrap()
+    }
+
+    /// The last attempt's fallback: a target volume 10 % above the block's asks for a normal
+    /// offset (δ = ΔV / ∮ 2πr ds ≈ 0.02) wider than the slit's half-width (0.01), so the offset
+    /// outline's faces across the slit cross; `regenerate` then meshes the outline before the
+    /// offset and reports the volume it did not restore. The same block at its own volume is
+    /// offset as usual and reports nothing skipped.
+    #[test]
+    fn an_offset_that_crosses_the_outline_is_left_out_and_its_volume_reported() {
+        let mesh = slit_block();
+        let v = crate::droplet::volume(&mesh);
+        let corner_at =
+            |p: [f64; 2]| [0.0, 0.3, 1.0].contains(&p[0]) && [0.0, 0.49, 0.51, 1.0].contains(&p[1]);
+        let is_corner = |k: usize| corner_at(mesh.x[k]);
+        let size = |_: f64, _: f64| 0.05;
+        let (kept, done) =
+            regenerate(&mesh, &is_corner, &size, 0.05, v, Joining::default(), None).unwrap();
+        assert_eq!(done.offset_skipped_m3, None);
+        assert!((crate::droplet::volume(&kept) / v - 1.0).abs() < 1e-9);
+        let target = 1.1 * v;
+        let (fallback, done) = regenerate(
+            &mesh,
+            &is_corner,
+            &size,
+            0.05,
+            target,
+            Joining::default(),
+            None,
+        )
+        .unwrap();
+        let skipped = done.offset_skipped_m3.expect("the offset crosses the slit");
+        let meshed = crate::droplet::volume(&fallback);
+        // what was skipped is what the mesh lacks of the target (to the resampling of the
+        // straight outline: round-off), about a tenth of the block
+        assert!(
+            (meshed + skipped - target).abs() < 1e-9 * target,
+            "{meshed} + {skipped} against {target}"
+        );
+        assert!((skipped / v - 0.1).abs() < 0.01, "{skipped} of {v}");
+    }
 }
