@@ -14,9 +14,10 @@ use common::impact_binary as impact;
 fn every_flag_is_a_scene_key() {
     let (code, help, _) = impact(&["--help"]);
     assert_eq!(code, 0);
-    // (the `numerics` object is written only when it holds a key)
+    // (the `numerics` object and `accuracy` are written only when given)
     let mut settings = impact::io::scene::Settings::default();
     settings.numerics.insert("courant".into(), 0.2.into());
+    settings.accuracy = Some(1e-3);
     let keys = serde_json::to_value(settings).unwrap();
     let keys = keys.as_object().unwrap();
     let mut flags = 0;

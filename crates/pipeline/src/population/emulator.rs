@@ -66,18 +66,12 @@ pub const EMULATOR_MIN_BOUND: f64 = 0.04;
 pub const GRID_FORMAT: u32 = 5;
 
 /// The grid's size (`emulator` in the population file).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EmulatorSettings {
     /// Nodes in ln d and in the path offset (each 2 to 40; 0 in either switches it off).
     pub nodes_diameter: usize,
     pub nodes_offset: usize,
-    /// The accuracy of ξ the grid's solver runs are asked for (impact's `accuracy`: the mesh
-    /// and the step of the work-precision table, `impact::accuracy`); None: the population's
-    /// own impact numerics. The check reruns with the population's numerics, so it measures
-    /// what the coarser grid costs in accuracy.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub accuracy: Option<f64>,
 }
 
 impl Default for EmulatorSettings {
@@ -89,7 +83,6 @@ impl Default for EmulatorSettings {
         EmulatorSettings {
             nodes_diameter: 6,
             nodes_offset: 9,
-            accuracy: None,
         }
     }
 }
@@ -115,15 +108,6 @@ impl EmulatorSettings {
                     "field `{k}` = {v}: accepted 2 to 40 (0 switches the emulator off)"
                 ));
             }
-        }
-        if let Some(a) = self.accuracy {
-            let rows = impact::accuracy::table();
-            impact::accuracy::choose(&rows, a).map_err(|_| {
-                format!(
-                    "field `emulator.accuracy` = {a}: accepted {}",
-                    impact::accuracy::range_text(&rows)
-                )
-            })?;
         }
         Ok(())
     }
@@ -274,7 +258,7 @@ impl Emulator {
         let (x_lo, x_hi) = widen(x_lo, x_hi, 1e-5);
         let ln_d = linspace(d_lo, d_hi, s.nodes_diameter);
         let xs = linspace(x_lo, x_hi, s.nodes_offset);
-        let (at_node, full) = (pop.grid_node_impact(), pop.grid_impact());
+        let full = pop.grid_impact();
         let points: Vec<(f64, f64)> = ln_d
             .iter()
             .flat_map(|u| xs.iter().map(move |x| (u.exp(), *x)))
@@ -288,8 +272,7 @@ impl Emulator {
             .collect();
         let all: Vec<Sample> = points
             .iter()
-            .map(|p| (p, &at_node))
-            .chain(centres.iter().map(|c| (c, &full)))
+            .chain(&centres)
             .collect::<Vec<_>>()
             .par_iter()
             // one run per task: the runs' costs differ by 100× (a splashing near-axis particle
@@ -297,7 +280,7 @@ impl Emulator {
             // list, never split again unless stolen: the grid's 505 s of runs took 331 s on two
             // cores, the first half's sum, against 253 s for the best split
             .with_max_len(1)
-            .map(|((d, x), solver)| sample(pop, solver, *d, *x))
+            .map(|(d, x)| sample(pop, &full, *d, *x))
             .collect();
         let (nodes, centres) = all.split_at(points.len());
         let mut e = Emulator {

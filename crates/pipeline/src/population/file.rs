@@ -349,17 +349,6 @@ impl Population {
         f.emulator
             .validate()
             .map_err(|e| bad(format!("{where_}: {e}")))?;
-        if let Some(a) = f.emulator.accuracy {
-            // the grid's impact settings with the accuracy: refused with a mesh or a step of
-            // the population's own
-            let mut grid = prepared.settings.clone();
-            grid.accuracy = Some(a);
-            grid.validate().map_err(|e| {
-                bad(format!(
-                    "{where_}: field `emulator.accuracy` with the `impact` object: {e}"
-                ))
-            })?;
-        }
         let emulator = if !f.emulator.is_on() {
             Err("switched off in the file (`emulator`)".to_string())
         } else if !matches!(f.injection.velocity_m_s, Velocity::Jet) {

@@ -140,23 +140,9 @@ impl Population {
     /// grid's longest (the shipped powder's 39 µm axis particle: 124-131 s of the grid's 517 s
     /// of runs, to the end of its solidification).
     pub fn grid_impact(&self) -> Prepared {
-        self.grid_impact_at(None)
-    }
-
-    /// The grid's solver at its nodes: `grid_impact` with the mesh and step of
-    /// `emulator.accuracy` when it is given (the centres keep the population's numerics, so a
-    /// centre's error measures the coarser nodes' as well as the interpolation's).
-    pub fn grid_node_impact(&self) -> Prepared {
-        self.grid_impact_at(self.emulator.as_ref().ok().and_then(|e| e.accuracy))
-    }
-
-    fn grid_impact_at(&self, accuracy: Option<f64>) -> Prepared {
         self.thermal_solver(|s| {
             if s.sheet == "detach" {
                 s.sheet = "stop-at-splash".into();
-            }
-            if accuracy.is_some() {
-                s.accuracy = accuracy;
             }
         })
     }
