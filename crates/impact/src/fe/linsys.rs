@@ -196,6 +196,43 @@ fn lower_pattern<'a>(
     (col_ptr, row_idx)
 }
 
+/// The lower-triangle pattern (`col_ptr`, `row_idx`, rows sorted) with index i renumbered
+/// `renumber[i]`: each entry moved to the column of its smaller new index, every column's rows
+/// sorted. The same pattern `lower_pattern` builds from the cliques under `renumber`, from the
+/// entries once each instead of the cliques' repeats.
+fn renumbered_lower(
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    renumber: &[usize],
+) -> (Vec<usize>, Vec<usize>) {
+    let n = renumber.len();
+    let entries = || {
+        (0..n).flat_map(move |j| {
+            row_idx[col_ptr[j]..col_ptr[j + 1]].iter().map(move |&i| {
+                let (ri, rj) = (renumber[i], renumber[j]);
+                (ri.max(rj), ri.min(rj))
+            })
+        })
+    };
+    let mut new_ptr = vec![0usize; n + 1];
+    for (_, c) in entries() {
+        new_ptr[c + 1] += 1;
+    }
+    for c in 0..n {
+        new_ptr[c + 1] += new_ptr[c];
+    }
+    let mut next = new_ptr.clone();
+    let mut new_rows = vec![0usize; row_idx.len()];
+    for (r, c) in entries() {
+        new_rows[next[c]] = r;
+        next[c] += 1;
+    }
+    for c in 0..n {
+        new_rows[new_ptr[c]..new_ptr[c + 1]].sort_unstable();
+    }
+    (new_ptr, new_rows)
+}
+
 impl SlotPattern {
     /// The pattern of an `n` × `n` system whose every clique (the free dofs of one element)
     /// couples all its members, in a fill-reducing order.
@@ -204,7 +241,7 @@ impl SlotPattern {
         cliques: impl Iterator<Item = &'a [usize]> + Clone,
     ) -> SlotPattern {
         let identity: Vec<usize> = (0..n).collect();
-        let (col_ptr, row_idx) = lower_pattern(n, cliques.clone(), &identity);
+        let (col_ptr, row_idx) = lower_pattern(n, cliques, &identity);
         let plain = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let (mut fwd, mut inv) = (vec![0usize; n], vec![0usize; n]);
         let mut scratch = MemBuffer::new(amd::order_scratch::<usize>(n, plain.row_idx().len()));
@@ -218,7 +255,7 @@ impl SlotPattern {
         .is_ok();
         // without an order (the ordering refused the pattern) the factorisation still works
         let renumber = if ordered { inv } else { identity };
-        let (col_ptr, row_idx) = lower_pattern(n, cliques, &renumber);
+        let (col_ptr, row_idx) = renumbered_lower(plain.col_ptr(), plain.row_idx(), &renumber);
         let diag = renumber.iter().map(|&r| col_ptr[r]).collect();
         let matrix = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         SlotPattern {
@@ -242,6 +279,60 @@ impl SlotPattern {
             .binary_search(&row)
             .ok()
             .map(|k| lo + k)
+    }
+
+    /// The slots of every element's entries at once: element k's entry (a, b) of its local
+    /// dofs `dofs[k]` is `slot(dofs[k][a], dofs[k][b])` where both are dofs and
+    /// `dofs[k][b] ≤ dofs[k][a]` (the caller's numbering), `u32::MAX` otherwise. One pass per
+    /// stored column scatters its rows' slots into a dense array, then reads every element
+    /// entry of that column from it: no search per entry. `NN` is `N`².
+    pub fn element_slots<const N: usize, const NN: usize>(
+        &self,
+        dofs: &[[Option<usize>; N]],
+    ) -> Vec<[u32; NN]> {
+        assert_eq!(NN, N * N, "element_slots: NN = N²");
+        let n = self.renumber.len();
+        // the (element, local dof) pairs of each stored column (CSR: `holders[first[c]..]`)
+        let mut first = vec![0usize; n + 1];
+        for &i in dofs.iter().flatten().flatten() {
+            first[self.renumber[i] + 1] += 1;
+        }
+        for c in 0..n {
+            first[c + 1] += first[c];
+        }
+        let mut next = first.clone();
+        let mut holders = vec![(0usize, 0usize); first[n]];
+        for (k, g) in dofs.iter().enumerate() {
+            for (a, i) in g.iter().enumerate() {
+                if let Some(i) = *i {
+                    let c = self.renumber[i];
+                    holders[next[c]] = (k, a);
+                    next[c] += 1;
+                }
+            }
+        }
+        let (col_ptr, row_idx) = (self.matrix.col_ptr(), self.matrix.row_idx());
+        let mut out = vec![[u32::MAX; NN]; dofs.len()];
+        let mut position = vec![u32::MAX; n];
+        for c in 0..n {
+            for s in col_ptr[c]..col_ptr[c + 1] {
+                position[row_idx[s]] = s as u32;
+            }
+            for &(k, a) in &holders[first[c]..first[c + 1]] {
+                let g = &dofs[k];
+                let i = g[a].expect("a holder is a dof");
+                for (b, j) in g.iter().enumerate() {
+                    // the pair is stored in the column of its smaller stored index
+                    let Some(j) = *j else { continue };
+                    if self.renumber[j] < c {
+                        continue;
+                    }
+                    let ab = if j <= i { N * a + b } else { N * b + a };
+                    out[k][ab] = position[self.renumber[j]];
+                }
+            }
+        }
+        out
     }
 
     /// The slot of diagonal entry i.
@@ -751,6 +842,14 @@ mod tests {
             got.extend(column.iter().map(|&r| (col, r)));
         }
         assert_eq!(got, expected.into_iter().collect::<Vec<_>>());
+        // the identity's pattern renumbered afterwards is the same pattern (`from_cliques`)
+        let identity: Vec<usize> = (0..n).collect();
+        let (plain_ptr, plain_rows) =
+            lower_pattern(n, cliques.iter().map(|c| c.as_slice()), &identity);
+        assert_eq!(
+            renumbered_lower(&plain_ptr, &plain_rows, &renumber),
+            (col_ptr, rows)
+        );
     }
 
     /// A system assembled into its slot pattern (stored in a fill-reducing order) solves as
@@ -795,6 +894,48 @@ mod tests {
             pattern.slot(0, 11).is_none(),
             "unknowns 0 and 11 share no clique"
         );
+    }
+
+    /// Every element's slots found at once are the slots `slot` finds entry by entry, with
+    /// prescribed (absent) dofs and the caller's upper triangle left out.
+    #[test]
+    fn element_slots_are_the_slots_found_entry_by_entry() {
+        let n = 40;
+        let dofs: Vec<[Option<usize>; 4]> = (0..25)
+            .map(|e| {
+                std::array::from_fn(|a| {
+                    let i = (7 * e + 11 * a + e * a) % (n + 3);
+                    (i < n).then_some(i)
+                })
+            })
+            .map(|mut g: [Option<usize>; 4]| {
+                // no dof twice in one element
+                for a in 1..4 {
+                    if g[..a].contains(&g[a]) {
+                        g[a] = None;
+                    }
+                }
+                g
+            })
+            .collect();
+        let cliques: Vec<Vec<usize>> = dofs
+            .iter()
+            .map(|g| g.iter().flatten().copied().collect())
+            .collect();
+        let pattern = SlotPattern::from_cliques(n, cliques.iter().map(|c| c.as_slice()));
+        let slots: Vec<[u32; 16]> = pattern.element_slots(&dofs);
+        let mut absent = 0;
+        for (g, s) in dofs.iter().zip(&slots) {
+            for ab in 0..16 {
+                let expected = match (g[ab / 4], g[ab % 4]) {
+                    (Some(i), Some(j)) if j <= i => pattern.slot(i, j).unwrap() as u32,
+                    _ => u32::MAX,
+                };
+                assert_eq!(s[ab], expected, "entry {ab} of {g:?}");
+                absent += usize::from(expected == u32::MAX);
+            }
+        }
+        assert!(absent > 0 && absent < 16 * dofs.len());
     }
 
     /// A pattern of the size and shape of a mesh's (9-node cliques on a 20 × 20 grid of

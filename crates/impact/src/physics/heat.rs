@@ -239,20 +239,8 @@ impl HeatPattern {
     fn of(mesh: &Mesh) -> HeatPattern {
         let pattern =
             SlotPattern::from_cliques(mesh.x.len(), mesh.tri.iter().map(|t| t.as_slice()));
-        let element_slots = mesh
-            .tri
-            .iter()
-            .map(|t| {
-                std::array::from_fn(|ab| {
-                    let (i, j) = (t[ab / 6], t[ab % 6]);
-                    if j <= i {
-                        pattern.slot(i, j).expect("an element's entry") as u32
-                    } else {
-                        u32::MAX
-                    }
-                })
-            })
-            .collect();
+        let element_dofs: Vec<[Option<usize>; 6]> = mesh.tri.iter().map(|t| t.map(Some)).collect();
+        let element_slots = pattern.element_slots(&element_dofs);
         HeatPattern {
             tri: mesh.tri.clone(),
             pattern,

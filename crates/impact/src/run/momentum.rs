@@ -96,20 +96,8 @@ impl FlowPattern {
             .map(|t| dofs(t).into_iter().flatten().collect())
             .collect();
         let pattern = SlotPattern::from_cliques(map.n, cliques.iter().map(|c| c.as_slice()));
-        let element_slots = d
-            .mesh
-            .tri
-            .iter()
-            .map(|t| {
-                let g = dofs(t);
-                std::array::from_fn(|ab| match (g[ab / 12], g[ab % 12]) {
-                    (Some(i), Some(j)) if j <= i => {
-                        pattern.slot(i, j).expect("an element's entry") as u32
-                    }
-                    _ => NO_SLOT,
-                })
-            })
-            .collect();
+        let element_dofs: Vec<[Option<usize>; 12]> = d.mesh.tri.iter().map(dofs).collect();
+        let element_slots = pattern.element_slots(&element_dofs);
         FlowPattern {
             tri: d.mesh.tri.clone(),
             on_axis,
