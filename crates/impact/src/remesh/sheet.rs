@@ -69,24 +69,8 @@ pub fn detect_sheet(
     }
     let perimeter = arc[n];
     let exclusion = 4.0 * h;
-    // every pair of boundary nodes is looked at: squared distances, no root
-    let h_sq = h * h;
-    let thin: Vec<bool> = (0..n)
-        .map(|k| {
-            if !free[k] {
-                return false;
-            }
-            let p = x[nodes[k]];
-            (0..n).any(|j| {
-                let along = (arc[j] - arc[k]).abs();
-                let along = along.min(perimeter - along);
-                let q = x[nodes[j]];
-                along > exclusion
-                    && (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < h_sq
-                    && (!free_faces_only || free[j])
-            })
-        })
-        .collect();
+    let points: Vec<[f64; 2]> = nodes.iter().map(|&k| x[k]).collect();
+    let thin = thin_nodes(&points, &free, &arc, h, exclusion, free_faces_only);
     // longest run of thin nodes along the boundary (cyclic)
     let Some(first_thick) = (0..n).find(|&k| !thin[k]) else {
         return None; // the whole boundary thin: not a splat with a sheet
@@ -129,4 +113,96 @@ pub fn detect_sheet(
         tip_speed_m_s: speed,
         taylor_culick_m_s: taylor_culick,
     })
+}
+
+/// Whether each free boundary node (in boundary order, `arc` its arc length with the perimeter
+/// last) lies within `h` of another node more than `exclusion` away along the boundary (a free
+/// one only, under `free_faces_only`). Only nodes within h in r can be that close, so each node
+/// looks at the run of the nodes sorted by r within 2h of its own (twice, so that no rounding of
+/// the window's ends leaves out a pair the distance test takes), not at every node.
+fn thin_nodes(
+    points: &[[f64; 2]],
+    free: &[bool],
+    arc: &[f64],
+    h: f64,
+    exclusion: f64,
+    free_faces_only: bool,
+) -> Vec<bool> {
+    let n = points.len();
+    let perimeter = arc[n];
+    let h_sq = h * h;
+    let mut by_r: Vec<usize> = (0..n).collect();
+    by_r.sort_unstable_by(|&a, &b| points[a][0].total_cmp(&points[b][0]));
+    let r_sorted: Vec<f64> = by_r.iter().map(|&k| points[k][0]).collect();
+    (0..n)
+        .map(|k| {
+            if !free[k] {
+                return false;
+            }
+            let p = points[k];
+            let from = r_sorted.partition_point(|&r| r < p[0] - 2.0 * h);
+            by_r[from..]
+                .iter()
+                .take_while(|&&j| points[j][0] <= p[0] + 2.0 * h)
+                .any(|&j| {
+                    let along = (arc[j] - arc[k]).abs();
+                    let along = along.min(perimeter - along);
+                    let q = points[j];
+                    along > exclusion
+                        && (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < h_sq
+                        && (!free_faces_only || free[j])
+                })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The windowed search finds the thin nodes that looking at every pair finds: the outline
+    /// of a film out along the substrate and back, its thickness swinging between 0.4 h and
+    /// 1.6 h, so that pairs across it lie either side of h; a third of the nodes not free.
+    #[test]
+    fn the_thin_nodes_are_those_every_pair_finds() {
+        let h = 1e-7;
+        let m = 300;
+        let length = 3e-6;
+        let thickness = |r: f64| h * (1.0 + 0.6 * (5.0 * std::f64::consts::TAU * r / length).sin());
+        let bottom = (0..m).map(|k| [length * k as f64 / m as f64, 0.0]);
+        let top = (0..m).rev().map(|k| {
+            let r = length * (k as f64 + 0.5) / m as f64;
+            [r, thickness(r)]
+        });
+        let points: Vec<[f64; 2]> = bottom.chain(top).collect();
+        let n = points.len();
+        let free: Vec<bool> = (0..n).map(|k| k % 3 != 0).collect();
+        let mut arc = vec![0.0; n + 1];
+        for k in 0..n {
+            let (a, b) = (points[k], points[(k + 1) % n]);
+            arc[k + 1] = arc[k] + (b[0] - a[0]).hypot(b[1] - a[1]);
+        }
+        for free_faces_only in [false, true] {
+            let every_pair: Vec<bool> = (0..n)
+                .map(|k| {
+                    free[k]
+                        && (0..n).any(|j| {
+                            let along = (arc[j] - arc[k]).abs();
+                            let along = along.min(arc[n] - along);
+                            let (p, q) = (points[k], points[j]);
+                            along > 4.0 * h
+                                && (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < h * h
+                                && (!free_faces_only || free[j])
+                        })
+                })
+                .collect();
+            let thin = thin_nodes(&points, &free, &arc, h, 4.0 * h, free_faces_only);
+            assert_eq!(thin, every_pair);
+            let count = thin.iter().filter(|&&t| t).count();
+            assert!(
+                count > 10 && count < n / 2,
+                "{count} thin nodes: the case tests both"
+            );
+        }
+    }
 }

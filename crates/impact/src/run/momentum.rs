@@ -72,6 +72,9 @@ struct FlowPattern {
     /// Element k's entry (a, b) of its local dofs (2·node + component): its slot, or
     /// `NO_SLOT` above the diagonal or in a prescribed dof's row or column.
     element_slots: Vec<[u32; 144]>,
+    /// The mesh's boundary edges (their nodes) and each one's slots as an element's: entry
+    /// (a, b) of its local dofs (2·node + component), for surface tension.
+    edge_slots: Vec<([usize; 3], [u32; 36])>,
 }
 
 const NO_SLOT: u32 = u32::MAX;
@@ -98,12 +101,26 @@ impl FlowPattern {
         let pattern = SlotPattern::from_cliques(map.n, cliques.iter().map(|c| c.as_slice()));
         let element_dofs: Vec<[Option<usize>; 12]> = d.mesh.tri.iter().map(dofs).collect();
         let element_slots = pattern.element_slots(&element_dofs);
+        let edge_dofs: Vec<[Option<usize>; 6]> = d
+            .mesh
+            .boundary
+            .iter()
+            .map(|(e, _)| std::array::from_fn(|a| map.index[e[a / 2]][a % 2]))
+            .collect();
+        let edge_slots = d
+            .mesh
+            .boundary
+            .iter()
+            .map(|(e, _)| *e)
+            .zip(pattern.element_slots(&edge_dofs))
+            .collect();
         FlowPattern {
             tri: d.mesh.tri.clone(),
             on_axis,
             map,
             pattern,
             element_slots,
+            edge_slots,
         }
     }
 
@@ -276,10 +293,20 @@ fn add_surface_tension(
 ) {
     let (mesh, x, tau) = (&d.mesh, &formula.geometry, formula.tau_x);
     let (map, pattern) = (&system.flow.map, &system.flow.pattern);
-    for (e, side) in &mesh.boundary {
+    for (k, (e, side)) in mesh.boundary.iter().enumerate() {
         if *side != Side::Surface {
             continue;
         }
+        // the edge's slots, kept with the mesh's pattern (looked up if the edge is not its k-th)
+        let kept = system
+            .flow
+            .edge_slots
+            .get(k)
+            .filter(|(nodes, _)| nodes == e);
+        let slot_of = |a: usize, c: usize, b: usize, c2: usize, i: usize, j: usize| match kept {
+            Some((_, slots)) => slots[6 * (2 * a + c) + 2 * b + c2] as usize,
+            None => pattern.slot(i, j).expect("an edge lies in an element"),
+        };
         let sigma = if edge_on_substrate(&d.in_contact, e) {
             0.0
         } else {
@@ -304,8 +331,7 @@ fn add_surface_tension(
                         let kv = ks[2 * a + c][2 * b + c2];
                         match map.index[e[b]][c2] {
                             Some(j) if j <= i => {
-                                let slot = pattern.slot(i, j).expect("an edge lies in an element");
-                                system.values[slot] += kv;
+                                system.values[slot_of(a, c, b, c2, i, j)] += kv;
                             }
                             _ => {}
                         }
