@@ -21,20 +21,8 @@ const UM: f64 = 1e-6;
 
 /// A closed polygon (µm) with straight segments; `axis` marks the segments on r = 0.
 fn polygon(points: &[[f64; 2]], axis: &dyn Fn(usize) -> bool) -> Outline {
-    let n = points.len();
     let p: Vec<[f64; 2]> = points.iter().map(|q| [q[0] * UM, q[1] * UM]).collect();
-    Outline {
-        midpoints: (0..n)
-            .map(|i| {
-                let (a, b) = (p[i], p[(i + 1) % n]);
-                [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
-            })
-            .collect(),
-        sides: (0..n)
-            .map(|i| if axis(i) { Side::Axis } else { Side::Surface })
-            .collect(),
-        points: p,
-    }
+    Outline::polygon(p, |i| if axis(i) { Side::Axis } else { Side::Surface })
 }
 
 fn disc_with_pocket() -> Outline {

@@ -313,8 +313,9 @@ fn too_eager_or_too_lax_remeshing_is_reported_as_a_warning() {
         "{:?}",
         default.stats.warnings
     );
+    // at the default threshold no element gets as flat as the angle the lax warning names
     assert!(
-        default.stats.min_angle_deg > 5.0,
+        default.stats.min_angle_deg > impact::numerics::LAX_REMESH_ANGLE_DEG,
         "{}",
         default.stats.min_angle_deg
     );

@@ -259,11 +259,10 @@ fn settings(cli: &Cli) -> Settings {
     }
     // --accuracy replaces the scene's mesh and step, and a mesh or step flag the scene's
     // accuracy; the two given together are refused
+    let numerics_given = numerics_flags(cli);
     let step_flags = cli.mesh_size_over_d.is_some()
-        || cli.numerics.iter().any(|p| {
-            let key = p.split_once('=').map_or(p.as_str(), |(k, _)| k).trim();
-            key == "mesh_size_over_d" || key == "courant"
-        });
+        || numerics_given.contains_key("mesh_size_over_d")
+        || numerics_given.contains_key("courant");
     if let Some(rel) = cli.accuracy {
         if step_flags {
             fail(
@@ -296,7 +295,7 @@ fn settings(cli: &Cli) -> Settings {
         s.sheet = v.clone();
         s.numerics.remove("sheet");
     }
-    s.override_numerics(numerics_flags(cli));
+    s.override_numerics(numerics_given);
     // the scene alone passed its checks (`Settings::load`): a value out of range now came from
     // a flag
     s.validate()

@@ -103,6 +103,22 @@ impl Outline {
         }
     }
 
+    /// The closed polygon through `points` with straight segments (each midpoint halfway), the
+    /// segment from point i to the next on side `side(i)`.
+    pub fn polygon(points: Vec<[f64; 2]>, side: impl Fn(usize) -> Side) -> Outline {
+        let n = points.len();
+        Outline {
+            midpoints: (0..n)
+                .map(|i| {
+                    let (a, b) = (points[i], points[(i + 1) % n]);
+                    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+                })
+                .collect(),
+            sides: (0..n).map(side).collect(),
+            points,
+        }
+    }
+
     /// Enclosed volume of the revolved outline, 2π ∮ (r²/2) dz over the quadratic segments
     /// (each segment through its endpoints and midpoint), (m³).
     pub fn revolved_volume(&self) -> f64 {

@@ -432,17 +432,7 @@ mod tests {
     use crate::fe::mesh::Mesh;
 
     fn outline_of(points: Vec<[f64; 2]>) -> Outline {
-        let n = points.len();
-        Outline {
-            midpoints: (0..n)
-                .map(|i| {
-                    let (a, b) = (points[i], points[(i + 1) % n]);
-                    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
-                })
-                .collect(),
-            sides: vec![Side::Surface; n],
-            points,
-        }
+        Outline::polygon(points, |_| Side::Surface)
     }
 
     /// A unit square whose top edge carries a small twisted lobe: from (0.6, 1) the outline

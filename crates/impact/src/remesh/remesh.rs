@@ -666,24 +666,13 @@ mod tests {
             [0.0, 1.0],
         ];
         let n = points.len();
-        let outline = Outline {
-            midpoints: (0..n)
-                .map(|i| {
-                    let (a, b) = (points[i], points[(i + 1) % n]);
-                    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
-                })
-                .collect(),
-            sides: (0..n)
-                .map(|i| {
-                    if i == n - 1 {
-                        Side::Axis
-                    } else {
-                        Side::Surface
-                    }
-                })
-                .collect(),
-            points,
-        };
+        let outline = Outline::polygon(points, |i| {
+            if i == n - 1 {
+                Side::Axis
+            } else {
+                Side::Surface
+            }
+        });
         Mesh::from_outline(&outline, 0.05).unwrap()
     }
 
